@@ -1,0 +1,74 @@
+// Running a scenario: the closed loop in double precision, its log as a table of named columns
+// (what trajectory.csv holds) and its summary (what summary.json holds).
+#pragma once
+
+#include <ntrailer/scenario.hpp>
+#include <ntrailer/status.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// The log of a run: one row per control instant, columns by name, row-major values.
+/// Columns, in order (N trailers):
+///   t, beta_1..beta_N, theta_N, x_N, y_N, omega_0, v_0, e_theta, e_x, e_y,
+///   theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
+///   We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
+///   i = 0 (tractor) .. N-1;
+/// plus `status` per row (a ControlStatus, kept apart since it is not a number).
+struct TrajectoryTable {
+  std::vector<std::string> columns;
+  std::vector<double> values;  ///< rows() x columns.size(), row-major
+  std::vector<ControlStatus> status;
+
+  std::size_t rows() const noexcept { return status.size(); }
+  /// Index of a column, or -1.
+  int column(const std::string& name) const noexcept;
+  double at(std::size_t row, int col) const noexcept { return values[row * columns.size() + col]; }
+  /// A whole column, copied.
+  std::vector<double> column_values(const std::string& name) const;
+};
+
+/// What a user asks first about a run (summary.json). Definitions in the README.
+struct RunSummary {
+  std::string name;
+  Task task{Task::set_point};
+  double sigma{-1};
+  int trailers{0};
+  std::size_t samples{0};
+  double duration{0};
+  bool converged{false};
+  std::optional<double> convergence_time;  ///< [s]
+  double final_error_norm{0};              ///< ||W e|| at the end
+  Vec3<double> final_error{Vec3<double>::Zero()};
+  std::vector<double> max_abs_beta;  ///< per joint [rad]
+  double folding_angle{0};
+  bool folded{false};
+  std::vector<int> folded_joints;  ///< 1-based
+  double max_abs_omega_0{0}, max_abs_v_0{0}, max_abs_wheel_speed{0};
+  double omega_0_max{0}, v_0_max{0}, max_wheel_speed{0};  ///< Eq. 41 (+inf without a limit)
+  double saturation_fraction{0};
+  int tractor_reversals{0};
+  // tracking only
+  std::optional<double> settling_time;
+  std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
+  // instants per status
+  std::size_t status_counts[4]{0, 0, 0, 0};
+  std::vector<double> final_state;  ///< q at the end
+};
+
+/// A whole run.
+struct RunResult {
+  TrajectoryTable trajectory;
+  RunSummary summary;
+};
+
+/// Minimum |v_0| [m/s] for an instant to count in tractor_reversals.
+inline constexpr double kReversalSpeedThreshold = 1e-4;
+
+/// Runs a scenario in closed loop (perfect sensing, ideal actuators).
+RunResult run_scenario(const Scenario& scenario);
+
+}  // namespace ntrailer

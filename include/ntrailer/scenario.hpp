@@ -1,0 +1,87 @@
+// Scenario files: a vehicle, a controller, a reference, an initial configuration and the timing
+// of a closed-loop run (YAML; JSON files read too). Loading validates everything: a bad file
+// throws ScenarioError whose what() is one line "key.path: rule (got value)".
+#pragma once
+
+#include <ntrailer/cascade.hpp>
+#include <ntrailer/reference.hpp>
+#include <ntrailer/simulation.hpp>
+#include <ntrailer/vehicle.hpp>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// A scenario that cannot be used. what() = "<key path>: <rule> (got <value>)", or
+/// "<file>: <reason>" for a file that cannot be read or parsed.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Options of the run's summary (section `summary:`, all optional).
+struct SummaryOptions {
+  /// A joint is folded when |beta_i| exceeds this [rad] (default pi/2).
+  double folding_angle{Constants<double>::pi() / 2};
+  /// Tracking: RMS errors are taken over t >= settling_time [s] (default: half the duration).
+  std::optional<double> settling_time;
+  /// Tracking: converged once the position error stays <= this [m] (default 0.01).
+  double tracking_tolerance{0.01};
+  /// Tracking: w of W in final_error_norm (default sqrt(0.001), the paper's set-point value).
+  double w{0.0316227766016838};
+};
+
+/// A complete, validated scenario (double precision, N given at run time).
+struct Scenario {
+  std::string name;
+  std::string description;
+  TractorParams<double> tractor;
+  std::vector<TrailerParams<double>> trailers;   ///< trailer 1 first
+  ControllerParams<double> controller;
+  /// The controller's model; empty means "the true value". Sizes N when given.
+  std::vector<double> model_lengths;
+  std::vector<double> model_hitch_offsets;
+  Reference<double> reference;
+  std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
+  Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
+  SimulationParams<double> simulation;
+  SummaryOptions summary;
+
+  int trailer_count() const noexcept { return int(trailers.size()); }
+  /// The true vehicle.
+  Vehicle<double> vehicle() const;
+  /// The controller's model: the true vehicle with the model's lengths and offsets.
+  Vehicle<double> controller_model() const;
+  /// The initial configuration q(0) = [beta, theta_N, x_N, y_N].
+  StateVector<double, kDynamic> initial_state() const;
+};
+
+/// Parses and validates a scenario from YAML text; `source` names it in messages that are not
+/// about a key (e.g. a YAML syntax error); `default_name` (else `source`) is its name when the
+/// file gives none.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source = "scenario",
+                        const std::string& default_name = "");
+
+/// Loads a scenario file (see parse_scenario).
+Scenario load_scenario_file(const std::string& path);
+
+/// A scenario compiled into the library (the paper's experiments).
+struct BuiltinScenario {
+  const char* name;         ///< e.g. "e4"
+  const char* description;  ///< one line
+  const char* yaml;         ///< the file's text, as under scenarios/
+};
+
+/// All built-in scenarios, in a stable order.
+const std::vector<BuiltinScenario>& builtin_scenarios();
+
+/// The built-in scenario of that name, or nullptr.
+const BuiltinScenario* find_builtin_scenario(const std::string& name);
+
+/// A built-in name ("e4") or else a file path.
+Scenario load_scenario(const std::string& name_or_path);
+
+}  // namespace ntrailer

@@ -1,0 +1,79 @@
+// Basic types shared by the whole library.
+//
+// Frames and angles: every posture is in one fixed world frame, x right, y up, angles
+// counter-clockwise in rad. Orientation angles (theta_i) are continuous: they are integrated
+// and never wrapped. Only errors are wrapped, by wrap_to_pi() onto [-pi, pi) (the paper's F,
+// Eq. 16). Joint angles beta_i = theta_(i-1) - theta_i (Eq. 6) are not wrapped either.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <limits>
+
+namespace ntrailer {
+
+/// Number of trailers given at run time instead of at compile time (Eigen's convention).
+inline constexpr int kDynamic = Eigen::Dynamic;
+
+template <typename Scalar>
+using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+template <typename Scalar>
+using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar>
+using Mat2 = Eigen::Matrix<Scalar, 2, 2>;
+
+/// Joint angles beta_1..beta_N [rad] (dim N).
+template <typename Scalar, int N>
+using JointVector = Eigen::Matrix<Scalar, N, 1>;
+
+/// Size of the configuration q = [beta_1..beta_N, theta_N, x_N, y_N] (Eq. 1): N + 3.
+template <int N>
+inline constexpr int kStateSize = (N == kDynamic) ? kDynamic : N + 3;
+
+/// Configuration q = [beta_1..beta_N, theta_N, x_N, y_N] (Eq. 1-2) (dim N + 3).
+template <typename Scalar, int N>
+using StateVector = Eigen::Matrix<Scalar, kStateSize<N>, 1>;
+
+/// Tractor input u_0 = [omega_0, v_0] (Eq. 3), or the velocity u_i of any segment (Eq. 5).
+/// omega [rad/s] first, v [m/s] second.
+template <typename Scalar>
+using Velocity = Vec2<Scalar>;
+
+/// Posture of one segment: orientation theta [rad] and axle midpoint (x, y) [m] (Eq. 5).
+template <typename Scalar>
+struct Posture {
+  Scalar theta{0};  ///< [rad], continuous
+  Scalar x{0};      ///< [m]
+  Scalar y{0};      ///< [m]
+};
+
+/// Tolerances derived from the scalar type, never written as literals in the code.
+template <typename Scalar>
+struct Constants {
+  static constexpr Scalar epsilon() { return std::numeric_limits<Scalar>::epsilon(); }
+  static constexpr Scalar pi() { return Scalar(3.141592653589793238462643383279502884L); }
+  static constexpr Scalar two_pi() { return Scalar(2) * pi(); }
+  static constexpr Scalar infinity() { return std::numeric_limits<Scalar>::infinity(); }
+};
+
+/// The paper's F: wraps an angle onto [-pi, pi) (Eq. 16).
+template <typename Scalar>
+inline Scalar wrap_to_pi(Scalar angle) noexcept {
+  using std::floor;
+  const Scalar pi = Constants<Scalar>::pi();
+  const Scalar two_pi = Constants<Scalar>::two_pi();
+  Scalar wrapped = angle - two_pi * floor((angle + pi) / two_pi);
+  // Rounding can land exactly on +pi; the range is half-open.
+  if (wrapped >= pi) wrapped -= two_pi;
+  return wrapped;
+}
+
+/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle - previous).
+/// This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
+template <typename Scalar>
+inline Scalar nearest_branch(Scalar angle, Scalar previous) noexcept {
+  return previous + wrap_to_pi(angle - previous);
+}
+
+}  // namespace ntrailer

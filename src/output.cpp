@@ -1,0 +1,182 @@
+#include <ntrailer/output.hpp>
+
+#include <ntrailer/version.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace ntrailer {
+namespace fs = std::filesystem;
+
+namespace {
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+template <typename T>
+nlohmann::json optional_json(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json reference_json(const Reference<double>& ref) {
+  nlohmann::json j;
+  if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
+    j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
+  } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
+    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax},       {"ay", e->ay}, {"omega", e->omega},
+                       {"phase", e->phase}, {"cx", e->cx},       {"cy", e->cy}};
+  } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
+                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
+                       {"cy", l->cy}};
+  }
+  return j;
+}
+
+}  // namespace
+
+void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
+  std::string line;
+  for (const std::string& c : table.columns) line += c + ",";
+  line += "status\n";
+  out << line;
+  const std::size_t cols = table.columns.size();
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    line.clear();
+    for (std::size_t c = 0; c < cols; ++c) {
+      append_number(line, table.values[r * cols + c]);
+      line += ',';
+    }
+    line += to_string(table.status[r]);
+    line += '\n';
+    out << line;
+  }
+}
+
+std::string summary_json(const Scenario& sc, const RunSummary& s) {
+  using nlohmann::json;
+  const bool tracking = s.task == Task::tracking;
+  json j;
+  j["ntrailer_version"] = kVersion;
+  j["name"] = s.name;
+  j["description"] = sc.description;
+  j["task"] = tracking ? "tracking" : "set_point";
+  j["sigma"] = s.sigma;
+  j["trailers"] = s.trailers;
+  j["duration"] = s.duration;
+  j["control_period"] = sc.simulation.control_period;
+  j["substeps"] = sc.simulation.substeps;
+  j["samples"] = s.samples;
+  j["converged"] = s.converged;
+  j["convergence_time"] = optional_json(s.convergence_time);
+  j["convergence_bound"] = tracking ? sc.summary.tracking_tolerance : sc.controller.delta;
+  j["final_error_norm"] = s.final_error_norm;
+  j["final_error"] = {{"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]},
+                      {"e_y", s.final_error[2]}};
+  j["max_abs_beta"] = s.max_abs_beta;
+  j["folding_angle"] = s.folding_angle;
+  j["folded"] = s.folded;
+  j["folded_joints"] = s.folded_joints;
+  j["max_abs_omega_0"] = s.max_abs_omega_0;
+  j["max_abs_v_0"] = s.max_abs_v_0;
+  j["max_abs_wheel_speed"] = s.max_abs_wheel_speed;
+  j["omega_0_max"] = number_or_null(s.omega_0_max);
+  j["v_0_max"] = number_or_null(s.v_0_max);
+  j["max_wheel_speed"] = number_or_null(s.max_wheel_speed);
+  j["saturation_fraction"] = s.saturation_fraction;
+  j["tractor_reversals"] = s.tractor_reversals;
+  if (tracking) {
+    j["settling_time"] = optional_json(s.settling_time);
+    j["rms_position_error"] = optional_json(s.rms_position_error);
+    j["rms_orientation_error"] = optional_json(s.rms_orientation_error);
+    j["max_position_error"] = optional_json(s.max_position_error);
+  }
+  j["status_counts"] = {{"ok", s.status_counts[0]},
+                        {"goal_reached", s.status_counts[1]},
+                        {"invalid_input", s.status_counts[2]},
+                        {"numerical_failure", s.status_counts[3]}};
+  j["final_state"] = s.final_state;
+
+  json trailers = json::array();
+  for (int i = 0; i < sc.trailer_count(); ++i)
+    trailers.push_back({{"length", sc.trailers[i].length},
+                        {"hitch_offset", sc.trailers[i].hitch_offset}});
+  j["vehicle"] = {{"tractor",
+                   {{"wheel_radius", sc.tractor.wheel_radius},
+                    {"wheel_base", sc.tractor.wheel_base},
+                    {"max_wheel_speed", number_or_null(sc.tractor.max_wheel_speed)}}},
+                  {"trailers", trailers}};
+  const ControllerParams<double>& c = sc.controller;
+  json ctl = {{"task", j["task"]},
+              {"k_a", c.vfo.k_a},
+              {"k_p", c.vfo.k_p},
+              {"sigma", c.vfo.sigma},
+              {"epsilon", c.vfo.epsilon}};
+  if (!tracking) {
+    ctl["eta"] = c.vfo.eta;
+    ctl["w"] = c.w;
+    ctl["delta"] = c.delta;
+  }
+  if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
+  if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
+  j["controller"] = ctl;
+  j["reference"] = reference_json(sc.reference);
+  return j.dump(2) + "\n";
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                    std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+    const int err = errno;
+    if (std::fclose(f) != 0 || !ok) {
+      std::remove(tmp.c_str());
+      throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
+    }
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot be written: " + std::strerror(err));
+  }
+}
+
+void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
+               bool overwrite) {
+  const fs::path d(dir);
+  const fs::path csv = d / "trajectory.csv", json = d / "summary.json";
+  std::error_code ec;
+  if (!overwrite && (fs::exists(csv, ec) || fs::exists(json, ec)))
+    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
+  fs::create_directories(d, ec);
+  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
+
+  // Both texts are complete in memory before either file is touched.
+  std::ostringstream csv_text;
+  write_trajectory_csv(csv_text, result.trajectory);
+  const std::string json_text = summary_json(sc, result.summary);
+  write_file_atomically(csv.string(), csv_text.str());
+  write_file_atomically(json.string(), json_text);
+}
+
+}  // namespace ntrailer

@@ -20,5 +20,5 @@ controller:
   delta: 0.02
 reference:
   set_point: {theta: 3.141592653589793, x: 0.8, y: 1.0}
-initial: {beta: [0.0, 0.0, 0.0], theta: 0.0, x: -0.2, y: 0.0}
+initial: {beta: [0.0, 0.0, 0.0], theta: -0.5, x: 0.3, y: -0.3}
 simulation: {duration: 40.0, control_period: 0.01, substeps: 10}

@@ -18,5 +18,5 @@ controller:
   epsilon: 0.02
 reference:
   trajectory: {type: lissajous, ax: 0.6, ay: 0.6, wx: 0.2, wy: 0.1}
-initial: {beta: [0.0, 0.0, 0.0], theta: 3.6, x: 0.2, y: -0.3}
+initial: {beta: [0.0, 0.0, 0.0], theta: 3.3, x: -0.2, y: 0.0}
 simulation: {duration: 70.0, control_period: 0.01, substeps: 10}

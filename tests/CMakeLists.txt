@@ -13,3 +13,13 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+ntrailer_add_gtest(test_unit
+  unit/test_angles.cpp
+  unit/test_controller.cpp
+  unit/test_kinematics.cpp
+  unit/test_reference.cpp
+  unit/test_scaling.cpp
+  unit/test_vfo.cpp)
+ntrailer_add_gtest(test_property property/test_properties.cpp)
+ntrailer_add_gtest(test_paper_scenarios regression/test_paper_scenarios.cpp)
+ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp)

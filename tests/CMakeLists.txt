@@ -23,3 +23,18 @@ ntrailer_add_gtest(test_unit
 ntrailer_add_gtest(test_property property/test_properties.cpp)
 ntrailer_add_gtest(test_paper_scenarios regression/test_paper_scenarios.cpp)
 ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp)
+if(TARGET ntrailer_cli)
+  ntrailer_add_gtest(test_cli cli/test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_cli PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+  add_dependencies(test_cli ntrailer_cli)
+endif()
+
+# A project outside this tree uses the installed package through find_package(ntrailer).
+add_test(NAME consumer.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer.find_package PROPERTIES LABELS "install" TIMEOUT 300)

@@ -112,3 +112,11 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
         FILES_MATCHING PATTERN "*.yaml")
+
+if(NTRAILER_BUILD_APPS)
+  add_executable(ntrailer_joint_limit_study tools/joint_limit_study.cpp)
+  target_link_libraries(ntrailer_joint_limit_study PRIVATE ntrailer::ntrailer CLI11::CLI11
+                        ntrailer_warnings)
+  set_target_properties(ntrailer_joint_limit_study PROPERTIES
+                        RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()

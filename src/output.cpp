@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -38,12 +38,12 @@ nlohmann::json reference_json(const Reference<double>& ref) {
   if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
     j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
   } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax},       {"ay", e->ay}, {"omega", e->omega},
-                       {"phase", e->phase}, {"cx", e->cx},       {"cy", e->cy}};
+    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
+                       {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
   } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
-                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
-                       {"cy", l->cy}};
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
+                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
+                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
   }
   return j;
 }
@@ -53,7 +53,7 @@ nlohmann::json reference_json(const Reference<double>& ref) {
 void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
   std::string line;
   for (const std::string& c : table.columns) line += c + ",";
-  line += "status\n";
+  line += table.mode.empty() ? "status\n" : "status,mode\n";
   out << line;
   const std::size_t cols = table.columns.size();
   for (std::size_t r = 0; r < table.rows(); ++r) {
@@ -63,6 +63,10 @@ void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
       line += ',';
     }
     line += to_string(table.status[r]);
+    if (!table.mode.empty()) {
+      line += ',';
+      line += to_string(table.mode[r]);
+    }
     line += '\n';
     out << line;
   }
@@ -86,8 +90,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["convergence_time"] = optional_json(s.convergence_time);
   j["convergence_bound"] = tracking ? sc.summary.tracking_tolerance : sc.controller.delta;
   j["final_error_norm"] = s.final_error_norm;
-  j["final_error"] = {{"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]},
-                      {"e_y", s.final_error[2]}};
+  j["final_error"] = {
+      {"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]}, {"e_y", s.final_error[2]}};
   j["max_abs_beta"] = s.max_abs_beta;
   j["folding_angle"] = s.folding_angle;
   j["folded"] = s.folded;
@@ -106,6 +110,19 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     j["rms_orientation_error"] = optional_json(s.rms_orientation_error);
     j["max_position_error"] = optional_json(s.max_position_error);
   }
+  j["path_length"] = s.path_length;
+  if (s.joint_limited) {
+    json limits = json::array();
+    for (const auto& t : sc.trailers) limits.push_back(t.joint_limit);
+    j["joint_limits"] = {{"limits", limits},
+                         {"violations", s.joint_limit_violations},
+                         {"max_ratio", s.max_joint_limit_ratio},
+                         {"guard", sc.joint_guard.guard},
+                         {"recovery", sc.joint_guard.recovery},
+                         {"guard_active_fraction", s.guard_active_fraction},
+                         {"pull_ups", s.pull_ups},
+                         {"pull_up_timeouts", s.pull_up_timeouts}};
+  }
   j["status_counts"] = {{"ok", s.status_counts[0]},
                         {"goal_reached", s.status_counts[1]},
                         {"invalid_input", s.status_counts[2]},
@@ -115,7 +132,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)
     trailers.push_back({{"length", sc.trailers[i].length},
-                        {"hitch_offset", sc.trailers[i].hitch_offset}});
+                        {"hitch_offset", sc.trailers[i].hitch_offset},
+                        {"joint_limit", number_or_null(sc.trailers[i].joint_limit)}});
   j["vehicle"] = {{"tractor",
                    {{"wheel_radius", sc.tractor.wheel_radius},
                     {"wheel_base", sc.tractor.wheel_base},

@@ -27,9 +27,10 @@ namespace {
 std::vector<std::string> trajectory_columns(int n) {
   std::vector<std::string> c{"t"};
   for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
-  for (const char* s : {"theta_N", "x_N", "y_N", "omega_0", "v_0", "e_theta", "e_x", "e_y",
-                        "theta_r", "x_r", "y_r", "omega_Nr", "v_Nr", "omega_N", "v_N", "omega_0c",
-                        "v_0c", "omega_R", "omega_L", "k_s", "We_norm", "theta_a"})
+  for (const char* s :
+       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
+        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
+        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
     c.emplace_back(s);
   for (int i = 0; i < n; ++i)
     for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
@@ -41,18 +42,21 @@ std::vector<std::string> trajectory_columns(int n) {
 RunResult run_scenario(const Scenario& sc) {
   const int n = sc.trailer_count();
   const Vehicle<double> plant = sc.vehicle();
-  CascadedVfoController<double> controller(sc.controller_model(), sc.controller);
+  const Vehicle<double> model = sc.controller_model();
   ReferenceSampler<double> reference(sc.reference, sc.controller.vfo.sigma);
   StateVector<double, kDynamic> q = sc.initial_state();
   const bool tracking = sc.controller.vfo.task == Task::tracking;
+  const bool limited = sc.has_joint_limits();
   const double w = tracking ? sc.summary.w : sc.controller.w;
 
   RunResult result;
   TrajectoryTable& tab = result.trajectory;
   tab.columns = trajectory_columns(n);
+  if (limited) tab.columns.emplace_back("k_g");
   const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
   tab.values.reserve(rows * tab.columns.size());
   tab.status.reserve(rows);
+  if (limited) tab.mode.reserve(rows);
 
   RunSummary& s = result.summary;
   s.name = sc.name;
@@ -65,30 +69,33 @@ RunResult run_scenario(const Scenario& sc) {
   s.omega_0_max = plant.max_angular_velocity();
   s.v_0_max = plant.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
-  s.settling_time = tracking ? std::optional<double>(sc.summary.settling_time.value_or(
-                                   sc.simulation.duration / 2))
-                             : std::nullopt;
+  s.joint_limited = limited;
+  s.settling_time =
+      tracking
+          ? std::optional<double>(sc.summary.settling_time.value_or(sc.simulation.duration / 2))
+          : std::nullopt;
 
   std::vector<SegmentPose<double>> poses(n + 1);
   std::vector<double> norms;  // ||We|| (set-point) or ||e*|| (tracking) per instant
   norms.reserve(rows);
-  std::size_t saturated = 0, settled = 0;
+  std::size_t saturated = 0, settled = 0, guarded = 0;
   double sum_pos2 = 0, sum_theta2 = 0, max_pos = 0;
   int last_sign = 0;
+  bool has_prev = false;
+  double prev_x = 0, prev_y = 0;
 
-  simulate_closed_loop(plant, controller, reference, sc.simulation, q,
-                       [&](const SimulationSample<double, kDynamic>& x) {
+  auto record = [&](const SimulationSample<double, kDynamic>& x) {
     const ControlOutput<double>& c = x.control;
     const ReferenceSample<double>& r = x.reference;
     segment_poses(plant, x.q, poses);
     auto& v = tab.values;
     v.push_back(x.t);
     for (int i = 0; i < n + 3; ++i) v.push_back(x.q[i]);
-    for (double d : {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2],
-                     r.posture.theta, r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1],
-                     x.last_trailer_velocity[0], x.last_trailer_velocity[1], c.nominal[0],
-                     c.nominal[1], c.wheels.right, c.wheels.left, c.scale, c.weighted_error_norm,
-                     c.theta_a})
+    for (double d :
+         {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2], r.posture.theta,
+          r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1], x.last_trailer_velocity[0],
+          x.last_trailer_velocity[1], c.nominal[0], c.nominal[1], c.wheels.right, c.wheels.left,
+          c.scale, c.weighted_error_norm, c.theta_a})
       v.push_back(d);
     for (int i = 0; i < n; ++i) {
       v.push_back(poses[i].posture.theta);
@@ -98,7 +105,20 @@ RunResult run_scenario(const Scenario& sc) {
     tab.status.push_back(c.status);
 
     // summary accumulators
-    for (int i = 0; i < n; ++i) s.max_abs_beta[i] = std::max(s.max_abs_beta[i], std::abs(x.q[i]));
+    for (int i = 0; i < n; ++i) {
+      const double b = std::abs(x.q[i]);
+      s.max_abs_beta[i] = std::max(s.max_abs_beta[i], b);
+      if (limited)
+        s.max_joint_limit_ratio = std::max(s.max_joint_limit_ratio, b / sc.trailers[i].joint_limit);
+    }
+    if (limited) {
+      bool violated = false;
+      for (int i = 0; i < n; ++i) violated |= std::abs(x.q[i]) > sc.trailers[i].joint_limit;
+      if (violated) ++s.joint_limit_violations;
+    }
+    const double xN = x.q[n + 1], yN = x.q[n + 2];
+    if (has_prev) s.path_length += std::hypot(xN - prev_x, yN - prev_y);
+    has_prev = true, prev_x = xN, prev_y = yN;
     s.max_abs_omega_0 = std::max(s.max_abs_omega_0, std::abs(c.command[0]));
     s.max_abs_v_0 = std::max(s.max_abs_v_0, std::abs(c.command[1]));
     s.max_abs_wheel_speed =
@@ -120,10 +140,28 @@ RunResult run_scenario(const Scenario& sc) {
     }
     s.final_error = c.error;
     s.final_error_norm = weighted_error_norm(c.error, w);
-  });
+  };
+
+  if (limited) {
+    JointLimitedController<double> controller(model, sc.controller, sc.joint_guard);
+    simulate_closed_loop(plant, controller, reference, sc.simulation, q,
+                         [&](const SimulationSample<double, kDynamic>& x) {
+                           record(x);
+                           const GuardReport<double>& g = controller.report();
+                           tab.values.push_back(g.factor);
+                           tab.mode.push_back(g.mode);
+                           if (g.factor < 1) ++guarded;
+                         });
+    s.pull_ups = controller.report().pull_ups;
+    s.pull_up_timeouts = controller.report().timeouts;
+  } else {
+    CascadedVfoController<double> controller(model, sc.controller);
+    simulate_closed_loop(plant, controller, reference, sc.simulation, q, record);
+  }
 
   s.samples = tab.rows();
   s.saturation_fraction = s.samples ? double(saturated) / double(s.samples) : 0.0;
+  s.guard_active_fraction = s.samples ? double(guarded) / double(s.samples) : 0.0;
   for (int i = 0; i < n; ++i)
     if (s.max_abs_beta[i] > s.folding_angle) s.folded_joints.push_back(i + 1);
   s.folded = !s.folded_joints.empty();

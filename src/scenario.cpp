@@ -36,10 +36,14 @@ std::string shown(const YAML::Node& n) {
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return s.empty() ? "an empty string" : s;
     }
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Null: return "nothing";
-    default: return "nothing";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "nothing";
   }
 }
 
@@ -63,8 +67,10 @@ class Section {
         const int d = edit_distance(key, a);
         if (d < best_d) best_d = d, best = &a;
       }
-      if (best) rule += "; did you mean '" + *best + "'?";
-      else rule += " here; known keys: " + join(allowed_);
+      if (best)
+        rule += "; did you mean '" + *best + "'?";
+      else
+        rule += " here; known keys: " + join(allowed_);
       fail(child_path(key), rule, "'" + key + "'");
     }
   }
@@ -94,6 +100,16 @@ class Section {
   std::string text_or(const std::string& key, const std::string& fallback) const {
     return has(key) ? text(key) : fallback;
   }
+  bool flag_or(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    const YAML::Node n = node(key);
+    if (n.IsScalar()) {
+      const std::string& s = n.Scalar();
+      if (s == "true" || s == "True" || s == "on" || s == "yes") return true;
+      if (s == "false" || s == "False" || s == "off" || s == "no") return false;
+    }
+    fail(child_path(key), "must be true or false", shown(n));
+  }
   std::vector<double> numbers(const std::string& key) const {
     const YAML::Node n = node(key);
     if (!n.IsSequence()) fail(child_path(key), "must be a list of numbers", shown(n));
@@ -113,10 +129,14 @@ class Section {
     in >> value;
     if (in.fail() || !in.eof()) {
       // YAML's own spellings of the special values.
-      if (s == ".inf" || s == ".Inf" || s == "+.inf") value = HUGE_VAL;
-      else if (s == "-.inf" || s == "-.Inf") value = -HUGE_VAL;
-      else if (s == ".nan" || s == ".NaN") value = NAN;
-      else fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
+      if (s == ".inf" || s == ".Inf" || s == "+.inf")
+        value = HUGE_VAL;
+      else if (s == "-.inf" || s == "-.Inf")
+        value = -HUGE_VAL;
+      else if (s == ".nan" || s == ".NaN")
+        value = NAN;
+      else
+        fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
     }
     if (!std::isfinite(value)) fail(path, "must be a finite number", s);
     return value;
@@ -137,7 +157,9 @@ void require(const CheckResult& c, const std::string& prefix = "") {
   if (!c) throw ScenarioError(check_message(c, prefix));
 }
 
-std::string got_number(double v) { return format_number(v); }
+std::string got_number(double v) {
+  return format_number(v);
+}
 
 Reference<double> parse_trajectory(const Section& ref) {
   const YAML::Node n = ref.node("trajectory");
@@ -183,7 +205,15 @@ Reference<double> parse_trajectory(const Section& ref) {
 
 }  // namespace
 
-Vehicle<double> Scenario::vehicle() const { return Vehicle<double>(tractor, trailers); }
+bool Scenario::has_joint_limits() const noexcept {
+  for (const TrailerParams<double>& t : trailers)
+    if (t.joint_limit < Constants<double>::infinity()) return true;
+  return false;
+}
+
+Vehicle<double> Scenario::vehicle() const {
+  return Vehicle<double>(tractor, trailers);
+}
 
 Vehicle<double> Scenario::controller_model() const {
   std::vector<TrailerParams<double>> model = trailers;
@@ -217,7 +247,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  if (!root || root.IsNull()) throw ScenarioError(source + ": is empty; expected a scenario mapping");
+  if (!root || root.IsNull())
+    throw ScenarioError(source + ": is empty; expected a scenario mapping");
   if (!root.IsMap())
     throw ScenarioError(source + ": must be a mapping of scenario sections (got " + shown(root) +
                         ")");
@@ -241,23 +272,28 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     fail("vehicle.trailers", "must be a list of at least 1 trailer", shown(trailers));
   for (std::size_t i = 0; i < trailers.size(); ++i) {
     const Section t(trailers[i], "vehicle.trailers[" + std::to_string(i) + "]",
-                    {"length", "hitch_offset"});
+                    {"length", "hitch_offset", "joint_limit"});
     TrailerParams<double> p;
     p.length = t.number("length");
     p.hitch_offset = t.number("hitch_offset");
+    p.joint_limit = t.number_or("joint_limit", p.joint_limit);
     require(check_trailer(p, int(i)), "vehicle.");
     sc.trailers.push_back(p);
   }
   const int n = sc.trailer_count();
 
   // controller
-  const Section ctl = top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon",
-                                                 "w", "delta", "lengths", "hitch_offsets"});
+  const Section ctl =
+      top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta",
+                                 "lengths", "hitch_offsets", "joint_guard"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
-  if (task == "set_point") vfo.task = Task::set_point;
-  else if (task == "tracking") vfo.task = Task::tracking;
-  else fail("controller.task", "must be set_point or tracking", "'" + task + "'");
+  if (task == "set_point")
+    vfo.task = Task::set_point;
+  else if (task == "tracking")
+    vfo.task = Task::tracking;
+  else
+    fail("controller.task", "must be set_point or tracking", "'" + task + "'");
   const bool set_point = vfo.task == Task::set_point;
   vfo.k_a = ctl.number("k_a");
   vfo.k_p = ctl.number("k_p");
@@ -288,6 +324,22 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     (std::string(key) == "lengths" ? sc.model_lengths : sc.model_hitch_offsets) = std::move(v);
   }
 
+  if (ctl.has("joint_guard")) {
+    const Section g = ctl.section(
+        "joint_guard", {"guard", "recovery", "block_factor", "block_time", "release_fraction",
+                        "pull_up_speed", "max_pull_up_time", "pull_up_alignment", "pull_up_gain"});
+    JointGuardParams<double>& jg = sc.joint_guard;
+    jg.guard = g.flag_or("guard", jg.guard);
+    jg.recovery = g.flag_or("recovery", jg.recovery);
+    jg.block_factor = g.number_or("block_factor", jg.block_factor);
+    jg.block_time = g.number_or("block_time", jg.block_time);
+    jg.release_fraction = g.number_or("release_fraction", jg.release_fraction);
+    jg.pull_up_speed = g.number_or("pull_up_speed", jg.pull_up_speed);
+    jg.max_pull_up_time = g.number_or("max_pull_up_time", jg.max_pull_up_time);
+    jg.pull_up_alignment = g.number_or("pull_up_alignment", jg.pull_up_alignment);
+    jg.pull_up_gain = g.number_or("pull_up_gain", jg.pull_up_gain);
+  }
+
   // reference
   const Section ref = top.section("reference", {"set_point", "trajectory"});
   if (set_point) {
@@ -308,6 +360,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     fail("initial.beta", "must list one joint angle per trailer (" + std::to_string(n) + ")",
          std::to_string(sc.initial_beta.size()) + " values");
   sc.initial_posture = {ini.number("theta"), ini.number("x"), ini.number("y")};
+  for (int i = 0; i < n; ++i)
+    if (!(std::abs(sc.initial_beta[i]) <= sc.trailers[i].joint_limit))
+      fail("initial.beta[" + std::to_string(i) + "]",
+           "must lie within vehicle.trailers[" + std::to_string(i) + "].joint_limit (" +
+               got_number(sc.trailers[i].joint_limit) + ")",
+           got_number(sc.initial_beta[i]));
 
   // simulation
   const Section sim = top.section("simulation", {"duration", "control_period", "substeps"});
@@ -318,8 +376,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     fail("simulation.substeps", "must be an integer in [1, 1000000]", got_number(substeps));
   sc.simulation.substeps = int(substeps);
   require(check_simulation(sc.simulation));
+  sc.joint_guard.control_period = sc.simulation.control_period;
+  require(check_joint_guard(sc.joint_guard), "controller.");
   if (sc.simulation.periods() > 100'000'000)
-    fail("simulation.duration", "must not exceed 1e8 control periods", got_number(sc.simulation.duration));
+    fail("simulation.duration", "must not exceed 1e8 control periods",
+         got_number(sc.simulation.duration));
 
   // summary options
   if (top.has("summary")) {

@@ -36,5 +36,7 @@ add_test(NAME consumer.find_package
                  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
                  -DGENERATOR=${CMAKE_GENERATOR}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS "install" TIMEOUT 300)
+ntrailer_add_gtest(test_joint_guard guard/test_joint_guard.cpp)

@@ -122,7 +122,7 @@ class CascadedVfoController {
       return out;
     }
     out.phi = vfo.phi;
-    out.nominal = inner_loop(model_, beta, vfo.phi);  // Eq. 20-21
+    out.nominal = inner_loop(model_, beta, vfo.phi);                                    // Eq. 20-21
     const ScaledCommand<Scalar> scaled = scale_command(model_.tractor(), out.nominal);  // Eq. 38-40
     if (!(std::isfinite(scaled.command[0]) && std::isfinite(scaled.command[1]) &&
           std::isfinite(scaled.wheels.right) && std::isfinite(scaled.wheels.left))) {

@@ -84,7 +84,8 @@ Velocity<Scalar> propagate_from_last_trailer(const Vehicle<Scalar, N>& v,
 /// y_N' = v_N sin theta_N, where u_i follows from u_0 by Eq. 7-8.
 template <typename Scalar, int N, typename Derived, typename OutDerived>
 void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
-                      const Velocity<Scalar>& u0, const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+                      const Velocity<Scalar>& u0,
+                      const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
   using std::cos;
   using std::sin;
   auto& qdot = const_cast<Eigen::MatrixBase<OutDerived>&>(qdot_out);
@@ -116,8 +117,11 @@ StateVector<Scalar, N> state_derivative(const Vehicle<Scalar, N>& v,
 template <typename Scalar, int N>
 struct Rk4Workspace {
   explicit Rk4Workspace(int trailer_count)
-      : k1(trailer_count + 3), k2(trailer_count + 3), k3(trailer_count + 3),
-        k4(trailer_count + 3), tmp(trailer_count + 3) {}
+      : k1(trailer_count + 3),
+        k2(trailer_count + 3),
+        k3(trailer_count + 3),
+        k4(trailer_count + 3),
+        tmp(trailer_count + 3) {}
   StateVector<Scalar, N> k1, k2, k3, k4, tmp;
 };
 
@@ -146,8 +150,9 @@ struct SegmentPose {
 
 /// Postures of all segments from q, tractor first: out[0] is the tractor, out[i] trailer i
 /// (i = 1..N); `out` needs N + 1 entries (any container with operator[]).
-/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi g(theta_(i-1))
-/// with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq. 6).
+/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi
+/// g(theta_(i-1)) with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq.
+/// 6).
 template <typename Scalar, int N, typename Derived, typename Out>
 void segment_poses(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
                    Out& out) noexcept {

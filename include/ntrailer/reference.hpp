@@ -23,8 +23,8 @@ struct CurvePoint {
 template <typename Scalar>
 struct ReferenceSample {
   Posture<Scalar> posture;  ///< q_Nr = [theta_Nr, x_Nr, y_Nr] (Eq. 13-14), theta continuous
-  Vec2<Scalar> velocity{Vec2<Scalar>::Zero()};      ///< v_r* = [x_Nr', y_Nr'] (Eq. 31) [m/s]
-  Vec2<Scalar> acceleration{Vec2<Scalar>::Zero()};  ///< (v_r*)' [m/s^2]
+  Vec2<Scalar> velocity{Vec2<Scalar>::Zero()};          ///< v_r* = [x_Nr', y_Nr'] (Eq. 31) [m/s]
+  Vec2<Scalar> acceleration{Vec2<Scalar>::Zero()};      ///< (v_r*)' [m/s^2]
   Velocity<Scalar> unicycle{Velocity<Scalar>::Zero()};  ///< u_Nr = [omega_Nr, v_Nr] (Eq. 15)
 
   /// A constant posture (set-point task): zero velocity and acceleration.
@@ -100,8 +100,7 @@ Velocity<Scalar> unicycle_velocity(const CurvePoint<Scalar>& p, Scalar sigma) no
   const Scalar speed2 = p.velocity.squaredNorm();
   if (!(speed2 > 0)) return Velocity<Scalar>::Zero();
   using std::sqrt;
-  const Scalar cross =
-      p.velocity.x() * p.acceleration.y() - p.velocity.y() * p.acceleration.x();
+  const Scalar cross = p.velocity.x() * p.acceleration.y() - p.velocity.y() * p.acceleration.x();
   return {cross / speed2, sigma * sqrt(speed2)};
 }
 

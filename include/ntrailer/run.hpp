@@ -2,6 +2,7 @@
 // (what trajectory.csv holds) and its summary (what summary.json holds).
 #pragma once
 
+#include <ntrailer/joint_guard.hpp>
 #include <ntrailer/scenario.hpp>
 #include <ntrailer/status.hpp>
 
@@ -17,11 +18,14 @@ namespace ntrailer {
 ///   theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
 ///   We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
 ///   i = 0 (tractor) .. N-1;
-/// plus `status` per row (a ControlStatus, kept apart since it is not a number).
+///   and, when the vehicle has joint limits, k_g (the joint guard's factor);
+/// plus `status` per row (a ControlStatus, kept apart since it is not a number) and, with joint
+/// limits, `mode` per row (a GuardMode).
 struct TrajectoryTable {
   std::vector<std::string> columns;
   std::vector<double> values;  ///< rows() x columns.size(), row-major
   std::vector<ControlStatus> status;
+  std::vector<GuardMode> mode;  ///< empty without joint limits
 
   std::size_t rows() const noexcept { return status.size(); }
   /// Index of a column, or -1.
@@ -54,6 +58,13 @@ struct RunSummary {
   // tracking only
   std::optional<double> settling_time;
   std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
+  double path_length{0};  ///< length of the guidance point's path [m]
+  // joint limits (when the vehicle has them)
+  bool joint_limited{false};
+  std::size_t joint_limit_violations{0};  ///< instants with some |beta_i| > beta_i,max
+  double max_joint_limit_ratio{0};        ///< max over time and joints of |beta_i| / beta_i,max
+  double guard_active_fraction{0};        ///< share of instants with k_g < 1
+  int pull_ups{0}, pull_up_timeouts{0};
   // instants per status
   std::size_t status_counts[4]{0, 0, 0, 0};
   std::vector<double> final_state;  ///< q at the end

@@ -20,14 +20,16 @@ struct WheelSpeeds {
 /// Eq. 37: [omega_R, omega_L] = T^-1 u_0 with T = [[r/b, -r/b], [r/2, r/2]], i.e.
 /// omega_R = (v_0 + b omega_0 / 2) / r and omega_L = (v_0 - b omega_0 / 2) / r.
 template <typename Scalar>
-WheelSpeeds<Scalar> wheel_speeds(const TractorParams<Scalar>& t, const Velocity<Scalar>& u0) noexcept {
+WheelSpeeds<Scalar> wheel_speeds(const TractorParams<Scalar>& t,
+                                 const Velocity<Scalar>& u0) noexcept {
   const Scalar turn = t.wheel_base * u0[0] / Scalar(2);
   return {(u0[1] + turn) / t.wheel_radius, (u0[1] - turn) / t.wheel_radius};
 }
 
 /// The inverse of Eq. 37: u_0 = T [omega_R, omega_L].
 template <typename Scalar>
-Velocity<Scalar> tractor_velocity(const TractorParams<Scalar>& t, const WheelSpeeds<Scalar>& w) noexcept {
+Velocity<Scalar> tractor_velocity(const TractorParams<Scalar>& t,
+                                  const WheelSpeeds<Scalar>& w) noexcept {
   return {t.wheel_radius * (w.right - w.left) / t.wheel_base,
           t.wheel_radius * (w.right + w.left) / Scalar(2)};
 }
@@ -45,7 +47,8 @@ struct ScaledCommand {
 /// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept. Without a
 /// wheel limit (max_wheel_speed = +inf) the command passes unchanged.
 template <typename Scalar>
-ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Velocity<Scalar>& u0c) noexcept {
+ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
+                                    const Velocity<Scalar>& u0c) noexcept {
   using std::abs;
   ScaledCommand<Scalar> out;
   const WheelSpeeds<Scalar> w = wheel_speeds(t, u0c);

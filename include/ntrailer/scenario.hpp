@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ntrailer/cascade.hpp>
+#include <ntrailer/joint_guard.hpp>
 #include <ntrailer/reference.hpp>
 #include <ntrailer/simulation.hpp>
 #include <ntrailer/vehicle.hpp>
@@ -39,7 +40,7 @@ struct Scenario {
   std::string name;
   std::string description;
   TractorParams<double> tractor;
-  std::vector<TrailerParams<double>> trailers;   ///< trailer 1 first
+  std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
   ControllerParams<double> controller;
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;
@@ -49,8 +50,13 @@ struct Scenario {
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
   SimulationParams<double> simulation;
   SummaryOptions summary;
+  /// The joint-limit guard and pull-up (`controller.joint_guard`); used when any trailer has a
+  /// `joint_limit`.
+  JointGuardParams<double> joint_guard;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
+  /// Whether any trailer has a joint limit (the run then uses the guarded controller).
+  bool has_joint_limits() const noexcept;
   /// The true vehicle.
   Vehicle<double> vehicle() const;
   /// The controller's model: the true vehicle with the model's lengths and offsets.

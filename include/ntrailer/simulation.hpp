@@ -57,10 +57,10 @@ struct SimulationSample {
 
 /// Runs the closed loop from q (in place: q ends as the final state) and calls
 /// observe(const SimulationSample&) at every control instant, t = 0 to duration inclusive.
-/// The controller sees the true posture and joint angles (perfect sensing).
-template <typename Scalar, int N, typename Observer>
-void simulate_closed_loop(const Vehicle<Scalar, N>& plant,
-                          CascadedVfoController<Scalar, N>& controller,
+/// The controller sees the true posture and joint angles (perfect sensing). `Controller` is a
+/// CascadedVfoController, a JointLimitedController or anything with the same step().
+template <typename Scalar, int N, typename Controller, typename Observer>
+void simulate_closed_loop(const Vehicle<Scalar, N>& plant, Controller& controller,
                           ReferenceSampler<Scalar>& reference, const SimulationParams<Scalar>& sim,
                           StateVector<Scalar, N>& q, Observer&& observe) noexcept {
   const int n = plant.trailer_count();

@@ -69,8 +69,8 @@ inline Scalar wrap_to_pi(Scalar angle) noexcept {
   return wrapped;
 }
 
-/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle - previous).
-/// This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
+/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle -
+/// previous). This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
 template <typename Scalar>
 inline Scalar nearest_branch(Scalar angle, Scalar previous) noexcept {
   return previous + wrap_to_pi(angle - previous);

@@ -31,6 +31,9 @@ struct TrailerParams {
   /// L_hi [m], != 0: hitch point to the preceding segment's axle midpoint, > 0 behind that axle,
   /// < 0 in front of it (footnote 1).
   Scalar hitch_offset{Scalar(0.048)};
+  /// beta_i,max [rad], > 0: the joint's mechanical limit, |beta_i| <= beta_i,max; +infinity
+  /// (the default) means none. Only the joint-limit guard (joint_guard.hpp) uses it.
+  Scalar joint_limit{Constants<Scalar>::infinity()};
 };
 
 /// Checks the tractor's parameters: r > 0, b > 0, omega_w,max > 0 (or +infinity); all finite.
@@ -62,6 +65,9 @@ CheckResult check_trailer(const TrailerParams<Scalar>& p, int index) noexcept {
   if (p.hitch_offset == 0)
     return CheckResult::fail("trailers", index, "hitch_offset", double(p.hitch_offset),
                              "must be non-zero for a non-standard N-trailer");
+  if (std::isnan(p.joint_limit) || !(p.joint_limit > 0))
+    return CheckResult::fail("trailers", index, "joint_limit", double(p.joint_limit),
+                             "must be > 0 (or absent for no limit)");
   return CheckResult::pass();
 }
 
@@ -123,11 +129,19 @@ class Vehicle {
   /// Number of trailers N.
   int trailer_count() const noexcept { return int(length_.size()); }
   const TractorParams<Scalar>& tractor() const noexcept { return tractor_; }
-  TrailerParams<Scalar> trailer(int i) const noexcept { return {length_[i], hitch_offset_[i]}; }
+  TrailerParams<Scalar> trailer(int i) const noexcept {
+    return {length_[i], hitch_offset_[i], joint_limit_[i]};
+  }
   /// L_1..L_N [m] (dim N).
   const Joints& lengths() const noexcept { return length_; }
   /// L_h1..L_hN [m] (dim N).
   const Joints& hitch_offsets() const noexcept { return hitch_offset_; }
+  /// beta_1,max..beta_N,max [rad] (dim N), +infinity where a joint has no limit.
+  const Joints& joint_limits() const noexcept { return joint_limit_; }
+  /// Whether any joint has a finite limit.
+  bool has_joint_limits() const noexcept {
+    return (joint_limit_.array() < Constants<Scalar>::infinity()).any();
+  }
 
   /// Eq. 41: |omega_0| <= 2 r / b omega_w,max [rad/s] under the scaling (+inf without a limit).
   Scalar max_angular_velocity() const noexcept {
@@ -145,7 +159,8 @@ class Vehicle {
                            Other(tractor_.max_wheel_speed)};
     JointVector<Other, N> l = length_.template cast<Other>();
     JointVector<Other, N> h = hitch_offset_.template cast<Other>();
-    return Vehicle<Other, N>(t, l, h, Vehicle<Other, N>::kTrusted);
+    JointVector<Other, N> m = joint_limit_.template cast<Other>();
+    return Vehicle<Other, N>(t, l, h, m, Vehicle<Other, N>::kTrusted);
   }
 
  private:
@@ -155,13 +170,15 @@ class Vehicle {
   static constexpr Trusted kTrusted{};
 
   Vehicle() = default;
-  Vehicle(const TractorParams<Scalar>& t, const Joints& l, const Joints& h, Trusted)
-      : tractor_(t), length_(l), hitch_offset_(h) {}
+  Vehicle(const TractorParams<Scalar>& t, const Joints& l, const Joints& h, const Joints& m,
+          Trusted)
+      : tractor_(t), length_(l), hitch_offset_(h), joint_limit_(m) {}
 
   template <typename Trailers>
   CheckResult assign(const TractorParams<Scalar>& tractor, const Trailers& trailers) {
     const int n = int(trailers.size());
-    if (n < 1) return CheckResult::fail("trailers", -1, "", double(n), "must list at least 1 trailer");
+    if (n < 1)
+      return CheckResult::fail("trailers", -1, "", double(n), "must list at least 1 trailer");
     if (N != kDynamic && n != N)
       return CheckResult::fail("trailers", -1, "", double(n),
                                "must list exactly as many trailers as the compile-time N");
@@ -171,9 +188,11 @@ class Vehicle {
     tractor_ = tractor;
     length_.resize(n);
     hitch_offset_.resize(n);
+    joint_limit_.resize(n);
     for (int i = 0; i < n; ++i) {
       length_[i] = trailers[i].length;
       hitch_offset_[i] = trailers[i].hitch_offset;
+      joint_limit_[i] = trailers[i].joint_limit;
     }
     return CheckResult::pass();
   }
@@ -181,6 +200,7 @@ class Vehicle {
   TractorParams<Scalar> tractor_{};
   Joints length_;
   Joints hitch_offset_;
+  Joints joint_limit_;
 };
 
 }  // namespace ntrailer

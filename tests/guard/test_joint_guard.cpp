@@ -1,0 +1,281 @@
+// The joint-limit guard and the pull-up recovery (joint_guard.hpp).
+#include <ntrailer/joint_guard.hpp>
+#include <ntrailer/run.hpp>
+#include <ntrailer/scenario.hpp>
+#include <ntrailer/simulation.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+namespace {
+using namespace ntrailer;
+
+std::uint64_t seed() {
+  const char* s = std::getenv("NTRAILER_SEED");
+  return s ? std::strtoull(s, nullptr, 10) : 20261213ULL;
+}
+
+TEST(JointGuardFactor, QuadraticRootByHand) {
+  // a k^2 + b k <= c with a = 1, b = 1, c = 0.75: roots of k^2 + k - 0.75 are 0.5 and -1.5.
+  EXPECT_NEAR(detail::largest_admissible_factor(1.0, 1.0, 0.75), 0.5, 1e-15);
+  // Linear (a = 0): k = c / b = 0.25.
+  EXPECT_NEAR(detail::largest_admissible_factor(0.0, 2.0, 0.5), 0.25, 1e-15);
+  // Moving away from the limit with room to spare: the whole command.
+  EXPECT_EQ(detail::largest_admissible_factor(0.1, -1.0, 0.2), 1.0);
+  // At the limit and moving further: nothing; moving back: as long as the net excursion <= 0.
+  EXPECT_EQ(detail::largest_admissible_factor(0.1, 0.5, 0.0), 0.0);
+  EXPECT_NEAR(detail::largest_admissible_factor(2.0, -1.0, 0.0), 0.5, 1e-15);
+}
+
+TEST(JointGuardFactor, NoLimitsNoScaling) {
+  const Vehicle<double> v(TractorParams<double>{}, std::vector<TrailerParams<double>>(3));
+  const JointGuardFactor<double> g =
+      joint_guard_factor(v, Eigen::Vector3d(1.4, -1.4, 1.4), Velocity<double>(50, 5), 0.01);
+  EXPECT_EQ(g.factor, 1.0);
+  EXPECT_EQ(g.limiting_joint, -1);
+}
+
+TEST(JointGuardFactor, RateNearTheLimitByHand) {
+  // One trailer, beta = 0.5, limit 0.5 + 0.001; tractor turning in place at omega_0 = 1:
+  // beta' = omega_0 - omega_1 = 1 + (L_h/L) cos(0.5) = 1.1839 rad/s, so unscaled the joint would
+  // move 0.0118 rad in 10 ms, far past the 0.001 of slack: k_g ~ 0.001 / 0.0118 < 0.1.
+  const TrailerParams<double> t{0.229, 0.048, 0.501};
+  const Vehicle<double> v(TractorParams<double>{}, std::vector<TrailerParams<double>>{t});
+  const JointGuardFactor<double> g =
+      joint_guard_factor(v, Eigen::VectorXd::Constant(1, 0.5), Velocity<double>(1, 0), 0.01);
+  const double rate = 1 + 0.048 / 0.229 * std::cos(0.5);
+  EXPECT_LT(g.factor, 0.001 / (rate * 0.01));
+  EXPECT_GT(g.factor, 0.5 * 0.001 / (rate * 0.01));  // the curvature margin costs little here
+  EXPECT_EQ(g.limiting_joint, 0);
+}
+
+// The guarantee, over seeded random vehicles, joint states inside the limits and arbitrary
+// commands: holding k_g u for one period, no joint leaves its limit at any RK4 substep.
+TEST(JointGuardProperty, BoundHoldsOverThePeriodForRandomStatesAndCommands) {
+  const std::uint64_t s = seed();
+  SCOPED_TRACE("seed " + std::to_string(s));
+  std::mt19937_64 rng(s);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double T = 0.01;
+  const int substeps = 20;
+  int limited = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const int n = 1 + k % 5;
+    std::vector<TrailerParams<double>> t;
+    for (int i = 0; i < n; ++i)
+      t.push_back({0.25 + 0.2 * U(rng), (U(rng) < 0 ? -1 : 1) * (0.02 + 0.1 * std::abs(U(rng))),
+                   0.3 + 0.9 * std::abs(U(rng))});
+    const Vehicle<double> v(TractorParams<double>{0.03, 0.15, 10}, t);
+    StateVector<double, kDynamic> q(n + 3);
+    // Half the states within 5 % of a limit, where the guard has work to do.
+    for (int i = 0; i < n; ++i)
+      q[i] = v.joint_limits()[i] *
+             (k % 2 ? U(rng) : (U(rng) < 0 ? -1 : 1) * (1 - 0.05 * std::abs(U(rng))));
+    q.tail(3) << U(rng), U(rng), U(rng);
+    const Velocity<double> u(5 * U(rng), 0.5 * U(rng));
+    const JointGuardFactor<double> g = joint_guard_factor(v, q.head(n), u, T);
+    ASSERT_GE(g.factor, 0.0);
+    ASSERT_LE(g.factor, 1.0);
+    if (g.factor < 1) ++limited;
+    Rk4Workspace<double, kDynamic> w(n);
+    for (int j = 0; j < substeps; ++j) {
+      rk4_step(v, q, Velocity<double>(g.factor * u), T / substeps, w);
+      for (int i = 0; i < n; ++i)
+        ASSERT_LE(std::abs(q[i]), v.joint_limits()[i]) << "k " << k << " joint " << i;
+    }
+  }
+  EXPECT_GT(limited, 1000);  // the property was exercised where it matters
+}
+
+TEST(JointGuardProperty, FloatBoundHolds) {
+  std::mt19937_64 rng(seed());
+  std::uniform_real_distribution<float> U(-1, 1);
+  for (int k = 0; k < 2000; ++k) {
+    const std::vector<TrailerParams<float>> t(3, {0.229f, 0.048f, 0.6f});
+    const Vehicle<float> v(TractorParams<float>{}, t);
+    StateVector<float, kDynamic> q(6);
+    for (int i = 0; i < 3; ++i) q[i] = 0.6f * U(rng);
+    q.tail(3).setZero();
+    const Velocity<float> u(3 * U(rng), 0.3f * U(rng));
+    const float f = joint_guard_factor(v, q.head(3), u, 0.01f).factor;
+    Rk4Workspace<float, kDynamic> w(3);
+    for (int j = 0; j < 10; ++j) {
+      rk4_step(v, q, Velocity<float>(f * u), 0.001f, w);
+      for (int i = 0; i < 3; ++i) ASSERT_LE(std::abs(q[i]), 0.6f) << k;
+    }
+  }
+}
+
+Scenario limited(const char* name, double limit, bool guard = true, bool recovery = true) {
+  Scenario sc = load_scenario(name);
+  for (auto& t : sc.trailers) t.joint_limit = limit;
+  sc.joint_guard.guard = guard;
+  sc.joint_guard.recovery = recovery;
+  return sc;
+}
+
+// Closed loop, checked at every RK4 substep rather than only at control instants.
+void expect_bound_in_closed_loop(const Scenario& sc) {
+  const Vehicle<double> plant = sc.vehicle();
+  JointLimitedController<double> c(sc.controller_model(), sc.controller, sc.joint_guard);
+  ReferenceSampler<double> ref(sc.reference, sc.controller.vfo.sigma);
+  StateVector<double, kDynamic> q = sc.initial_state();
+  const int n = sc.trailer_count();
+  Rk4Workspace<double, kDynamic> w(n);
+  const double h = sc.simulation.control_period / sc.simulation.substeps;
+  for (long k = 0; k < sc.simulation.periods(); ++k) {
+    const ControlOutput<double> out =
+        c.step(ref.sample(k * sc.simulation.control_period), {q[n], q[n + 1], q[n + 2]}, q.head(n));
+    for (int s = 0; s < sc.simulation.substeps; ++s) {
+      rk4_step(plant, q, out.command, h, w);
+      for (int i = 0; i < n; ++i)
+        ASSERT_LE(std::abs(q[i]), sc.trailers[i].joint_limit) << "t " << k * 0.01 << " joint " << i;
+    }
+  }
+}
+
+TEST(JointGuardClosedLoop, BoundHoldsAtEverySubstepFromRandomStarts) {
+  const std::uint64_t s = seed();
+  SCOPED_TRACE("seed " + std::to_string(s));
+  std::mt19937_64 rng(s);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int k = 0; k < 12; ++k) {
+    Scenario sc = limited(k % 2 ? "e4" : "e2a", k % 3 ? 1.0 : 0.6);
+    sc.simulation.duration = 20;
+    sc.initial_posture.theta += 1.5 * U(rng);
+    sc.initial_posture.x += 0.3 * U(rng);
+    for (double& b : sc.initial_beta) b = 0.3 * U(rng);
+    expect_bound_in_closed_loop(sc);
+  }
+}
+
+TEST(JointGuardRecovery, BlockedParkingPullsUpAndCompletes) {
+  // E2A with beta_max = 1 rad: the plain controller drives joint 1 to 1.54 rad; the guard stops
+  // it at the limit within a second, the pull-up lines the chain up facing theta_a, and the
+  // parking then completes within precision, with no violation.
+  Scenario sc = limited("e2a", 1.0);
+  sc.simulation.duration = 100;
+  const RunResult r = run_scenario(sc);
+  EXPECT_EQ(r.summary.joint_limit_violations, 0u);
+  EXPECT_GE(r.summary.pull_ups, 1);
+  EXPECT_TRUE(r.summary.converged);
+  EXPECT_LE(r.summary.final_error_norm, sc.controller.delta);
+  EXPECT_LE(r.summary.max_joint_limit_ratio, 1.0);
+  // The log says which mode the controller was in.
+  bool saw_pull_up = false, saw_resumed = false;
+  for (GuardMode m : r.trajectory.mode) {
+    saw_pull_up |= m == GuardMode::pull_up;
+    saw_resumed |= m == GuardMode::resumed;
+  }
+  EXPECT_TRUE(saw_pull_up);
+  EXPECT_TRUE(saw_resumed);
+  // The pull-up drives forward: v_0 > 0 while in pull_up mode.
+  const int v0 = r.trajectory.column("v_0");
+  for (std::size_t i = 0; i < r.trajectory.rows(); ++i)
+    if (r.trajectory.mode[i] == GuardMode::pull_up) ASSERT_GE(r.trajectory.at(i, v0), 0.0);
+
+  // Without the guard the same start violates the limit.
+  const RunResult plain = run_scenario(limited("e2a", 1.0, false, false));
+  EXPECT_GT(plain.summary.joint_limit_violations, 0u);
+}
+
+TEST(JointGuardRecovery, GuardAloneDeadlocks) {
+  const RunResult r = run_scenario(limited("e2a", 0.6, true, false));
+  EXPECT_EQ(r.summary.joint_limit_violations, 0u);
+  EXPECT_FALSE(r.summary.converged);
+  EXPECT_GT(r.summary.guard_active_fraction, 0.9);
+}
+
+TEST(JointGuard, GuardKeepsTheCommandsDirection) {
+  // k_g u_0 with k_g in [0, 1]: omega_0 / v_0 (the tractor's curvature) is unchanged.
+  const Scenario sc = limited("e2a", 0.6, true, false);
+  const RunResult r = run_scenario(sc);
+  const int kg = r.trajectory.column("k_g"), w0 = r.trajectory.column("omega_0"),
+            v0 = r.trajectory.column("v_0"), w0c = r.trajectory.column("omega_0c"),
+            v0c = r.trajectory.column("v_0c");
+  int checked = 0;
+  for (std::size_t i = 0; i < r.trajectory.rows(); ++i) {
+    const double k = r.trajectory.at(i, kg);
+    ASSERT_GE(k, 0.0);
+    ASSERT_LE(k, 1.0);
+    const double cross = r.trajectory.at(i, w0) * r.trajectory.at(i, v0c) -
+                         r.trajectory.at(i, v0) * r.trajectory.at(i, w0c);
+    ASSERT_NEAR(cross, 0.0, 1e-12);
+    checked += k > 0 && k < 1;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(JointGuard, WithoutLimitsResultsEqualThePlainController) {
+  // No joint_limit: the run takes the plain controller's path; the same scenario through a
+  // JointLimitedController with guard and recovery off gives bit-identical commands.
+  const Scenario sc = load_scenario("e4");
+  ASSERT_FALSE(sc.has_joint_limits());
+  const RunResult r = run_scenario(sc);
+  EXPECT_EQ(r.trajectory.column("k_g"), -1);
+  EXPECT_TRUE(r.trajectory.mode.empty());
+
+  JointGuardParams<double> off;
+  off.guard = off.recovery = false;
+  CascadedVfoController<double> plain(sc.controller_model(), sc.controller);
+  JointLimitedController<double> wrapped(sc.controller_model(), sc.controller, off);
+  ReferenceSampler<double> ref(sc.reference, sc.controller.vfo.sigma);
+  StateVector<double, kDynamic> q = sc.initial_state();
+  const Vehicle<double> plant = sc.vehicle();
+  Rk4Workspace<double, kDynamic> w(3);
+  for (int k = 0; k < 2000; ++k) {
+    const ReferenceSample<double> rs = ref.sample(k * 0.01);
+    const Posture<double> p{q[3], q[4], q[5]};
+    const ControlOutput<double> a = plain.step(rs, p, q.head(3)),
+                                b = wrapped.step(rs, p, q.head(3));
+    ASSERT_EQ(a.command, b.command) << k;
+    for (int s = 0; s < 10; ++s) rk4_step(plant, q, a.command, 0.001, w);
+  }
+}
+
+TEST(JointGuardScenario, LimitsAndGuardKeysAreValidated) {
+  std::string text = find_builtin_scenario("e2a")->yaml;
+  const std::string from = "- {length: 0.229, hitch_offset: 0.048}";
+  std::string zero = text;
+  zero.replace(zero.find(from), from.size(),
+               "- {length: 0.229, hitch_offset: 0.048, joint_limit: 0}");
+  EXPECT_THROW(
+      {
+        try {
+          parse_scenario(zero, "s.yaml");
+        } catch (const ScenarioError& e) {
+          EXPECT_STREQ(
+              e.what(),
+              "vehicle.trailers[0].joint_limit: must be > 0 (or absent for no limit) (got 0)");
+          throw;
+        }
+      },
+      ScenarioError);
+  std::string outside = text;
+  outside.replace(outside.find(from), from.size(),
+                  "- {length: 0.229, hitch_offset: 0.048, joint_limit: 0.5}");
+  outside.replace(outside.find("beta: [0.0, 0.0, 0.0]"), 21, "beta: [0.7, 0.0, 0.0]");
+  try {
+    parse_scenario(outside, "s.yaml");
+    ADD_FAILURE();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "initial.beta[0]: must lie within vehicle.trailers[0].joint_limit (0.5) (got 0.7)");
+  }
+  std::string guard = text;
+  guard.replace(guard.find("  delta: 0.02\n"), 14,
+                "  delta: 0.02\n  joint_guard: {release_fraction: 1.5}\n");
+  try {
+    parse_scenario(guard, "s.yaml");
+    ADD_FAILURE();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "controller.joint_guard.release_fraction: must lie in (0, 1) (got 1.5)");
+  }
+}
+
+}  // namespace

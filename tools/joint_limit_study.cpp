@@ -1,0 +1,139 @@
+// The evidence for the joint-limit guard and the pull-up recovery: random E2-like (backward
+// parking) and E4-like (backward eight tracking) starts, each run with the plain controller, the
+// guard alone and guard + pull-up, for beta_max = 1.0 and 0.6 rad. Prints a Markdown table.
+//
+//   build/release/bin/ntrailer_joint_limit_study [--runs 200] [--seed 1] [--jobs 2]
+#include <ntrailer/run.hpp>
+#include <ntrailer/scenario.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace {
+using namespace ntrailer;
+
+struct Outcome {
+  bool success{false};
+  bool violated{false};
+  bool deadlock{false};
+  double time{0};  // convergence time [s]
+  double path{0};  // guidance point's path length [m]
+};
+
+enum class Config { plain, guard, guard_pull_up };
+const char* name(Config c) {
+  return c == Config::plain ? "plain controller" : c == Config::guard ? "guard" : "guard + pull-up";
+}
+
+Scenario configure(Scenario sc, double limit, Config c) {
+  for (auto& t : sc.trailers) t.joint_limit = limit;
+  sc.joint_guard.guard = c != Config::plain;
+  sc.joint_guard.recovery = c == Config::guard_pull_up;
+  return sc;
+}
+
+Outcome run(const Scenario& sc) {
+  const RunSummary s = run_scenario(sc).summary;
+  Outcome o;
+  o.success = s.converged;
+  o.violated = s.joint_limit_violations > 0;
+  o.deadlock =
+      !s.converged && sc.joint_guard.guard && (s.pull_up_timeouts > 0 || !sc.joint_guard.recovery);
+  o.time = s.convergence_time.value_or(s.duration);
+  o.path = s.path_length;
+  return o;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Joint-limit guard study"};
+  int runs = 200, jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  unsigned long long seed = 1;
+  app.add_option("--runs", runs, "Random starts per task");
+  app.add_option("--seed", seed, "Seed of the random starts");
+  app.add_option("--jobs", jobs, "Threads");
+  JointGuardParams<double> guard;
+  app.add_option("--pull-up-speed", guard.pull_up_speed, "Pull-up speed [m/s]");
+  app.add_option("--pull-up-gain", guard.pull_up_gain, "Pull-up steering gain");
+  app.add_option("--alignment", guard.pull_up_alignment, "Pull-up alignment [rad]");
+  app.add_option("--release", guard.release_fraction, "Pull-up release fraction");
+  app.add_option("--max-pull-up-time", guard.max_pull_up_time, "Pull-up time limit [s]");
+  app.add_option("--block-time", guard.block_time, "Blocked time before a pull-up [s]");
+  app.add_option("--block-factor", guard.block_factor, "Guard factor counted as blocked");
+  std::string only;
+  app.add_option("--task", only, "Only this task: parking or tracking");
+  CLI11_PARSE(app, argc, argv);
+
+  struct Study {
+    const char* label;
+    Scenario base;
+  };
+  std::vector<Study> tasks{{"E2-like parking", load_scenario("e2a")},
+                           {"E4-like tracking", load_scenario("e4")}};
+  tasks[0].base.simulation.duration = 100;
+  tasks[1].base.simulation.duration = 100;
+  for (Study& t : tasks) t.base.joint_guard = guard, t.base.joint_guard.control_period = 0.01;
+  if (only == "parking") tasks.pop_back();
+  if (only == "tracking") tasks.erase(tasks.begin());
+
+  std::printf(
+      "| task | beta_max | controller | success | runs with violations | deadlocks | "
+      "extra time (median) | extra path (median) |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Study& task : tasks) {
+    // Random starts: the same for every configuration and limit.
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(-1, 1);
+    std::vector<Scenario> starts;
+    for (int k = 0; k < runs; ++k) {
+      Scenario sc = task.base;
+      const bool parking = sc.controller.vfo.task == ntrailer::Task::set_point;
+      sc.initial_posture = parking
+                               ? Posture<double>{3.14159 * U(rng), 0.3 + 0.6 * U(rng), 0.6 * U(rng)}
+                               : Posture<double>{3.3 + 0.8 * U(rng), 0.3 * U(rng), 0.3 * U(rng)};
+      for (double& b : sc.initial_beta) b = 0.15 * U(rng);
+      starts.push_back(sc);
+    }
+    for (double limit : {1.0, 0.6}) {
+      std::vector<Outcome> plain;
+      for (Config c : {Config::plain, Config::guard, Config::guard_pull_up}) {
+        std::vector<Outcome> out(starts.size());
+        std::atomic<int> next{0};
+        std::vector<std::thread> pool;
+        for (int j = 0; j < jobs; ++j)
+          pool.emplace_back([&] {
+            for (int k; (k = next++) < int(starts.size());)
+              out[k] = run(configure(starts[k], limit, c));
+          });
+        for (auto& th : pool) th.join();
+        if (c == Config::plain) plain = out;
+        int ok = 0, viol = 0, dead = 0;
+        std::vector<double> dt, dp;
+        for (std::size_t k = 0; k < out.size(); ++k) {
+          ok += out[k].success, viol += out[k].violated, dead += out[k].deadlock;
+          if (out[k].success && plain[k].success) {
+            dt.push_back(out[k].time - plain[k].time);
+            dp.push_back(out[k].path - plain[k].path);
+          }
+        }
+        std::printf("| %s | %.1f | %s | %.1f %% | %d | %d | %+.1f s | %+.2f m |\n", task.label,
+                    limit, name(c), 100.0 * ok / runs, viol, dead, median(dt), median(dp));
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 namespace fs = std::filesystem;
@@ -59,7 +59,8 @@ TEST_F(Cli, SimulateWritesTrajectoryAndSummary) {
   std::ifstream csv(out / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("t,beta_1,beta_2,beta_3,theta_N,x_N,y_N,omega_0,v_0,e_theta,e_x,e_y,", 0), 0u)
+  EXPECT_EQ(header.rfind("t,beta_1,beta_2,beta_3,theta_N,x_N,y_N,omega_0,v_0,e_theta,e_x,e_y,", 0),
+            0u)
       << header;
   EXPECT_EQ(header.substr(header.size() - 7), ",status");
   int rows = 0;

@@ -35,9 +35,10 @@ class Properties : public ::testing::Test {
   Vehicle<Scalar> vehicle(int n, Scalar max_wheel_speed = Constants<Scalar>::infinity()) {
     std::vector<TrailerParams<Scalar>> t;
     for (int i = 0; i < n; ++i) t.push_back(trailer());
-    return Vehicle<Scalar>(TractorParams<Scalar>{uniform(Scalar(0.02), Scalar(0.2)),
-                                                 uniform(Scalar(0.1), Scalar(0.8)), max_wheel_speed},
-                           t);
+    return Vehicle<Scalar>(
+        TractorParams<Scalar>{uniform(Scalar(0.02), Scalar(0.2)), uniform(Scalar(0.1), Scalar(0.8)),
+                              max_wheel_speed},
+        t);
   }
   JointVector<Scalar, kDynamic> joints(int n, Scalar range = Scalar(1.4)) {
     JointVector<Scalar, kDynamic> b(n);
@@ -99,8 +100,8 @@ TYPED_TEST(Properties, InnerLoopDeliversPhiToTheLastTrailer) {
     r.posture = {this->uniform(-3, 3), this->uniform(-1, 1), this->uniform(-1, 1)};
     r.velocity = {this->uniform(-0.2, 0.2), this->uniform(-0.2, 0.2)};
     const auto beta = this->joints(n);
-    const ControlOutput<S> out =
-        c.step(r, Posture<S>{this->uniform(-3, 3), this->uniform(-1, 1), this->uniform(-1, 1)}, beta);
+    const ControlOutput<S> out = c.step(
+        r, Posture<S>{this->uniform(-3, 3), this->uniform(-1, 1), this->uniform(-1, 1)}, beta);
     ASSERT_EQ(out.status, ControlStatus::ok);
     const Velocity<S> uN = propagate_from_tractor(v, beta, out.command);
     S cond = 1;
@@ -167,7 +168,8 @@ TYPED_TEST(Properties, StateDerivativeMatchesTheMovingGeometry) {
   for (int k = 0; k < 300; ++k) {
     const int n = 1 + k % 4;
     std::vector<TrailerParams<S>> t;
-    for (int i = 0; i < n; ++i) t.push_back({0.3 + 0.2 * U(rng), (U(rng) < 0 ? -1 : 1) * (0.05 + 0.04 * U(rng))});
+    for (int i = 0; i < n; ++i)
+      t.push_back({0.3 + 0.2 * U(rng), (U(rng) < 0 ? -1 : 1) * (0.05 + 0.04 * U(rng))});
     const Vehicle<S> v(TractorParams<S>{}, t);
     StateVector<S, kDynamic> q(n + 3);
     for (int i = 0; i < n + 3; ++i) q[i] = U(rng);
@@ -183,7 +185,8 @@ TYPED_TEST(Properties, StateDerivativeMatchesTheMovingGeometry) {
       ASSERT_NEAR(d.dot(normal), 0.0, 1e-4) << "segment " << i << ", k " << k;
     }
     const Vec2<S> d0((b[0].posture.x - a[0].posture.x) / h, (b[0].posture.y - a[0].posture.y) / h);
-    ASSERT_NEAR(d0.dot(Vec2<S>(std::cos(a[0].posture.theta), std::sin(a[0].posture.theta))), u0[1], 1e-4);
+    ASSERT_NEAR(d0.dot(Vec2<S>(std::cos(a[0].posture.theta), std::sin(a[0].posture.theta))), u0[1],
+                1e-4);
     ASSERT_NEAR((b[0].posture.theta - a[0].posture.theta) / h, u0[0], 1e-4);
   }
 }

@@ -58,8 +58,8 @@ TEST_P(ReferenceRun, EveryColumnWithinToleranceAtEveryInstant) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
       const double diff = std::abs(tab.at(r, cols[c]) - ref.rows[r][c]);
       worst = std::max(worst, diff);
-      ASSERT_LE(diff, kTolerance) << GetParam() << ": column " << ref.header[c] << " at t = "
-                                  << ref.rows[r][0];
+      ASSERT_LE(diff, kTolerance) << GetParam() << ": column " << ref.header[c]
+                                  << " at t = " << ref.rows[r][0];
     }
   }
   RecordProperty("worst_abs_difference", std::to_string(worst));

@@ -51,8 +51,9 @@ std::vector<BadCase> cases() {
       "  task: set_point\n  k_a: 2.0\n  k_p: 1.0\n  eta: 0.8\n  sigma: -1\n  epsilon: 0.01\n"
       "  w: 0.0316227766\n  delta: 0.02\n";
   return {
-      {"zero hitch offset", replace(kValid, "- {length: 0.229, hitch_offset: 0.048}\ncontroller",
-                                    "- {length: 0.229, hitch_offset: 0}\ncontroller"),
+      {"zero hitch offset",
+       replace(kValid, "- {length: 0.229, hitch_offset: 0.048}\ncontroller",
+               "- {length: 0.229, hitch_offset: 0}\ncontroller"),
        "vehicle.trailers[1].hitch_offset: must be non-zero for a non-standard N-trailer (got 0)"},
       {"negative length", replace(kValid, "{length: 0.229", "{length: -0.2"),
        "vehicle.trailers[0].length: must be a finite number > 0 (got -0.2)"},
@@ -104,20 +105,22 @@ std::vector<BadCase> cases() {
                "trajectory: {type: ellipse, ax: 0.6, ay: 0.4, omega: 0}"),
        "reference.trajectory.omega: must be non-zero for a persistently exciting reference (A2) "
        "(got 0)"},
-      {"duration not a multiple of the period",
-       replace(kValid, "duration: 1.0", "duration: 1.005"),
+      {"duration not a multiple of the period", replace(kValid, "duration: 1.0", "duration: 1.005"),
        "simulation.duration: must be an integer multiple of control_period (got 1.005)"},
       {"fractional substeps", replace(kValid, "substeps: 10", "substeps: 2.5"),
        "simulation.substeps: must be an integer in [1, 1000000] (got 2.5)"},
-      {"list instead of mapping", replace(kValid, "initial: {beta: [0, 0], theta: 0.5, x: 0.3, y: 0.4}",
-                                          "initial: [0, 0]"),
+      {"list instead of mapping",
+       replace(kValid, "initial: {beta: [0, 0], theta: 0.5, x: 0.3, y: 0.4}", "initial: [0, 0]"),
        "initial: must be a mapping (got a list)"},
-      {"no trailers", replace(replace(kValid, "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
-                              "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
+      {"no trailers",
+       replace(replace(kValid, "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
+               "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
        "vehicle.trailers: must be a list of at least 1 trailer (got nothing)"},
       {"empty file", "", "test.yaml: is empty; expected a scenario mapping"},
-      {"not a mapping", "just text", "test.yaml: must be a mapping of scenario sections (got just text)"},
-      {"YAML syntax", "vehicle: {tractor: [1, 2", "test.yaml:1:1: not valid YAML: end of sequence flow not found"},
+      {"not a mapping", "just text",
+       "test.yaml: must be a mapping of scenario sections (got just text)"},
+      {"YAML syntax", "vehicle: {tractor: [1, 2",
+       "test.yaml:1:1: not valid YAML: end of sequence flow not found"},
   };
 }
 
@@ -141,11 +144,11 @@ TEST(ScenarioErrors, EachBrokenFileGetsItsExactMessage) {
 }
 
 TEST(ScenarioErrors, OptionalKeysTakeTheirDefaults) {
-  const Scenario sc = parse_scenario(
-      replace(replace(kValid, "max_wheel_speed: 6.0", "max_wheel_speed: 6.0"),
-              "simulation: {duration: 1.0, control_period: 0.01, substeps: 10}",
-              "simulation: {duration: 1.0}"),
-      "test.yaml");
+  const Scenario sc =
+      parse_scenario(replace(replace(kValid, "max_wheel_speed: 6.0", "max_wheel_speed: 6.0"),
+                             "simulation: {duration: 1.0, control_period: 0.01, substeps: 10}",
+                             "simulation: {duration: 1.0}"),
+                     "test.yaml");
   EXPECT_EQ(sc.simulation.control_period, 0.01);
   EXPECT_EQ(sc.simulation.substeps, 10);
   const Scenario unlimited = parse_scenario(

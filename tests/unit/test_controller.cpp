@@ -19,9 +19,9 @@ ControllerParams<double> tracking_params() {
 }
 
 Vehicle<double> e4_vehicle(double max_wheel_speed = 10.0) {
-  return Vehicle<double>(TractorParams<double>{0.0293, 0.15, max_wheel_speed},
-                         std::vector<TrailerParams<double>>{{0.229, 0.048}, {0.229, 0.048},
-                                                            {0.229, 0.032}});
+  return Vehicle<double>(
+      TractorParams<double>{0.0293, 0.15, max_wheel_speed},
+      std::vector<TrailerParams<double>>{{0.229, 0.048}, {0.229, 0.048}, {0.229, 0.032}});
 }
 
 TEST(Controller, InnerLoopGivesTheLastTrailerPhiExactly) {
@@ -58,8 +58,9 @@ TEST(Controller, NonFiniteMeasurementGivesZeroCommandAndStatus) {
       c.step(ref.sample(0), Posture<double>{nan, 0, 0}, Eigen::Vector3d::Zero());
   EXPECT_EQ(a.status, ControlStatus::invalid_input);
   EXPECT_EQ(a.command, Velocity<double>::Zero());
-  const ControlOutput<double> b = c.step(ref.sample(0), Posture<double>{0, 0, 0},
-                                         Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0));
+  const ControlOutput<double> b =
+      c.step(ref.sample(0), Posture<double>{0, 0, 0},
+             Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0));
   EXPECT_EQ(b.status, ControlStatus::invalid_input);
   EXPECT_FALSE(c.memory().has_theta_a);  // a rejected input leaves the memory alone
 }
@@ -72,8 +73,7 @@ TEST(Controller, OverflowingChainGivesZeroCommandAndStatus) {
   CascadedVfoController<double> c(v, tracking_params());
   ReferenceSample<double> r;
   r.posture = {0, 10, 10};
-  const ControlOutput<double> out =
-      c.step(r, Posture<double>{0, 0, 0}, Eigen::VectorXd::Zero(500));
+  const ControlOutput<double> out = c.step(r, Posture<double>{0, 0, 0}, Eigen::VectorXd::Zero(500));
   EXPECT_EQ(out.status, ControlStatus::numerical_failure);
   EXPECT_EQ(out.command, Velocity<double>::Zero());
 }

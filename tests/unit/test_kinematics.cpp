@@ -2,8 +2,8 @@
 // segment geometry, on cases whose answer follows from the mechanism itself.
 #include <ntrailer/kinematics.hpp>
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include <array>
 #include <vector>

@@ -55,7 +55,8 @@ TEST(ReferenceSampler, ThetaIsContinuousOverManyLaps) {
 
 TEST(ReferenceSampler, BackwardStrategyFlipsTheHeading) {
   // sigma = -1: theta_r = Atan2c(-y', -x'): the trailer faces away from the direction of travel.
-  ReferenceSampler<double> fwd(LissajousTrajectory<double>{}, 1.0), bwd(LissajousTrajectory<double>{}, -1.0);
+  ReferenceSampler<double> fwd(LissajousTrajectory<double>{}, 1.0),
+      bwd(LissajousTrajectory<double>{}, -1.0);
   const double a = fwd.sample(0).posture.theta, b = bwd.sample(0).posture.theta;
   EXPECT_NEAR(std::abs(wrap_to_pi(a - b)), Constants<double>::pi(), 1e-12);
   EXPECT_NEAR(a, std::atan2(0.06, 0.12), 1e-15);

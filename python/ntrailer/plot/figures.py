@@ -1,0 +1,320 @@
+"""The paper's figures of a run (Figs. 8-13): the task-space plot with the vehicle drawn to scale,
+and the time plots of errors, joint angles, controls with their limits (Eq. 41), wheel speeds and,
+for tracking, the last trailer's velocities against the reference ones.
+
+matplotlib with the Agg backend; nothing compiled. Every function takes a loaded Run.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
+
+from .geometry import place, segment_templates, vehicle_extent  # noqa: E402
+from .run_data import Run  # noqa: E402
+
+#: Colours as in the paper: initial configuration magenta, reference green, guidance path blue.
+INITIAL_COLOR = "#d400d4"
+REFERENCE_COLOR = "#00a000"
+PATH_COLOR = "#1f4fd8"
+TRACTOR_PATH_COLOR = "#8c8c8c"
+SNAPSHOT_COLOR = "#404040"
+FINAL_COLOR = "#000000"
+LIMIT_COLOR = "#d62728"
+#: Figure sizes [in] and resolution [dpi] of the raster files.
+TASK_SPACE_SIZE = (7.0, 7.0)
+TIME_PLOT_WIDTH = 11.0
+TIME_PLOT_ROW_HEIGHT = 2.2
+DPI = 150
+#: Later instants drawn on the task-space plot (besides the initial one).
+DEFAULT_SNAPSHOTS = 5
+FORMATS = ("png", "svg", "pdf")
+
+TASK_SPACE = "task_space"
+TIME_PLOTS = "time_plots"
+
+
+def _title(run: Run) -> str:
+    desc = run.summary.get("description") or ""
+    return f"{run.name}: {desc}" if desc else run.name
+
+
+def draw_vehicle(ax, run: Run, poses: np.ndarray, color: str, *, fill_alpha: float = 0.25,
+                 zorder: float = 3.0, lw: float = 1.0) -> None:
+    """Draws the vehicle at one instant (postures (N + 1, 3)) to scale on `ax`."""
+    for i, shapes in enumerate(segment_templates(run)):
+        for s in shapes:
+            pts = place(s["points"], poses[i])
+            role = s["role"]
+            if role == "body":
+                ax.add_patch(Polygon(pts, closed=True, facecolor=color, alpha=fill_alpha,
+                                     edgecolor="none", zorder=zorder))
+                ax.add_patch(Polygon(pts, closed=True, fill=False, edgecolor=color, lw=lw,
+                                     zorder=zorder + 0.1))
+            elif role in ("wheel", "front"):
+                ax.add_patch(Polygon(pts, closed=True, facecolor=color, edgecolor=color, lw=0.5,
+                                     zorder=zorder + 0.2))
+            elif role == "bar":
+                ax.plot(pts[:, 0], pts[:, 1], color=color, lw=1.6 * lw, zorder=zorder + 0.3,
+                        solid_capstyle="round")
+            elif role == "hitch":
+                ax.add_patch(Circle(pts[0], s["radius"], facecolor="white", edgecolor=color,
+                                    lw=lw, zorder=zorder + 0.4))
+            elif role == "guidance":
+                ax.add_patch(Circle(pts[0], s["radius"], facecolor=color, edgecolor=color,
+                                    zorder=zorder + 0.4))
+
+
+def dock_mark(run: Run, theta: float, x: float, y: float) -> dict[str, np.ndarray]:
+    """The green dock mark of a set-point q_Nr = (theta, x, y): a bar across the reference
+    axle (one wheel base wide) and an arrow along theta_Nr, in world coordinates."""
+    b = run.wheel_base
+    bar = place([[0.0, -0.75 * b], [0.0, 0.75 * b]], (theta, x, y))
+    arrow = place([[0.0, 0.0], [1.5 * b, 0.0]], (theta, x, y))
+    return {"bar": bar, "arrow": arrow}
+
+
+def snapshot_rows(run: Run, count: int = DEFAULT_SNAPSHOTS) -> list[int]:
+    """Rows of `count` later instants, evenly spaced along the tractor's travelled distance (so
+    that they fall where the vehicle moves), the last one the final instant."""
+    rows = len(run)
+    if count <= 0 or rows < 2:
+        return []
+    p0 = np.column_stack((run.col("x_0") if run.n else run.col("x_N"),
+                          run.col("y_0") if run.n else run.col("y_N")))
+    s = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(p0, axis=0).T))))
+    if s[-1] <= 0:
+        return [rows - 1]
+    out: list[int] = []
+    for k in range(1, count + 1):
+        r = int(np.searchsorted(s, s[-1] * k / count))
+        r = min(max(r, 1), rows - 1)
+        if not out or r != out[-1]:
+            out.append(r)
+    out[-1] = rows - 1
+    return out
+
+
+def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
+    """The X-Y plot: guidance path, tractor path, the reference (dock mark or dashed path), the
+    vehicle at q(0) in magenta and at later instants; equal axes in metres."""
+    fig = plt.figure(figsize=TASK_SPACE_SIZE, dpi=DPI, layout="constrained")
+    ax = fig.add_subplot(1, 1, 1)
+    poses = run.postures()
+    xN, yN = run.col("x_N"), run.col("y_N")
+    handles = []
+
+    # reference
+    sp = run.set_point
+    if sp is not None:
+        m = dock_mark(run, *sp)
+        # above the later instants (the final one sits on it), below q(0)
+        ax.plot(m["bar"][:, 0], m["bar"][:, 1], color=REFERENCE_COLOR, lw=3.0, zorder=9,
+                solid_capstyle="butt")
+        (a0, a1) = m["arrow"]
+        ax.annotate("", xy=a1, xytext=a0, zorder=9,
+                    arrowprops=dict(arrowstyle="-|>", color=REFERENCE_COLOR, lw=2.0,
+                                    mutation_scale=14, shrinkA=0, shrinkB=0))
+        ax.plot([sp[1]], [sp[2]], "o", color=REFERENCE_COLOR, ms=5, zorder=9)
+        handles.append(Line2D([], [], color=REFERENCE_COLOR, lw=3,
+                              label=r"reference posture $q_{Nr}$ (dock mark)"))
+    else:
+        # wide and pale under the guidance path, so both stay visible where they coincide
+        ax.plot(run.col("x_r"), run.col("y_r"), "--", color=REFERENCE_COLOR, lw=3.2, alpha=0.7,
+                zorder=2)
+        handles.append(Line2D([], [], color=REFERENCE_COLOR, ls="--", lw=3.2, alpha=0.7,
+                              label="reference path"))
+
+    # paths
+    if run.n:
+        ax.plot(run.col("x_0"), run.col("y_0"), ":", color=TRACTOR_PATH_COLOR, lw=1.0, zorder=1)
+        handles.append(Line2D([], [], color=TRACTOR_PATH_COLOR, ls=":", label="tractor path"))
+    ax.plot(xN, yN, "--", color=PATH_COLOR, lw=1.4, zorder=2.5)
+    handles.append(Line2D([], [], color=PATH_COLOR, ls="--",
+                          label=f"guidance point (trailer {run.n}) path"))
+
+    # vehicle: later instants, the final one darker, then q(0) on top
+    rows = snapshot_rows(run, snapshots)
+    t = run.t
+    for k, r in enumerate(rows):
+        final = k == len(rows) - 1
+        color = FINAL_COLOR if final else SNAPSHOT_COLOR
+        draw_vehicle(ax, run, poses[r], color, fill_alpha=0.12 if not final else 0.18,
+                     zorder=4 + 0.5 * k, lw=0.8)
+        x0, y0 = poses[r, 0, 1], poses[r, 0, 2]
+        th0 = poses[r, 0, 0]
+        off = 1.1 * run.wheel_base
+        ax.annotate(f"{t[r]:.4g} s", (x0 + off * math.cos(th0), y0 + off * math.sin(th0)),
+                    fontsize=7, color=color, ha="center", va="center", zorder=9)
+    draw_vehicle(ax, run, poses[0], INITIAL_COLOR, fill_alpha=0.35, zorder=10, lw=1.1)
+    handles.append(Patch(facecolor=INITIAL_COLOR, alpha=0.6, edgecolor=INITIAL_COLOR,
+                         label=r"initial configuration $q(0)$"))
+    if rows:
+        handles.append(Patch(facecolor="none", edgecolor=SNAPSHOT_COLOR,
+                             label="later instants (time at the tractor)"))
+
+    # limits: everything drawn, equal scale
+    boxes = [vehicle_extent(run, poses[r]) for r in [0, *rows]]
+    xs = [xN.min(), xN.max(), *(bx[0] for bx in boxes), *(bx[1] for bx in boxes)]
+    ys = [yN.min(), yN.max(), *(bx[2] for bx in boxes), *(bx[3] for bx in boxes)]
+    if run.n:
+        xs += [run.col("x_0").min(), run.col("x_0").max()]
+        ys += [run.col("y_0").min(), run.col("y_0").max()]
+    if sp is not None:
+        m = dock_mark(run, *sp)
+        for part in m.values():
+            xs += list(part[:, 0])
+            ys += list(part[:, 1])
+    else:
+        xs += [run.col("x_r").min(), run.col("x_r").max()]
+        ys += [run.col("y_r").min(), run.col("y_r").max()]
+    pad = 0.05 * max(max(xs) - min(xs), max(ys) - min(ys), run.wheel_base)
+    ax.set_xlim(min(xs) - pad, max(xs) + pad)
+    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.set_title(_title(run), fontsize=10)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2,
+              fontsize=8, frameon=False)
+    return fig
+
+
+def _limit_lines(ax, value: float | None, label: str) -> None:
+    if value is None:
+        return
+    for v in (value, -value):
+        ax.axhline(v, color=LIMIT_COLOR, ls="--", lw=0.9)
+    ax.plot([], [], color=LIMIT_COLOR, ls="--", lw=0.9, label=label)
+
+
+def _beta_colors(n: int) -> list:
+    cmap = plt.get_cmap("tab10" if n <= 10 else "viridis")
+    return [cmap(i if n <= 10 else i / max(1, n - 1)) for i in range(n)]
+
+
+def time_plots_figure(run: Run) -> Figure:
+    """Time plots in a two-column grid sharing the time axis (Figs. 9, 11, 12-13)."""
+    t = run.t
+    panels = ["errors", "joints", "omega_0", "v_0", "wheels",
+              "error_norm" if not run.tracking else "position_error"]
+    if run.tracking:
+        panels += ["omega_N", "v_N"]
+    ncols = 2
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, sharex=True, dpi=DPI, layout="constrained",
+                             figsize=(TIME_PLOT_WIDTH, TIME_PLOT_ROW_HEIGHT * nrows + 0.6))
+    axes = np.atleast_1d(axes).ravel()
+    for ax in axes[len(panels):]:
+        ax.set_visible(False)
+    n = run.n
+    for ax, p in zip(axes, panels):
+        if p == "errors":
+            ax.plot(t, run.col("e_theta"), label=r"$e_\theta$ [rad]")
+            ax.plot(t, run.col("e_x"), label=r"$e_x$ [m]")
+            ax.plot(t, run.col("e_y"), label=r"$e_y$ [m]")
+            ax.set_ylabel("posture errors")
+        elif p == "joints":
+            for i, c in enumerate(_beta_colors(n)):
+                ax.plot(t, run.col(f"beta_{i + 1}"), color=c,
+                        label=rf"$\beta_{{{i + 1}}}$" if n <= 6 else None)
+            fold = run.summary.get("folding_angle")
+            if fold is not None and math.isfinite(fold):
+                for v in (fold, -fold):
+                    ax.axhline(v, color="0.5", ls=":", lw=0.9)
+                ax.plot([], [], color="0.5", ls=":", label="folding angle")
+            if n > 6:
+                ax.plot([], [], color=_beta_colors(n)[0], label=r"$\beta_1$")
+                ax.plot([], [], color=_beta_colors(n)[-1], label=rf"$\beta_{{{n}}}$")
+            ax.set_ylabel("joint angles [rad]")
+        elif p == "omega_0":
+            ax.plot(t, run.col("omega_0"), color="C0", label=r"$\omega_0$")
+            _limit_lines(ax, run.limit("omega_0_max"), r"$\pm\omega_{0\max}$ (Eq. 41)")
+            ax.set_ylabel(r"$\omega_0$ [rad/s]")
+        elif p == "v_0":
+            ax.plot(t, run.col("v_0"), color="C1", label=r"$v_0$")
+            _limit_lines(ax, run.limit("v_0_max"), r"$\pm v_{0\max}$ (Eq. 41)")
+            ax.set_ylabel(r"$v_0$ [m/s]")
+        elif p == "wheels":
+            ax.plot(t, run.col("omega_R"), color="C2", label=r"$\omega_R$")
+            ax.plot(t, run.col("omega_L"), color="C4", label=r"$\omega_L$")
+            _limit_lines(ax, run.limit("max_wheel_speed"), r"$\pm\omega_{w\max}$")
+            ax.set_ylabel("wheel speeds [rad/s]")
+        elif p == "error_norm":
+            ax.semilogy(t, np.maximum(run.col("We_norm"), 1e-12), color="C3",
+                        label=r"$\|W e\|$")
+            bound = run.summary.get("convergence_bound")
+            if bound:
+                ax.axhline(bound, color="0.3", ls="--", lw=0.9, label=rf"$\delta$ = {bound:g}")
+            ax.set_ylabel(r"$\|W e\|$")
+        elif p == "position_error":
+            ax.semilogy(t, np.maximum(np.hypot(run.col("e_x"), run.col("e_y")), 1e-12),
+                        color="C3", label=r"$\|[e_x, e_y]\|$")
+            bound = run.summary.get("convergence_bound")
+            if bound:
+                ax.axhline(bound, color="0.3", ls="--", lw=0.9, label=f"tolerance {bound:g} m")
+            ax.set_ylabel("position error [m]")
+        elif p == "omega_N":
+            ax.plot(t, run.col("omega_N"), color="C0", label=rf"$\omega_{n}$")
+            ax.plot(t, run.col("omega_Nr"), "k--", lw=1.0, label=rf"$\omega_{{{n}r}}$")
+            ax.set_ylabel(rf"$\omega_{n}$ [rad/s]")
+        elif p == "v_N":
+            ax.plot(t, run.col("v_N"), color="C1", label=rf"$v_{n}$")
+            ax.plot(t, run.col("v_Nr"), "k--", lw=1.0, label=rf"$v_{{{n}r}}$")
+            ax.set_ylabel(rf"$v_{n}$ [m/s]")
+        ax.grid(True, lw=0.4, alpha=0.5)
+        ax.legend(fontsize=7, loc="upper right", ncol=3 if p == "errors" else 2,
+                  framealpha=0.8)
+        ax.set_xlim(t[0], t[-1])
+    for ax in axes[: len(panels)][-ncols:]:
+        ax.set_xlabel("t [s]")
+        ax.xaxis.set_tick_params(labelbottom=True)
+    fig.suptitle(_title(run), fontsize=10)
+    return fig
+
+
+def save(fig: Figure, stem: str, formats=("png", "svg")) -> list[str]:
+    """Writes `fig` as stem.<format> for each format; returns the paths."""
+    paths = []
+    for fmt in formats:
+        if fmt not in FORMATS:
+            raise ValueError(f"format '{fmt}': must be one of {', '.join(FORMATS)}")
+        path = f"{stem}.{fmt}"
+        fig.savefig(path, format=fmt, dpi=DPI, metadata=_metadata(fmt))
+        paths.append(path)
+    return paths
+
+
+def _metadata(fmt: str) -> dict:
+    # No creation dates: the same run gives the same files.
+    if fmt == "svg":
+        return {"Date": None}
+    if fmt == "pdf":
+        return {"CreationDate": None}
+    return {}
+
+
+def render_figures(run: Run, out_dir: str, formats=("png", "svg"),
+                   snapshots: int = DEFAULT_SNAPSHOTS) -> list[str]:
+    """Both figures of a run into out_dir; returns the paths written."""
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for stem, make in ((TASK_SPACE, lambda: task_space_figure(run, snapshots)),
+                       (TIME_PLOTS, lambda: time_plots_figure(run))):
+        fig = make()
+        try:
+            paths += save(fig, os.path.join(out_dir, stem), formats)
+        finally:
+            plt.close(fig)
+    return paths

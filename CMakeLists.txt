@@ -65,6 +65,7 @@ add_custom_command(
 add_library(ntrailer
   src/instantiations.cpp
   src/output.cpp
+  src/plotting.cpp
   src/run.cpp
   src/scenario.cpp
   ${builtin_cpp})
@@ -73,6 +74,20 @@ target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE ${NTRAILER_YAML_TARG
                       nlohmann_json::nlohmann_json $<BUILD_INTERFACE:ntrailer_warnings>)
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)
+
+# Figures and animation (`ntrailer plot`): the Python package python/ntrailer/plot, run with
+# Debian's interpreter (numpy, matplotlib); the build tree uses the source tree's package, an
+# install tree its own copy under share/ntrailer/python.
+if(Python3_EXECUTABLE)
+  set(ntrailer_default_python ${Python3_EXECUTABLE})
+else()
+  set(ntrailer_default_python /usr/bin/python3)
+endif()
+set(NTRAILER_PLOT_PYTHON ${ntrailer_default_python} CACHE FILEPATH
+    "Python interpreter with numpy and matplotlib that renders figures")
+set(NTRAILER_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/ntrailer/python)
+set_source_files_properties(src/plotting.cpp PROPERTIES COMPILE_DEFINITIONS
+  "NTRAILER_PLOT_PYTHON=\"${NTRAILER_PLOT_PYTHON}\";NTRAILER_PYTHON_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/python\";NTRAILER_PYTHON_INSTALL_DIR=\"${NTRAILER_PYTHON_INSTALL_DIR}\";NTRAILER_INSTALL_BINDIR=\"${CMAKE_INSTALL_BINDIR}\"")
 
 if(NTRAILER_BUILD_APPS)
   find_package(CLI11 REQUIRED)
@@ -112,3 +127,6 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
         FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY python/ntrailer DESTINATION ${NTRAILER_PYTHON_INSTALL_DIR}
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.js" PATTERN "*.css" PATTERN "*.html"
+        PATTERN "__pycache__" EXCLUDE)

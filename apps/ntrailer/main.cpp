@@ -1,7 +1,9 @@
 // ntrailer: the command-line shell over the library. It parses, calls and prints; nothing else.
 //
-// Exit codes: 0 success, 2 bad input (scenario or usage), 1 anything else (I/O).
+// Exit codes: 0 success, 2 bad input (scenario, usage, run directory), 1 anything else (I/O);
+// `plot` passes on the renderer's exit status.
 #include <ntrailer/output.hpp>
+#include <ntrailer/plotting.hpp>
 #include <ntrailer/run.hpp>
 #include <ntrailer/scenario.hpp>
 #include <ntrailer/version.hpp>
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -41,9 +44,9 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
     std::cout << " (||We|| <= delta = " << sc.controller.delta << ")";
   std::cout << "; final ||We|| = " << fixed(s.final_error_norm, 4) << "\n";
   if (tracking && s.rms_position_error)
-    std::cout << "  after " << fixed(*s.settling_time, 1)
-              << " s: RMS position error " << fixed(*s.rms_position_error * 1000, 2)
-              << " mm, RMS orientation error " << fixed(*s.rms_orientation_error, 4) << " rad\n";
+    std::cout << "  after " << fixed(*s.settling_time, 1) << " s: RMS position error "
+              << fixed(*s.rms_position_error * 1000, 2) << " mm, RMS orientation error "
+              << fixed(*s.rms_orientation_error, 4) << " rad\n";
   std::size_t worst = 0;
   for (std::size_t i = 1; i < s.max_abs_beta.size(); ++i)
     if (s.max_abs_beta[i] > s.max_abs_beta[worst]) worst = i;
@@ -71,6 +74,22 @@ int main(int argc, char** argv) {
       ->required();
   simulate->add_flag("-f,--force", force, "Replace the files of an earlier run in the directory");
   simulate->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  bool plot_after = false;
+  simulate->add_flag("--plot", plot_after,
+                     "Then render the figures and animation.html into the directory");
+
+  std::string plot_dir;
+  std::vector<std::string> plot_formats{"png", "svg"};
+  bool no_animation = false, plot_quiet = false;
+  CLI::App* plot =
+      app.add_subcommand("plot", "Render a run directory's figures (PNG, SVG) and animation.html");
+  plot->add_option("run_dir", plot_dir, "Directory of a run (trajectory.csv, summary.json)")
+      ->required();
+  plot->add_flag("--no-animation", no_animation, "Skip animation.html");
+  plot->add_option("--format", plot_formats, "Figure formats, comma-separated (default png,svg)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(ntrailer::plot_formats()));
+  plot->add_flag("-q,--quiet", plot_quiet, "Print nothing on success");
 
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
   std::string show_name;
@@ -90,7 +109,8 @@ int main(int argc, char** argv) {
   try {
     if (*list) {
       for (const auto& b : ntrailer::builtin_scenarios())
-        std::cout << b.name << std::string(6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
+        std::cout << b.name
+                  << std::string(6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
                   << b.description << "\n";
       return 0;
     }
@@ -103,6 +123,13 @@ int main(int argc, char** argv) {
       }
       std::cout << b->yaml;
       return 0;
+    }
+    if (*plot) {
+      ntrailer::PlotOptions opt;
+      opt.formats = plot_formats;
+      opt.animation = !no_animation;
+      opt.quiet = plot_quiet;
+      return ntrailer::render_run(plot_dir, opt);
     }
     if (*validate) {
       const ntrailer::Scenario sc = ntrailer::load_scenario(validate_arg);
@@ -117,12 +144,24 @@ int main(int argc, char** argv) {
       std::cout << "  wrote " << out_dir << "/trajectory.csv (" << result.trajectory.rows()
                 << " rows), " << out_dir << "/summary.json\n";
     }
+    if (plot_after) {
+      ntrailer::PlotOptions opt;
+      opt.quiet = quiet;
+      std::cout << std::flush;
+      return ntrailer::render_run(out_dir, opt);
+    }
     return 0;
   } catch (const ntrailer::ScenarioError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   } catch (const ntrailer::InvalidParameter& e) {
     std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ntrailer::RunDirError& e) {
+    std::cerr << "ntrailer: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ntrailer: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const ntrailer::OutputError& e) {
     std::cerr << "ntrailer: " << e.what() << "\n";

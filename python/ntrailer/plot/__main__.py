@@ -59,6 +59,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.quiet:
         for p in paths:
             print(f"  wrote {p}")
+        if not args.no_animation:
+            print(f"  open {paths[-1]} in a browser to play the maneuver (works offline)")
     return 0
 
 

@@ -1,0 +1,54 @@
+// Figures and animation of a run directory: the library side of `ntrailer plot`. The rendering
+// itself is the Python package ntrailer.plot (matplotlib); this finds the interpreter and the
+// package fixed at configure time, checks the run directory and spawns the renderer without a
+// shell.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// A run directory that lacks trajectory.csv or summary.json. what() is one line naming the file.
+class RunDirError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What to render.
+struct PlotOptions {
+  std::vector<std::string> formats{"png", "svg"};  ///< figure formats: png, svg, pdf
+  bool animation{true};                            ///< also write animation.html
+  bool quiet{false};                               ///< the renderer prints nothing on success
+};
+
+/// Where the renderer lives.
+struct Plotter {
+  std::string python;       ///< interpreter with numpy and matplotlib (absolute path)
+  std::string package_dir;  ///< directory holding the `ntrailer` Python package
+};
+
+/// The figure formats the renderer knows.
+const std::vector<std::string>& plot_formats();
+
+/// The configured plotter: the interpreter chosen at configure time (the environment variable
+/// NTRAILER_PYTHON overrides it) and the package of the install tree when this program runs from
+/// its install prefix, else the package in the source tree.
+Plotter default_plotter();
+
+/// Throws RunDirError unless `run_dir` holds trajectory.csv and summary.json.
+void check_run_dir(const std::string& run_dir);
+
+/// The renderer's argument vector (argv[0] the interpreter). Throws std::invalid_argument for a
+/// format not in plot_formats().
+std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,
+                                      const PlotOptions& options);
+
+/// Checks the run directory (RunDirError), then runs the renderer with the package directory first
+/// on PYTHONPATH, waits for it and returns its exit status (its output goes to ours). Throws
+/// std::runtime_error when the interpreter cannot be started.
+int render_run(const std::string& run_dir, const PlotOptions& options,
+               const Plotter& plotter = default_plotter());
+
+}  // namespace ntrailer

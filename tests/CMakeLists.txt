@@ -13,3 +13,33 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+
+# Figures and animation: runs of every paper scenario (plus a 20-trailer vehicle) made once,
+# then the Python renderer checked with pytest and animation.html played in headless Chromium.
+if(TARGET ntrailer_cli)
+  set(plot_runs_dir ${CMAKE_CURRENT_BINARY_DIR}/plot-runs)
+  set(plot_scenarios ${NTRAILER_SCENARIOS} ${CMAKE_CURRENT_SOURCE_DIR}/data/n20-set-point.yaml)
+  add_test(NAME plot_runs_setup
+           COMMAND ${CMAKE_COMMAND} -DNTRAILER=$<TARGET_FILE:ntrailer_cli> -DOUT_DIR=${plot_runs_dir}
+                   "-DSCENARIOS=${plot_scenarios}" -P ${CMAKE_CURRENT_SOURCE_DIR}/make_runs.cmake)
+  set_tests_properties(plot_runs_setup PROPERTIES FIXTURES_SETUP plot_runs)
+
+  add_test(NAME python_figures
+           COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
+
+  # The animation through the CLI, as a user makes it, then played in the browser.
+  foreach(run e2a e4 n20-set-point)
+    add_test(NAME browser_animation_setup_${run}
+             COMMAND $<TARGET_FILE:ntrailer_cli> plot ${plot_runs_dir}/${run} --format png -q)
+    set_tests_properties(browser_animation_setup_${run} PROPERTIES FIXTURES_SETUP browser_runs
+                         FIXTURES_REQUIRED plot_runs)
+  endforeach()
+  find_program(NTRAILER_NODE node)
+  add_test(NAME browser_animation
+           COMMAND ${NTRAILER_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/animation.test.mjs)
+  set_tests_properties(browser_animation PROPERTIES FIXTURES_REQUIRED browser_runs TIMEOUT 180
+    ENVIRONMENT "NTRAILER_ANIMATIONS=${plot_runs_dir}/e2a/animation.html:${plot_runs_dir}/e4/animation.html:${plot_runs_dir}/n20-set-point/animation.html;NTRAILER_SCREENSHOTS=${CMAKE_CURRENT_BINARY_DIR}/browser-screenshots")
+endif()

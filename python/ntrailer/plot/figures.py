@@ -109,7 +109,7 @@ def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     """The X-Y plot: guidance path, tractor path, the reference (dock mark or dashed path), the
     vehicle at q(0) in magenta and at later instants; equal axes in metres."""
     fig = plt.figure(figsize=TASK_SPACE_SIZE, dpi=DPI, layout="constrained")
-    ax = fig.add_subplot(1, 1, 1)
+    ax = fig.add_subplot(1, 1, 1, label="task_space")
     poses = run.postures()
     xN, yN = run.col("x_N"), run.col("y_N")
     handles = []
@@ -139,7 +139,8 @@ def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     if run.n:
         ax.plot(run.col("x_0"), run.col("y_0"), ":", color=TRACTOR_PATH_COLOR, lw=1.0, zorder=1)
         handles.append(Line2D([], [], color=TRACTOR_PATH_COLOR, ls=":", label="tractor path"))
-    ax.plot(xN, yN, "--", color=PATH_COLOR, lw=1.4, zorder=2.5)
+    # over the later instants, so that the whole path stays visible; under q(0)
+    ax.plot(xN, yN, "--", color=PATH_COLOR, lw=1.4, zorder=8.5)
     handles.append(Line2D([], [], color=PATH_COLOR, ls="--",
                           label=f"guidance point (trailer {run.n}) path"))
 
@@ -188,7 +189,30 @@ def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     ax.set_title(_title(run), fontsize=10)
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2,
               fontsize=8, frameon=False)
+    _freeze_layout(fig)
+    _exact_equal_scale(ax)
     return fig
+
+
+def _exact_equal_scale(ax) -> None:
+    """Widens the shorter axis range so that a metre is the same number of pixels on both axes
+    (matplotlib's own 'datalim' adjustment tolerates 0.5 %)."""
+    bb = ax.get_window_extent()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    ppm = min(bb.width / (x1 - x0), bb.height / (y1 - y0))  # pixels per metre
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    hx, hy = bb.width / ppm / 2, bb.height / ppm / 2
+    ax.set_xlim(cx - hx, cx + hx)
+    ax.set_ylim(cy - hy, cy + hy)
+
+
+def _freeze_layout(fig: Figure) -> None:
+    """Lays the figure out once and keeps that layout, so that the equal aspect is applied to the
+    final axes box and ax.transData maps data to the very pixels of every saved file."""
+    fig.get_layout_engine().execute(fig)
+    fig.set_layout_engine("none")
+    for ax in fig.axes:
+        ax.apply_aspect()
 
 
 def _limit_lines(ax, value: float | None, label: str) -> None:
@@ -220,6 +244,7 @@ def time_plots_figure(run: Run) -> Figure:
         ax.set_visible(False)
     n = run.n
     for ax, p in zip(axes, panels):
+        ax.set_label(p)  # panels are found by name (tests, callers that restyle one)
         if p == "errors":
             ax.plot(t, run.col("e_theta"), label=r"$e_\theta$ [rad]")
             ax.plot(t, run.col("e_x"), label=r"$e_x$ [m]")

@@ -16,6 +16,8 @@ packages=(
   python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
   # tree hygiene
   clang-format
+  # browser test of animation.html: Debian's Chromium, driven by playwright-core from npm
+  chromium nodejs
 )
 
 dry_run=0
@@ -40,17 +42,29 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps.sh: all ${#packages[@]} packages present"
-  exit 0
-fi
-
-echo "install-deps.sh: missing: ${missing[*]}"
-[ "$dry_run" -eq 1 ] && exit 0
-
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-deps.sh: installed ${#missing[@]} packages"
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps.sh: all ${#packages[@]} packages present"
+else
+  echo "install-deps.sh: missing: ${missing[*]}"
+  if [ "$dry_run" -eq 0 ]; then
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    echo "install-deps.sh: installed ${#missing[@]} packages"
+  fi
+fi
+
+# The browser test's node modules, exactly as tests/browser/package-lock.json pins them.
+# playwright-core drives /usr/bin/chromium and never downloads a browser of its own.
+browser_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/browser"
+if [ ! -d "$browser_dir/node_modules/playwright-core" ]; then
+  echo "install-deps.sh: npm ci in tests/browser"
+  [ "$dry_run" -eq 1 ] && exit 0
+  if ! command -v npm >/dev/null 2>&1; then
+    $sudo apt-get install -y -qq --no-install-recommends npm
+  fi
+  (cd "$browser_dir" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+fi

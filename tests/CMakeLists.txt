@@ -30,10 +30,16 @@ if(TARGET ntrailer_cli)
   set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
 
-  # The animation through the CLI, as a user makes it, then played in the browser.
-  foreach(run e2a e4 n20-set-point)
+  # The animations: e4 through the CLI as a user makes it, the others with the module alone.
+  add_test(NAME browser_animation_setup_e4
+           COMMAND $<TARGET_FILE:ntrailer_cli> plot ${plot_runs_dir}/e4 --format png -q)
+  foreach(run e2a n20-set-point)
     add_test(NAME browser_animation_setup_${run}
-             COMMAND $<TARGET_FILE:ntrailer_cli> plot ${plot_runs_dir}/${run} --format png -q)
+             COMMAND ${NTRAILER_PLOT_PYTHON} -m ntrailer.plot ${plot_runs_dir}/${run} --no-figures -q)
+    set_tests_properties(browser_animation_setup_${run} PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python")
+  endforeach()
+  foreach(run e2a e4 n20-set-point)
     set_tests_properties(browser_animation_setup_${run} PROPERTIES FIXTURES_SETUP browser_runs
                          FIXTURES_REQUIRED plot_runs)
   endforeach()

@@ -1,4 +1,4 @@
-"""python -m ntrailer.plot RUN_DIR [--no-animation] [--format png,svg] [-o OUT_DIR]
+"""python -m ntrailer.plot RUN_DIR [--no-animation | --no-figures] [--format png,svg] [-o OUT_DIR]
 
 Renders a run directory's figures (task_space.*, time_plots.*) and animation.html.
 Exit codes: 0 done, 2 the run directory lacks its files (one line on stderr) or bad usage.
@@ -33,6 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--format", type=_formats, default=["png", "svg"],
                     help="figure formats, comma-separated (default png,svg)")
     ap.add_argument("--no-animation", action="store_true", help="skip animation.html")
+    ap.add_argument("--no-figures", action="store_true", help="only animation.html")
     ap.add_argument("--snapshots", type=int, default=DEFAULT_SNAPSHOTS,
                     help=f"later instants drawn on the task-space plot (default {DEFAULT_SNAPSHOTS})")
     ap.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
@@ -51,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     from .figures import render_figures
 
     out = args.output or args.run_dir
-    paths = render_figures(run, out, args.format, args.snapshots)
+    paths = [] if args.no_figures else render_figures(run, out, args.format, args.snapshots)
     if not args.no_animation:
         from .animation import write_animation
 

@@ -549,7 +549,9 @@
   for (const id of ["trail", "ghost"]) $(id).addEventListener("change", requestRender);
   $("fit").addEventListener("click", fit);
   window.addEventListener("keydown", (e) => {
-    if (e.target instanceof HTMLSelectElement) return;
+    // form controls keep their own keys (space on a button clicks it, arrows move the slider)
+    if (e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement ||
+        e.target instanceof HTMLInputElement) return;
     const frameStep = (T1 - T0) / Math.max(1, F - 1);
     if (e.key === " ") { e.preventDefault(); setPlaying(!playing); }
     else if (e.key === "ArrowRight") { e.preventDefault(); seek(cur + (e.shiftKey ? 1 : frameStep)); }

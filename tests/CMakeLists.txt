@@ -13,6 +13,7 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+ntrailer_add_gtest(test_plotting unit/test_plotting.cpp)
 
 # Figures and animation: runs of every paper scenario (plus a 20-trailer vehicle) made once,
 # then the Python renderer checked with pytest and animation.html played in headless Chromium.

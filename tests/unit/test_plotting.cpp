@@ -1,0 +1,151 @@
+// The library side of `ntrailer plot`: the renderer's command line, the run directory check and
+// the spawn (no shell: an argument with a space arrives whole; the exit status comes back).
+#include <ntrailer/plotting.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using ntrailer::PlotOptions;
+using ntrailer::Plotter;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+namespace {
+
+fs::path test_root() {
+  return fs::temp_directory_path() / ("ntrailer-plotting-" + std::to_string(getpid()));
+}
+
+// Removes this process's scratch directories at exit.
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ec;
+    fs::remove_all(test_root(), ec);
+  }
+} scratch_cleanup;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = test_root() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void touch(const fs::path& p, const std::string& text = "") {
+  std::ofstream(p) << text;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST(PlotCommand, DefaultsToPngAndSvgWithTheAnimation) {
+  const Plotter p{"/usr/bin/python3", "/opt/x"};
+  EXPECT_THAT(
+      ntrailer::plot_command(p, "out/e4", PlotOptions{}),
+      ElementsAre("/usr/bin/python3", "-m", "ntrailer.plot", "out/e4", "--format", "png,svg"));
+}
+
+TEST(PlotCommand, PassesFormatsAndFlags) {
+  PlotOptions o;
+  o.formats = {"pdf"};
+  o.animation = false;
+  o.quiet = true;
+  EXPECT_THAT(ntrailer::plot_command({"py", "d"}, "r", o),
+              ElementsAre("py", "-m", "ntrailer.plot", "r", "--format", "pdf", "--no-animation",
+                          "--quiet"));
+}
+
+TEST(PlotCommand, RejectsUnknownAndEmptyFormats) {
+  PlotOptions o;
+  o.formats = {"png", "gif"};
+  try {
+    ntrailer::plot_command({"py", "d"}, "r", o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "format 'gif': must be one of png, svg, pdf");
+  }
+  o.formats.clear();
+  EXPECT_THROW(ntrailer::plot_command({"py", "d"}, "r", o), std::invalid_argument);
+}
+
+TEST(CheckRunDir, NamesTheMissingFile) {
+  const fs::path d = fresh_dir("check");
+  try {
+    ntrailer::check_run_dir((d / "nowhere").string());
+    FAIL() << "no exception";
+  } catch (const ntrailer::RunDirError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (d / "nowhere").string() + ": not a run directory (no such directory)");
+  }
+  touch(d / "summary.json", "{}");
+  try {
+    ntrailer::check_run_dir(d.string());
+    FAIL() << "no exception";
+  } catch (const ntrailer::RunDirError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (d / "trajectory.csv").string() +
+                  ": missing (run `ntrailer simulate SCENARIO -o DIR` first)");
+  }
+  touch(d / "trajectory.csv", "t,status\n");
+  EXPECT_NO_THROW(ntrailer::check_run_dir(d.string()));
+}
+
+TEST(RenderRun, SpawnsWithoutAShellAndReturnsTheExitStatus) {
+  // A stand-in interpreter: records its arguments and PYTHONPATH, exits 3.
+  const fs::path d = fresh_dir("spawn");
+  const fs::path fake = d / "python";
+  touch(fake,
+        "#!/bin/sh\nprintf '%s\\n' \"$@\" > \"$3/args.txt\"\n"
+        "printf '%s' \"$PYTHONPATH\" > \"$3/path.txt\"\nexit 3\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const fs::path run = d / "a run; $(echo no)";
+  fs::create_directories(run);
+  touch(run / "trajectory.csv");
+  touch(run / "summary.json");
+  setenv("PYTHONPATH", "/elsewhere", 1);
+  const int rc = ntrailer::render_run(run.string(), PlotOptions{}, {fake.string(), "/pkg"});
+  unsetenv("PYTHONPATH");
+  EXPECT_EQ(rc, 3);
+  EXPECT_EQ(read(run / "args.txt"), "-m\nntrailer.plot\n" + run.string() + "\n--format\npng,svg\n");
+  EXPECT_EQ(read(run / "path.txt"), "/pkg:/elsewhere");
+}
+
+TEST(RenderRun, ChecksTheRunDirectoryBeforeSpawning) {
+  const fs::path d = fresh_dir("nospawn");
+  EXPECT_THROW(ntrailer::render_run(d.string(), PlotOptions{}, {"/nonexistent/python", "/pkg"}),
+               ntrailer::RunDirError);
+}
+
+TEST(RenderRun, ReportsAnInterpreterThatCannotStart) {
+  const fs::path d = fresh_dir("noexe");
+  touch(d / "trajectory.csv");
+  touch(d / "summary.json");
+  try {
+    ntrailer::render_run(d.string(), PlotOptions{}, {"/nonexistent/python", "/pkg"});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "cannot start /nonexistent/python: No such file or directory");
+  }
+}
+
+TEST(DefaultPlotter, FindsThePackageOfTheSourceTree) {
+  unsetenv("NTRAILER_PYTHON");
+  const Plotter p = ntrailer::default_plotter();
+  EXPECT_THAT(p.python, StartsWith("/"));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(p.package_dir) / "ntrailer/plot/__main__.py"))
+      << p.package_dir;
+  setenv("NTRAILER_PYTHON", "/opt/py/bin/python3", 1);
+  EXPECT_EQ(ntrailer::default_plotter().python, "/opt/py/bin/python3");
+  unsetenv("NTRAILER_PYTHON");
+}

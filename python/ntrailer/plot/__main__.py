@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .figures import DEFAULT_SNAPSHOTS, FORMATS
+from .figures import DEFAULT_SNAPSHOTS, DPI, FORMATS
 from .run_data import RunDirError
 
 EXIT_BAD_INPUT = 2
@@ -36,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-figures", action="store_true", help="only animation.html")
     ap.add_argument("--snapshots", type=int, default=DEFAULT_SNAPSHOTS,
                     help=f"later instants drawn on the task-space plot (default {DEFAULT_SNAPSHOTS})")
+    ap.add_argument("--dpi", type=float, default=DPI,
+                    help=f"resolution of raster figures (default {DPI:g})")
     ap.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     try:
         args = ap.parse_args(argv)
@@ -52,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     from .figures import render_figures
 
     out = args.output or args.run_dir
-    paths = [] if args.no_figures else render_figures(run, out, args.format, args.snapshots)
+    paths = [] if args.no_figures else render_figures(run, out, args.format, args.snapshots, args.dpi)
     if not args.no_animation:
         from .animation import write_animation
 

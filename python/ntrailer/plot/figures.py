@@ -309,14 +309,14 @@ def time_plots_figure(run: Run) -> Figure:
     return fig
 
 
-def save(fig: Figure, stem: str, formats=("png", "svg")) -> list[str]:
-    """Writes `fig` as stem.<format> for each format; returns the paths."""
+def save(fig: Figure, stem: str, formats=("png", "svg"), dpi: float = DPI) -> list[str]:
+    """Writes `fig` as stem.<format> for each format (rasters at `dpi`); returns the paths."""
     paths = []
     for fmt in formats:
         if fmt not in FORMATS:
             raise ValueError(f"format '{fmt}': must be one of {', '.join(FORMATS)}")
         path = f"{stem}.{fmt}"
-        fig.savefig(path, format=fmt, dpi=DPI, metadata=_metadata(fmt))
+        fig.savefig(path, format=fmt, dpi=dpi, metadata=_metadata(fmt))
         paths.append(path)
     return paths
 
@@ -331,7 +331,7 @@ def _metadata(fmt: str) -> dict:
 
 
 def render_figures(run: Run, out_dir: str, formats=("png", "svg"),
-                   snapshots: int = DEFAULT_SNAPSHOTS) -> list[str]:
+                   snapshots: int = DEFAULT_SNAPSHOTS, dpi: float = DPI) -> list[str]:
     """Both figures of a run into out_dir; returns the paths written."""
     os.makedirs(out_dir, exist_ok=True)
     paths = []
@@ -339,7 +339,7 @@ def render_figures(run: Run, out_dir: str, formats=("png", "svg"),
                        (TIME_PLOTS, lambda: time_plots_figure(run))):
         fig = make()
         try:
-            paths += save(fig, os.path.join(out_dir, stem), formats)
+            paths += save(fig, os.path.join(out_dir, stem), formats, dpi)
         finally:
             plt.close(fig)
     return paths

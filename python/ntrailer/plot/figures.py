@@ -208,7 +208,12 @@ def _exact_equal_scale(ax) -> None:
 
 def _freeze_layout(fig: Figure) -> None:
     """Lays the figure out once and keeps that layout, so that the equal aspect is applied to the
-    final axes box and ax.transData maps data to the very pixels of every saved file."""
+    final axes box and ax.transData maps data to the very pixels of every saved file. The data
+    artists stay out of the layout: they are inside the axes, and measuring thousands of points
+    is most of the layout's cost."""
+    for ax in fig.axes:
+        for a in (*ax.lines, *ax.patches, *ax.collections, *ax.texts):
+            a.set_in_layout(False)
     fig.get_layout_engine().execute(fig)
     fig.set_layout_engine("none")
     for ax in fig.axes:
@@ -306,6 +311,7 @@ def time_plots_figure(run: Run) -> Figure:
         ax.set_xlabel("t [s]")
         ax.xaxis.set_tick_params(labelbottom=True)
     fig.suptitle(_title(run), fontsize=10)
+    _freeze_layout(fig)
     return fig
 
 
@@ -316,7 +322,8 @@ def save(fig: Figure, stem: str, formats=("png", "svg"), dpi: float = DPI) -> li
         if fmt not in FORMATS:
             raise ValueError(f"format '{fmt}': must be one of {', '.join(FORMATS)}")
         path = f"{stem}.{fmt}"
-        fig.savefig(path, format=fmt, dpi=dpi, metadata=_metadata(fmt))
+        with plt.rc_context({"svg.hashsalt": "ntrailer"}):  # stable ids: same run, same SVG
+            fig.savefig(path, format=fmt, dpi=dpi, metadata=_metadata(fmt))
         paths.append(path)
     return paths
 

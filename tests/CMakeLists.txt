@@ -15,11 +15,12 @@ endfunction()
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 ntrailer_add_gtest(test_plotting unit/test_plotting.cpp)
 
-# Figures and animation: runs of every paper scenario (plus a 20-trailer vehicle) made once,
+# Figures and animation: runs of every paper scenario (plus 1- and 20-trailer vehicles) made once,
 # then the Python renderer checked with pytest and animation.html played in headless Chromium.
 if(TARGET ntrailer_cli)
   set(plot_runs_dir ${CMAKE_CURRENT_BINARY_DIR}/plot-runs)
-  set(plot_scenarios ${NTRAILER_SCENARIOS} ${CMAKE_CURRENT_SOURCE_DIR}/data/n20-set-point.yaml)
+  set(plot_scenarios ${NTRAILER_SCENARIOS} ${CMAKE_CURRENT_SOURCE_DIR}/data/n1-tracking.yaml
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/n20-set-point.yaml)
   add_test(NAME plot_runs_setup
            COMMAND ${CMAKE_COMMAND} -DNTRAILER=$<TARGET_FILE:ntrailer_cli> -DOUT_DIR=${plot_runs_dir}
                    "-DSCENARIOS=${plot_scenarios}" -P ${CMAKE_CURRENT_SOURCE_DIR}/make_runs.cmake)

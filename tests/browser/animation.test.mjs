@@ -157,6 +157,39 @@ for (const file of pages) {
       if (shots) await page.screenshot({ path: path.join(shots, `${name}-middle.png`) });
     });
 
+    test("a folded joint's hitch turns red", async (t) => {
+      const fold = info.folding_angle;
+      let hit = null;
+      for (let f = 0; f < data.t.length && !hit; ++f)
+        for (let i = 1; i <= info.trailers; ++i)
+          if (Math.abs(pose(f, i - 1)[0] - pose(f, i)[0]) > fold + 0.05) { hit = { f, i }; break; }
+      if (!hit) {
+        t.skip("this run never folds");
+        return;
+      }
+      await page.evaluate((tt) => window.ntrailerPlayer.seek(tt), data.t[hit.f]);
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+      const [th, x, y] = pose(hit.f, hit.i);
+      const L = data.shapes[hit.i].find((sh) => sh.role === "hitch").points[0][0];
+      const red = await page.evaluate(([hx, hy]) => {
+        const cv = document.getElementById("scene");
+        const k = cv.width / cv.getBoundingClientRect().width;
+        const [cx, cy] = window.ntrailerPlayer.toScreen(hx, hy);
+        const R = Math.round(3 * k);
+        const copy = document.createElement("canvas");
+        copy.width = copy.height = 2 * R + 1;
+        const cc = copy.getContext("2d", { willReadFrequently: true });
+        cc.drawImage(cv, Math.round(cx * k) - R, Math.round(cy * k) - R, 2 * R + 1, 2 * R + 1,
+                     0, 0, 2 * R + 1, 2 * R + 1);
+        const img = cc.getImageData(0, 0, 2 * R + 1, 2 * R + 1).data;
+        let n = 0;
+        for (let j = 0; j < img.length; j += 4) if (img[j] > 180 && img[j + 1] < 90 && img[j + 2] < 90) n += 1;
+        return n;
+      }, [x + L * Math.cos(th), y + L * Math.sin(th)]);
+      assert.ok(red > 3, `joint ${hit.i} folded at t = ${data.t[hit.f]} but its hitch is not red`);
+      assert.match(await page.textContent("#readout"), /FOLDED/);
+    });
+
     test("keyboard: End and Home, arrows step", async () => {
       await page.click("#scene"); // focus leaves the form controls
       await page.keyboard.press("End");

@@ -10,7 +10,7 @@ from ntrailer.plot.run_data import load_run
 
 PAPER_SCENARIOS = ["e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"]
 HERE = os.path.dirname(os.path.abspath(__file__))
-N20_SCENARIO = os.path.join(HERE, "..", "data", "n20-set-point.yaml")
+EXTRA_SCENARIOS = [os.path.join(HERE, "..", "data", f) for f in ("n1-tracking.yaml", "n20-set-point.yaml")]
 
 
 def ntrailer_bin() -> str:
@@ -26,7 +26,7 @@ def runs_dir(tmp_path_factory) -> str:
     if d and os.path.isfile(os.path.join(d, "e4", "summary.json")):
         return d
     d = str(tmp_path_factory.mktemp("runs"))
-    for s in PAPER_SCENARIOS + [N20_SCENARIO]:
+    for s in PAPER_SCENARIOS + EXTRA_SCENARIOS:
         name = os.path.splitext(os.path.basename(s))[0]
         subprocess.run([ntrailer_bin(), "simulate", s, "-o", os.path.join(d, name), "-q"],
                        check=True)

@@ -29,7 +29,7 @@ def test_page_is_self_contained(load, name):
     assert "{{" not in text.split('id="ntrailer-data"')[0], "a template placeholder was left"
 
 
-@pytest.mark.parametrize("name", ["e2c", "e4", "n20-set-point"])
+@pytest.mark.parametrize("name", ["e2c", "e4", "n1-tracking", "n20-set-point"])
 def test_page_data_matches_the_run(load, name):
     run = load(name)
     d = page_data(animation.animation_html(run))

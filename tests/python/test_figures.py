@@ -16,7 +16,7 @@ from ntrailer.plot.geometry import place, segment_templates
 
 from conftest import PAPER_SCENARIOS
 
-ALL_RUNS = PAPER_SCENARIOS + ["n20-set-point"]
+ALL_RUNS = PAPER_SCENARIOS + ["n1-tracking", "n20-set-point"]
 #: Runs also saved as SVG (every run as PNG): one set-point, one tracking; SVG costs as much again.
 SVG_RUNS = {"e2a", "e4"}
 

@@ -201,7 +201,9 @@
     ctx.fill();
   }
 
-  function drawVehicle(ctx, poses, color, fillAlpha) {
+  const fold = info.folding_angle === null || info.folding_angle === undefined
+    ? Infinity : info.folding_angle;
+  function drawVehicle(ctx, poses, color, fillAlpha, foldMark) {
     for (let i = 0; i < S; ++i) {
       const th = poses[3 * i];
       const px = poses[3 * i + 1];
@@ -240,11 +242,16 @@
           ctx.lineTo(X(pts[1]), Y(pts[1]));
           ctx.stroke();
         } else if (sh.kind === "circle") {
+          // a hitch is white; red and large enough to see at any zoom while its joint is folded
+          // (|beta_i| > folding angle)
+          const folded = sh.role === "hitch" && foldMark && i >= 1 &&
+            Math.abs(poses[3 * (i - 1)] - poses[3 * i]) > fold;
+          const rad = Math.max(folded ? 5 : 2, sh.radius * view.scale);
           ctx.beginPath();
-          ctx.arc(X(pts[0]), Y(pts[0]), Math.max(2, sh.radius * view.scale), 0, 2 * Math.PI);
-          ctx.fillStyle = sh.role === "hitch" ? "#fff" : color;
+          ctx.arc(X(pts[0]), Y(pts[0]), rad, 0, 2 * Math.PI);
+          ctx.fillStyle = folded ? C.limit : sh.role === "hitch" ? "#fff" : color;
           ctx.fill();
-          ctx.strokeStyle = color;
+          ctx.strokeStyle = folded ? C.limit : color;
           ctx.lineWidth = 1.3;
           ctx.stroke();
         }
@@ -280,7 +287,7 @@
       sctx.arc(sx(x), sy(y), 5, 0, 2 * Math.PI);
       sctx.fill();
     }
-    drawVehicle(sctx, posesAt(cur), C.vehicle, 0.18);
+    drawVehicle(sctx, posesAt(cur), C.vehicle, 0.18, true);
   }
 
   // ---- readout --------------------------------------------------------------------------------
@@ -304,7 +311,7 @@
       `t        ${cur.toFixed(2)} s\n` +
       `e        [${e.map((v) => v.toFixed(3)).join(", ")}]\n` +
       `ω0, v0   ${w0.toFixed(3)} rad/s, ${v0.toFixed(3)} m/s` + (v0 < 0 ? " (reverse)" : "") + "\n" +
-      `max|β|   ${worst.toFixed(3)} rad (joint ${wi})\n` +
+      `max|β|   ${worst.toFixed(3)} rad (joint ${wi})${worst > fold ? " FOLDED" : ""}\n` +
       `status   ${statusNames[st] || st}`;
   }
 

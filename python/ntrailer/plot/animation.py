@@ -156,6 +156,7 @@ def animation_data(run: Run, max_frames: int | None = None) -> dict:
         "convergence_time": s.get("convergence_time"),
         "tractor_reversals": s.get("tractor_reversals"),
         "folded": s.get("folded"),
+        "folding_angle": s.get("folding_angle"),
         "max_abs_beta": s.get("max_abs_beta"),
         "omega_0_max": run.limit("omega_0_max"),
         "v_0_max": run.limit("v_0_max"),

@@ -28,7 +28,7 @@ if(TARGET ntrailer_cli)
 
   add_test(NAME python_figures
            COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/plot)
   set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
 

@@ -129,16 +129,16 @@
       ctx.moveTo(sx(x), 0);
       ctx.lineTo(sx(x), H);
       ctx.stroke();
-      ctx.fillText(fmtTick(x, step), sx(x) + 3, H - 5);
+      if (sx(x) < W - 60) ctx.fillText(fmtTick(x, step), sx(x) + 3, H - 5); // clear of "x [m]"
     }
     for (let y = Math.ceil(ya / step) * step; y <= yb; y += step) {
       ctx.beginPath();
       ctx.moveTo(0, sy(y));
       ctx.lineTo(W, sy(y));
       ctx.stroke();
-      ctx.fillText(fmtTick(y, step), 4, sy(y) - 3);
+      if (sy(y) > 30) ctx.fillText(fmtTick(y, step), 4, sy(y) - 3); // clear of "y [m]"
     }
-    ctx.fillText("x [m]", W - 40, H - 18);
+    ctx.fillText("x [m]", W - 40, H - 5);
     ctx.fillText("y [m]", 4, 14);
     // scale bar
     ctx.strokeStyle = "#444";

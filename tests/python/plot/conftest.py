@@ -7,17 +7,7 @@ import subprocess
 import pytest
 
 from ntrailer.plot.run_data import load_run
-
-PAPER_SCENARIOS = ["e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"]
-HERE = os.path.dirname(os.path.abspath(__file__))
-EXTRA_SCENARIOS = [os.path.join(HERE, "..", "data", f) for f in ("n1-tracking.yaml", "n20-set-point.yaml")]
-
-
-def ntrailer_bin() -> str:
-    path = os.environ.get("NTRAILER_BIN")
-    if not path or not os.access(path, os.X_OK):
-        pytest.fail("NTRAILER_BIN must name the built ntrailer tool (ctest sets it)")
-    return path
+from plot_runs import EXTRA_SCENARIOS, PAPER_SCENARIOS, ntrailer_bin
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ import pytest
 from ntrailer.plot.__main__ import main
 from ntrailer.plot.run_data import RunDirError, load_run
 
-from conftest import ntrailer_bin
+from plot_runs import ntrailer_bin
 
 
 def run_tool(*args):

@@ -14,7 +14,7 @@ import pytest
 from ntrailer.plot import figures
 from ntrailer.plot.geometry import place, segment_templates
 
-from conftest import PAPER_SCENARIOS
+from plot_runs import PAPER_SCENARIOS
 
 ALL_RUNS = PAPER_SCENARIOS + ["n1-tracking", "n20-set-point"]
 #: Runs also saved as SVG (every run as PNG): one set-point, one tracking; SVG costs as much again.

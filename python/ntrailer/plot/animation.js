@@ -178,6 +178,22 @@
     polyline(ctx, pathX, pathY);
     ctx.globalAlpha = 1;
     ctx.setLineDash([]);
+    // tractor reversals: diamonds on the tractor's path
+    ctx.strokeStyle = C.tractor_path;
+    ctx.fillStyle = "#fff";
+    ctx.lineWidth = 1.5;
+    for (let k = 0; k < D.reversals.x.length; ++k) {
+      const X = sx(D.reversals.x[k]);
+      const Y = sy(D.reversals.y[k]);
+      ctx.beginPath();
+      ctx.moveTo(X, Y - 5);
+      ctx.lineTo(X + 4, Y);
+      ctx.lineTo(X, Y + 5);
+      ctx.lineTo(X - 4, Y);
+      ctx.closePath();
+      ctx.fill();
+      ctx.stroke();
+    }
   }
   function arrow(ctx, a, color) {
     const x0 = sx(a[0]);
@@ -625,7 +641,7 @@
   $("legend").innerHTML =
     key(C.reference, D.reference.kind === "path" ? "reference path" : "reference posture", D.reference.kind === "path") +
     key(C.path, `guidance point (trailer ${N})`, false) +
-    key(C.tractor_path, "tractor path", true) +
+    key(C.tractor_path, `tractor path (◇ ${D.reversals.x.length} reversals)`, true) +
     key(C.initial, "initial configuration q(0)", false);
 
   // ---- go -------------------------------------------------------------------------------------

@@ -19,7 +19,7 @@ from importlib import resources
 import numpy as np
 
 from .figures import (FINAL_COLOR, INITIAL_COLOR, LIMIT_COLOR, PATH_COLOR, REFERENCE_COLOR,
-                      TRACTOR_PATH_COLOR, dock_mark)
+                      TRACTOR_PATH_COLOR, dock_mark, reversal_rows)
 from .geometry import segment_templates, vehicle_extent
 from .run_data import Run
 
@@ -164,6 +164,7 @@ def animation_data(run: Run, max_frames: int | None = None) -> dict:
         "wheel_base": run.wheel_base,
     }
     status = [STATUS_CODES.get(run.status[r], 0) for r in rows]
+    rev = reversal_rows(run)
     return {
         "info": info,
         "colors": {"initial": INITIAL_COLOR, "reference": REFERENCE_COLOR, "path": PATH_COLOR,
@@ -175,6 +176,7 @@ def animation_data(run: Run, max_frames: int | None = None) -> dict:
         "pose": _r(sel.reshape(len(rows), -1).ravel()),
         "tractor": {"x": _r(sel[:, 0, 1]), "y": _r(sel[:, 0, 2])},
         "status": status,
+        "reversals": {"t": _r(t[rev], 4), "x": _r(poses[rev, 0, 1]), "y": _r(poses[rev, 0, 2])},
         "reference": ref,
         "plots": _plots(run),
     }

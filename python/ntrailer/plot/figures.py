@@ -84,6 +84,21 @@ def dock_mark(run: Run, theta: float, x: float, y: float) -> dict[str, np.ndarra
     return {"bar": bar, "arrow": arrow}
 
 
+#: Minimum |v_0| [m/s] for an instant to count in a reversal (kReversalSpeedThreshold, run.hpp).
+REVERSAL_SPEED_THRESHOLD = 1e-4
+
+
+def reversal_rows(run: Run) -> np.ndarray:
+    """Rows at which the tractor's v_0 changes sign, instants with |v_0| <= the threshold left
+    out (the rule of summary.json's tractor_reversals)."""
+    v0 = run.col("v_0")
+    moving = np.flatnonzero(np.abs(v0) > REVERSAL_SPEED_THRESHOLD)
+    if len(moving) < 2:
+        return np.array([], dtype=int)
+    sign = np.sign(v0[moving])
+    return moving[1:][sign[1:] != sign[:-1]]
+
+
 def snapshot_rows(run: Run, count: int = DEFAULT_SNAPSHOTS) -> list[int]:
     """Rows of `count` later instants, evenly spaced along the tractor's travelled distance (so
     that they fall where the vehicle moves), the last one the final instant."""
@@ -143,6 +158,14 @@ def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     ax.plot(xN, yN, "--", color=PATH_COLOR, lw=1.4, zorder=8.5)
     handles.append(Line2D([], [], color=PATH_COLOR, ls="--",
                           label=f"guidance point (trailer {run.n}) path"))
+
+    # tractor reversals: where v_0 changes sign (counted as the library counts them)
+    rev = reversal_rows(run)
+    if run.n and len(rev):
+        ax.plot(run.col("x_0")[rev], run.col("y_0")[rev], "D", ms=4.5, mfc="white",
+                mec=TRACTOR_PATH_COLOR, mew=1.2, zorder=8.6, linestyle="none")
+        handles.append(Line2D([], [], marker="D", ms=4.5, mfc="white", mec=TRACTOR_PATH_COLOR,
+                              ls="none", label=f"tractor reversals ({len(rev)})"))
 
     # vehicle: later instants, the final one darker, then q(0) on top
     rows = snapshot_rows(run, snapshots)

@@ -52,6 +52,7 @@ def test_page_data_matches_the_run(load, name):
     else:
         assert d["reference"]["kind"] == "set_point"
         assert d["reference"]["posture"] == pytest.approx(list(run.set_point))
+    assert len(d["reversals"]["t"]) == run.summary["tractor_reversals"]
     titles = [p["title"] for p in d["plots"]]
     assert len(titles) == (7 if run.tracking else 5)
     # beta_1..beta_N, each decimated within budget and keeping its extremes

@@ -201,6 +201,21 @@ def test_guidance_path_is_blue_along_the_last_trailer(rendered):
     assert hits.mean() >= 0.8, f"blue found at {hits.mean():.0%} of the path samples"
 
 
+def test_tractor_reversals_are_marked_as_the_summary_counts_them(rendered):
+    run = rendered.run
+    rows = figures.reversal_rows(run)
+    assert len(rows) == run.summary["tractor_reversals"]
+    v0 = run.col("v_0")
+    for r in rows:  # each is the first instant of motion the other way
+        assert abs(v0[r]) > figures.REVERSAL_SPEED_THRESHOLD
+    markers = [ln for ln in rendered.task.axes[0].get_lines() if ln.get_marker() == "D"]
+    if len(rows):
+        assert len(markers) == 1
+        np.testing.assert_array_equal(markers[0].get_xdata(), run.col("x_0")[rows])
+    else:
+        assert not markers
+
+
 def test_axes_have_equal_scale(rendered):
     ax = rendered.task.axes[0]
     (x0, y0), (x1, y1) = ax.transData.transform([[0.0, 0.0], [1.0, 1.0]])

@@ -87,7 +87,8 @@
     const d = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
     return v.toFixed(Math.min(d + (step * Math.pow(10, d) % 1 ? 1 : 0), 4));
   }
-  function polyline(ctx, xs, ys, n) {
+  // the path of the first n points (all by default); stroked unless `open`
+  function polyline(ctx, xs, ys, n, open) {
     ctx.beginPath();
     const m = n === undefined ? xs.length : n;
     for (let k = 0; k < m; ++k) {
@@ -96,7 +97,7 @@
       if (k === 0) ctx.moveTo(X, Y);
       else ctx.lineTo(X, Y);
     }
-    ctx.stroke();
+    if (!open) ctx.stroke();
   }
   // the guidance point's path, from the frames
   const pathX = new Float64Array(F);
@@ -290,7 +291,7 @@
     if ($("trail").checked) {
       sctx.strokeStyle = C.path;
       sctx.lineWidth = 2;
-      polyline(sctx, pathX, pathY, fi + 1);
+      polyline(sctx, pathX, pathY, fi + 1, true);
       const tp = posesAt(cur);
       sctx.lineTo(sx(tp[3 * N + 1]), sy(tp[3 * N + 2]));
       sctx.stroke();

@@ -9,6 +9,15 @@ option(NTRAILER_BUILD_BENCHMARKS "Build the Google Benchmark suites" ${NTRAILER_
 option(NTRAILER_BUILD_EXAMPLES "Build the examples" ${NTRAILER_TOP_LEVEL})
 option(NTRAILER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
+# Python bindings: on by default when top-level and pybind11 (pybind11-dev) is found.
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+set(ntrailer_python_default OFF)
+if(NTRAILER_TOP_LEVEL AND pybind11_FOUND)
+  set(ntrailer_python_default ON)
+endif()
+option(NTRAILER_BUILD_PYTHON "Build the Python module ntrailer._ntrailer" ${ntrailer_python_default})
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -77,6 +86,11 @@ set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
 if(NTRAILER_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/ntrailer)
+endif()
+
+if(NTRAILER_BUILD_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
 endif()
 
 if(NTRAILER_BUILD_TESTS)

@@ -1,0 +1,29 @@
+# The Python package `ntrailer`: the compiled module ntrailer._ntrailer plus the pure-Python
+# sources of python/ntrailer/, assembled in ${PROJECT_BINARY_DIR}/python so that
+#   PYTHONPATH=build/<preset>/python /usr/bin/python3 -c "import ntrailer"
+# works straight after the normal build. setup.py drives the same target for pip.
+pybind11_add_module(_ntrailer MODULE src/module.cpp)
+target_link_libraries(_ntrailer PRIVATE ntrailer::ntrailer ntrailer_warnings)
+set(NTRAILER_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
+set_target_properties(_ntrailer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NTRAILER_PYTHON_DIR}/ntrailer)
+
+# Pure-Python files (including subpackages such as ntrailer.plot), stubs and py.typed, copied
+# next to the module whenever one changes or appears.
+file(GLOB_RECURSE ntrailer_py_sources CONFIGURE_DEPENDS
+     RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/*.py ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/py.typed)
+set(ntrailer_py_outputs "")
+foreach(f IN LISTS ntrailer_py_sources)
+  if(f MATCHES "__pycache__")
+    continue()
+  endif()
+  add_custom_command(
+    OUTPUT ${NTRAILER_PYTHON_DIR}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${f}
+            ${NTRAILER_PYTHON_DIR}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f} VERBATIM)
+  list(APPEND ntrailer_py_outputs ${NTRAILER_PYTHON_DIR}/${f})
+endforeach()
+add_custom_target(ntrailer_python_sources ALL DEPENDS ${ntrailer_py_outputs})
+add_dependencies(_ntrailer ntrailer_python_sources)

@@ -2,8 +2,12 @@
 # sources of python/ntrailer/, assembled in ${PROJECT_BINARY_DIR}/python so that
 #   PYTHONPATH=build/<preset>/python /usr/bin/python3 -c "import ntrailer"
 # works straight after the normal build. setup.py drives the same target for pip.
-pybind11_add_module(_ntrailer MODULE src/module.cpp)
+# NO_EXTRAS: no LTO, which tripled the build time for no measurable gain in a shell.
+pybind11_add_module(_ntrailer MODULE NO_EXTRAS src/module.cpp)
 target_link_libraries(_ntrailer PRIVATE ntrailer::ntrailer ntrailer_warnings)
+# GCC 12 reports a false -Wmaybe-uninitialized inside pybind11 2.10's Eigen caster
+# (pybind11/eigen/matrix.h, a fixed-size vector assigned from its own temporary).
+target_compile_options(_ntrailer PRIVATE -Wno-maybe-uninitialized)
 set(NTRAILER_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 set_target_properties(_ntrailer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NTRAILER_PYTHON_DIR}/ntrailer)
 

@@ -13,3 +13,7 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+
+if(NTRAILER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,17 @@
+# The Python module's tests: pytest under Debian's interpreter (the one pybind11 built for),
+# one ctest test per file, against the module assembled in the build tree.
+set(ntrailer_pytest_env
+    "PYTHONPATH=${NTRAILER_PYTHON_DIR}"
+    "NTRAILER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "MPLBACKEND=Agg"
+    "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET ntrailer_cli)
+  list(APPEND ntrailer_pytest_env "NTRAILER_CLI=$<TARGET_FILE:ntrailer_cli>")
+endif()
+foreach(name api cli_parity errors leaks package)
+  add_test(NAME python_${name}
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${ntrailer_pytest_env}" TIMEOUT 120)
+endforeach()

@@ -1,0 +1,157 @@
+"""The step-by-step API: enums, kinematics helpers, references and the controller, each checked
+against a property it must have."""
+import math
+
+import numpy as np
+import pytest
+
+import ntrailer as nt
+
+
+@pytest.fixture
+def vehicle():
+    return nt.Vehicle(nt.TractorParams(max_wheel_speed=10.0),
+                      [nt.TrailerParams(0.229, 0.048), nt.TrailerParams(0.229, -0.048),
+                       nt.TrailerParams(0.2, 0.032)])
+
+
+def test_enums_are_python_int_enums():
+    import enum
+    assert issubclass(nt.ControlStatus, enum.IntEnum)
+    assert [s.name for s in nt.ControlStatus] == [
+        "ok", "goal_reached", "invalid_input", "numerical_failure"]
+    assert nt.ControlStatus(1) is nt.ControlStatus.goal_reached
+    assert [t.name for t in nt.Task] == ["set_point", "tracking"]
+    assert nt.ControllerParams(task="tracking").task is nt.Task.tracking
+    assert nt.ControllerParams(task=nt.Task.tracking).vfo.task is nt.Task.tracking
+
+
+def test_vehicle_properties(vehicle):
+    assert vehicle.trailer_count == 3
+    assert np.array_equal(vehicle.hitch_offsets, [0.048, -0.048, 0.032])
+    assert vehicle.trailers[2].length == 0.2
+    # Eq. 41: |omega_0| <= 2 r / b omega_w,max, |v_0| <= r omega_w,max.
+    assert vehicle.max_angular_velocity == pytest.approx(2 * 0.0293 / 0.15 * 10.0)
+    assert vehicle.max_linear_velocity == pytest.approx(0.293)
+    assert math.isinf(nt.Vehicle(nt.TractorParams(), [nt.TrailerParams()]).max_linear_velocity)
+
+
+def test_joint_matrices_are_inverse(vehicle):
+    # Eq. 8-9: J_i^-1 J_i = I for every beta since L_hi != 0.
+    for t in vehicle.trailers:
+        for beta in (-2.0, -0.3, 0.0, 0.7, 3.0):
+            J = nt.joint_matrix(t, beta)
+            assert J.shape == (2, 2)
+            assert np.allclose(nt.inverse_joint_matrix(t, beta) @ J, np.eye(2), atol=1e-14)
+
+
+def test_propagation_round_trip(vehicle):
+    beta = np.array([0.3, -0.5, 0.2])
+    u0 = np.array([0.4, -0.05])
+    uN = nt.propagate_from_tractor(vehicle, beta, u0)
+    # Eq. 11 is the product J_3 J_2 J_1 u_0 ...
+    J = np.eye(2)
+    for t, b in zip(vehicle.trailers, beta):
+        J = nt.joint_matrix(t, b) @ J
+    assert np.allclose(uN, J @ u0, atol=1e-15)
+    # ... and Eq. 12 undoes it.
+    assert np.allclose(nt.propagate_from_last_trailer(vehicle, beta, uN), u0, atol=1e-15)
+
+
+def test_state_derivative_matches_the_segment_geometry(vehicle):
+    # theta_N' and (x_N, y_N)' of Eq. 10 are omega_N and v_N g(theta_N) for u_N of Eq. 11;
+    # beta_i' = omega_(i-1) - omega_i, so the tractor's theta_0' = sum(beta') + theta_N' = omega_0.
+    q = np.array([0.3, -0.5, 0.2, 1.0, 0.5, -0.2])
+    u0 = np.array([0.4, -0.05])
+    qdot = nt.state_derivative(vehicle, q, u0)
+    omega_N, v_N = nt.propagate_from_tractor(vehicle, q[:3], u0)
+    assert qdot[3] == pytest.approx(omega_N, abs=1e-15)
+    assert qdot[4:] == pytest.approx([v_N * math.cos(1.0), v_N * math.sin(1.0)], abs=1e-15)
+    assert qdot[:4].sum() == pytest.approx(u0[0], abs=1e-15)
+    # RK4 over a short step agrees with the derivative to O(h^2).
+    h = 1e-4
+    q1 = nt.rk4_step(vehicle, q, u0, h)
+    assert np.allclose((q1 - q) / h, qdot, atol=1e-5)
+    assert np.array_equal(q, [0.3, -0.5, 0.2, 1.0, 0.5, -0.2])  # argument untouched
+    assert np.array_equal(nt.rk4_step(vehicle, q, u0, h, 2), nt.rk4_step(vehicle, q1, u0, h))
+
+
+def test_segment_poses_chain(vehicle):
+    q = np.array([0.3, -0.5, 0.2, 1.0, 0.5, -0.2])
+    poses = nt.segment_poses(vehicle, q)
+    assert len(poses) == 4
+    assert (poses[3].posture.theta, poses[3].posture.x, poses[3].posture.y) == (1.0, 0.5, -0.2)
+    for i in range(1, 4):
+        t = vehicle.trailers[i - 1]
+        p, prev = poses[i], poses[i - 1]
+        # Fig. 1: H_i = P_i + L_i g(theta_i), P_(i-1) = H_i + L_hi g(theta_(i-1)),
+        # theta_(i-1) = theta_i + beta_i.
+        g = np.array([math.cos(p.posture.theta), math.sin(p.posture.theta)])
+        assert np.allclose(p.hitch, [p.posture.x, p.posture.y] + t.length * g, atol=1e-15)
+        assert prev.posture.theta == pytest.approx(p.posture.theta + q[i - 1])
+        g0 = np.array([math.cos(prev.posture.theta), math.sin(prev.posture.theta)])
+        assert np.allclose([prev.posture.x, prev.posture.y], p.hitch + t.hitch_offset * g0,
+                           atol=1e-15)
+
+
+def test_wheel_scaling_keeps_curvature():
+    t = nt.TractorParams(max_wheel_speed=5.0)
+    u = np.array([3.0, 0.4])
+    s = nt.scale_command(t, u)
+    assert s.saturated and 0 < s.scale < 1
+    assert max(abs(s.wheels.right), abs(s.wheels.left)) == pytest.approx(5.0)
+    assert s.command[0] / s.command[1] == pytest.approx(u[0] / u[1])
+    w = nt.wheel_speeds(t, s.command)
+    assert np.allclose(nt.tractor_velocity(t, w), s.command)
+
+
+def test_references():
+    assert nt.wrap_to_pi(math.pi) == pytest.approx(-math.pi)
+    e = nt.EllipseTrajectory(ax=0.6, ay=0.4, omega=0.1)
+    p = e.evaluate(0.0)
+    assert np.allclose(p.position, [0.6, 0.0]) and np.allclose(p.velocity, [0.0, 0.04])
+    # Eq. 15: v_Nr = sigma ||p'||.
+    assert nt.unicycle_velocity(p, -1.0)[1] == pytest.approx(-0.04)
+    s = nt.ReferenceSampler(e, -1.0)
+    table = s.sample_many(np.arange(0.0, 200.0, 0.01))
+    assert table.shape == (20000, 7)
+    # theta_Nr stays continuous over three laps (omega t = 20 rad): no jump of 2 pi, and it
+    # turns by about 20 rad in all.
+    assert np.max(np.abs(np.diff(table[:, 0]))) < 0.05
+    assert abs(table[-1, 0] - table[0, 0]) == pytest.approx(20.0, abs=0.5)
+    sp = nt.ReferenceSampler(nt.SetPoint(1.0, 2.0, 3.0), 1.0).sample(5.0)
+    assert tuple(sp.posture) == (1.0, 2.0, 3.0) and np.array_equal(sp.velocity, [0.0, 0.0])
+
+
+def test_controller_statuses(vehicle):
+    ctl = nt.CascadedVfoController(vehicle, nt.ControllerParams(sigma=-1.0))
+    goal = nt.ReferenceSample.set_point(0.0, 0.0, 0.0)
+    out = ctl.step(goal, nt.Posture(0.5, 1.0, 0.5), np.zeros(3))
+    assert out.status is nt.ControlStatus.ok
+    assert np.array_equal(out.error[1:], [-1.0, -0.5])
+    assert np.all(np.isfinite(out.command)) and np.any(out.command != 0)
+    assert ctl.memory.has_theta_a and ctl.memory.theta_a == out.theta_a
+    # Within delta (Eq. 43): stop.
+    out = ctl.step(goal, [0.0, 0.01, 0.0], [0.0, 0.0, 0.0])
+    assert out.status is nt.ControlStatus.goal_reached
+    assert np.array_equal(out.command, [0.0, 0.0])
+    # Non-finite measurement: zero command and a status, never NaN out.
+    out = ctl.step(goal, nt.Posture(float("nan"), 1.0, 0.5), np.zeros(3))
+    assert out.status is nt.ControlStatus.invalid_input
+    assert np.array_equal(out.command, [0.0, 0.0])
+    ctl.reset()
+    assert not ctl.memory.has_theta_a
+
+
+def test_scenario_objects():
+    sc = nt.load_scenario("e1a")
+    assert sc.name == "e1a" and sc.trailer_count == 3
+    assert sc.controller.task is nt.Task.set_point
+    assert sc.model_hitch_offsets == [-0.032, -0.032, -0.032]
+    assert sc.controller_model().hitch_offsets[0] == -0.032
+    assert sc.vehicle().hitch_offsets[0] == -0.008
+    assert isinstance(sc.reference, nt.SetPoint)
+    assert isinstance(nt.load_scenario("e4").reference, nt.LissajousTrajectory)
+    assert nt.load_scenario(sc) is not sc
+    b = {x.name: x for x in nt.builtin_scenarios()}
+    assert nt.parse_scenario(b["e3"].yaml).to_dict() == nt.load_scenario("e3").to_dict()

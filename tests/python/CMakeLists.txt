@@ -15,3 +15,10 @@ foreach(name api cli_parity errors leaks package)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${ntrailer_pytest_env}" TIMEOUT 120)
 endforeach()
+
+# pip install into a fresh venv, as the README says: a full rebuild, hence opt-in.
+option(NTRAILER_TEST_PIP_INSTALL "Test `pip install .` into a fresh venv (slow: rebuilds)" OFF)
+if(NTRAILER_TEST_PIP_INSTALL)
+  add_test(NAME python_pip_install COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-pip-install.sh)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900)
+endif()

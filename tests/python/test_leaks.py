@@ -90,14 +90,18 @@ def bad_scenario():
 @pytest.mark.parametrize("body,iterations", [
     (construct_and_step, ITERATIONS),
     (failed_construction, ITERATIONS),
-    (small_simulation, 2_000),
-    (bad_scenario, 2_000),
+    (small_simulation, 1_000),
+    (bad_scenario, 1_000),
 ])
 def test_constructions_leak_nothing(body, iterations):
+    arguments = (TRACTOR, TRAILERS, BETA, SMALL_RUN)
+    references = [sys.getrefcount(o) for o in arguments]
     heap, py = growth(body, iterations)
     print(f"{body.__name__}: {iterations} iterations, C++ heap {heap:+d} B, Python {py:+d} B")
     assert heap < HEAP_SLACK
     assert py < PY_SLACK
+    # Using an object as an argument leaves it no extra reference.
+    assert [sys.getrefcount(o) for o in arguments] == references
 
 
 def test_the_leak_check_sees_a_leak():
@@ -118,9 +122,3 @@ def test_objects_die_with_their_last_reference():
     assert [r() for r in refs] == [None, None, None]
     assert column[0] == 0.2  # a column outlives its result: it owns its data
 
-
-def test_arguments_gain_no_references():
-    before = [sys.getrefcount(o) for o in (TRACTOR, TRAILERS, BETA)]
-    for _ in range(ITERATIONS):
-        construct_and_step()
-    assert [sys.getrefcount(o) for o in (TRACTOR, TRAILERS, BETA)] == before

@@ -13,7 +13,6 @@ raises an ImportError that says how to build the module.
 try:
     from ._ntrailer import *  # noqa: F401,F403
     from ._ntrailer import __version__  # noqa: F401
-    from ._ntrailer import __doc__ as _core_doc  # noqa: F401
 except ImportError as _error:  # extension not built: keep the pure-Python subpackages usable
     _extension_error = _error
 

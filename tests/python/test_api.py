@@ -155,3 +155,16 @@ def test_scenario_objects():
     assert nt.load_scenario(sc) is not sc
     b = {x.name: x for x in nt.builtin_scenarios()}
     assert nt.parse_scenario(b["e3"].yaml).to_dict() == nt.load_scenario("e3").to_dict()
+
+
+def test_simulate_runs_in_threads():
+    # simulate() releases the GIL while the C++ loop runs; runs in threads stay independent.
+    from concurrent.futures import ThreadPoolExecutor
+    base = nt.load_scenario("e2a").to_dict()
+    etas = [0.3, 0.5, 0.7, 0.3]
+    scenarios = [{**base, "controller": {**base["controller"], "eta": e}} for e in etas]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        runs = list(pool.map(nt.simulate, scenarios))
+    assert np.array_equal(runs[0]["x_N"], runs[3]["x_N"])
+    assert np.array_equal(runs[1]["x_N"], nt.simulate(scenarios[1])["x_N"])
+    assert not np.array_equal(runs[0]["x_N"], runs[2]["x_N"])

@@ -11,15 +11,14 @@ target_compile_options(_ntrailer PRIVATE -Wno-maybe-uninitialized)
 set(NTRAILER_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 set_target_properties(_ntrailer PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NTRAILER_PYTHON_DIR}/ntrailer)
 
-# Pure-Python files (including subpackages such as ntrailer.plot), stubs and py.typed, copied
-# next to the module whenever one changes or appears.
+# Everything else under python/ntrailer (pure-Python sources and subpackages such as
+# ntrailer.plot with their data files, stubs, py.typed), copied next to the module whenever a
+# file changes or appears.
 file(GLOB_RECURSE ntrailer_py_sources CONFIGURE_DEPENDS
-     RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
-     ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/*.py ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/*.pyi
-     ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/py.typed)
+     RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/ntrailer/*)
 set(ntrailer_py_outputs "")
 foreach(f IN LISTS ntrailer_py_sources)
-  if(f MATCHES "__pycache__")
+  if(f MATCHES "__pycache__|\\.pyc$|\\.so$")
     continue()
   endif()
   add_custom_command(

@@ -15,5 +15,5 @@ endfunction()
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 
 if(NTRAILER_BUILD_PYTHON)
-  add_subdirectory(python)
+  add_subdirectory(bindings)
 endif()

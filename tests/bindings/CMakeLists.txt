@@ -1,5 +1,6 @@
-# The Python module's tests: pytest under Debian's interpreter (the one pybind11 built for),
-# one ctest test per file, against the module assembled in the build tree.
+# Tests of the compiled Python module (the pure-Python subpackages have tests of their own):
+# pytest under Debian's interpreter (the one pybind11 built for), one ctest test per file,
+# against the package assembled in the build tree.
 set(ntrailer_pytest_env
     "PYTHONPATH=${NTRAILER_PYTHON_DIR}"
     "NTRAILER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The compiled Python module's tests (pytest).
+if(NTRAILER_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()
+
 # ntrailer_add_gtest(NAME SOURCES...): a GoogleTest binary whose tests ctest lists one by one.
 function(ntrailer_add_gtest name)
   add_executable(${name} ${ARGN})
@@ -13,7 +18,3 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
-
-if(NTRAILER_BUILD_PYTHON)
-  add_subdirectory(bindings)
-endif()

@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import ntrailer as nt
 import ntrailer._ntrailer as core
 
@@ -78,3 +80,19 @@ def test_pure_python_part_imports_without_the_extension(tmp_path, source_dir):
     assert p.returncode == 0, p.stderr
     assert "ntrailer.simulate needs the compiled module ntrailer._ntrailer" in p.stdout
     assert "PYTHONPATH=build/release/python" in p.stdout
+
+
+def test_build_tree_package_holds_every_source_file(source_dir):
+    # The package next to the compiled module is python/ntrailer copied whole (subpackages and
+    # their data files included), so that one PYTHONPATH serves both.
+    package = Path(nt.__file__).parent
+    if "site-packages" in str(package):
+        pytest.skip("an installed package: setuptools chose its files")
+    sources = source_dir / "python" / "ntrailer"
+    wanted = {p.relative_to(sources) for p in sources.rglob("*")
+              if p.is_file() and "__pycache__" not in p.parts and p.suffix not in (".pyc", ".so")}
+    assert wanted, "no sources found"
+    missing = [str(p) for p in wanted if not (package / p).is_file()]
+    assert missing == []
+    stale = [str(p) for p in wanted if (package / p).read_bytes() != (sources / p).read_bytes()]
+    assert stale == []

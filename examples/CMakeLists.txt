@@ -11,7 +11,7 @@ foreach(ex IN LISTS ntrailer_examples)
       add_test(NAME example_${ex}_py COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${ex}.py
                WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
       set_tests_properties(example_${ex}_py PROPERTIES TIMEOUT 60 ENVIRONMENT
-        "PYTHONPATH=${NTRAILER_PYTHON_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+                           "${NTRAILER_PYTHON_TEST_ENV}")
     endif()
   endif()
 endforeach()

@@ -1,11 +1,7 @@
 # Tests of the compiled Python module (the pure-Python subpackages have tests of their own):
 # pytest under Debian's interpreter (the one pybind11 built for), one ctest test per file,
 # against the package assembled in the build tree.
-set(ntrailer_pytest_env
-    "PYTHONPATH=${NTRAILER_PYTHON_DIR}"
-    "NTRAILER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    "MPLBACKEND=Agg"
-    "PYTHONDONTWRITEBYTECODE=1")
+set(ntrailer_pytest_env ${NTRAILER_PYTHON_TEST_ENV} "NTRAILER_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 if(TARGET ntrailer_cli)
   list(APPEND ntrailer_pytest_env "NTRAILER_CLI=$<TARGET_FILE:ntrailer_cli>")
 endif()

@@ -3,6 +3,7 @@ operator new) nor Python's allocator (tracemalloc) grows, and no object outlives
 reference (weakref) or gains references from being used (refcount)."""
 import ctypes
 import gc
+import os
 import sys
 import tracemalloc
 import weakref
@@ -27,6 +28,8 @@ class _Mallinfo2(ctypes.Structure):
 
 _libc = ctypes.CDLL(None)
 _libc.mallinfo2.restype = _Mallinfo2
+# Under AddressSanitizer malloc is ASan's, and glibc's statistics see none of it.
+SANITIZED = bool(os.environ.get("NTRAILER_SANITIZED"))
 
 
 def heap_in_use():
@@ -98,12 +101,14 @@ def test_constructions_leak_nothing(body, iterations):
     references = [sys.getrefcount(o) for o in arguments]
     heap, py = growth(body, iterations)
     print(f"{body.__name__}: {iterations} iterations, C++ heap {heap:+d} B, Python {py:+d} B")
-    assert heap < HEAP_SLACK
+    if not SANITIZED:
+        assert heap < HEAP_SLACK
     assert py < PY_SLACK
     # Using an object as an argument leaves it no extra reference.
     assert [sys.getrefcount(o) for o in arguments] == references
 
 
+@pytest.mark.skipif(SANITIZED, reason="glibc's heap statistics do not see ASan's allocator")
 def test_the_leak_check_sees_a_leak():
     # The measurement itself must be able to fail: keeping every vehicle alive is a "leak".
     kept = []

@@ -33,13 +33,16 @@ add_dependencies(_ntrailer ntrailer_python_sources)
 
 # The environment every Python test and example runs in: the package in the build tree and,
 # in a sanitizer build, the ASan runtime loaded first (the interpreter itself is not
-# instrumented; its own leaks at exit are not ours).
+# instrumented; its own leaks at exit are not ours) together with libstdc++, without which
+# ASan's __cxa_throw interceptor finds nothing to forward to and aborts on the first throw.
 set(ntrailer_python_env "PYTHONPATH=${NTRAILER_PYTHON_DIR}" "MPLBACKEND=Agg"
     "PYTHONDONTWRITEBYTECODE=1")
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE ntrailer_asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND ntrailer_python_env "LD_PRELOAD=${ntrailer_asan_runtime}"
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE ntrailer_cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND ntrailer_python_env "LD_PRELOAD=${ntrailer_asan_runtime}:${ntrailer_cxx_runtime}"
        "ASAN_OPTIONS=detect_leaks=0" "NTRAILER_SANITIZED=1")
 endif()
 set(NTRAILER_PYTHON_TEST_ENV "${ntrailer_python_env}" CACHE INTERNAL "")

@@ -332,6 +332,11 @@ PYBIND11_MODULE(_ntrailer, m) {
            [](const Posture& a, const Posture& b) {
              return a.theta == b.theta && a.x == b.x && a.y == b.y;
            })
+      .def(py::pickle(
+          [](const Posture& p) { return py::make_tuple(p.theta, p.x, p.y); },
+          [](const py::tuple& t) {
+            return Posture{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>()};
+          }))
       .def("__repr__", [](const Posture& p) {
         return "Posture(theta=" + repr_number(p.theta) + ", x=" + repr_number(p.x) +
                ", y=" + repr_number(p.y) + ")";
@@ -349,6 +354,13 @@ PYBIND11_MODULE(_ntrailer, m) {
       .def_readwrite("max_wheel_speed", &Tractor::max_wheel_speed,
                      "omega_w,max [rad/s], > 0; inf means unlimited (no scaling)")
       .def_property_readonly("has_wheel_limit", &Tractor::has_wheel_limit)
+      .def(py::pickle(
+          [](const Tractor& t) {
+            return py::make_tuple(t.wheel_radius, t.wheel_base, t.max_wheel_speed);
+          },
+          [](const py::tuple& t) {
+            return Tractor{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>()};
+          }))
       .def("__repr__", [](const Tractor& t) {
         return "TractorParams(wheel_radius=" + repr_number(t.wheel_radius) +
                ", wheel_base=" + repr_number(t.wheel_base) +
@@ -365,6 +377,10 @@ PYBIND11_MODULE(_ntrailer, m) {
                      "L_i [m], > 0: hitch point to the trailer's axle midpoint")
       .def_readwrite("hitch_offset", &Trailer::hitch_offset,
                      "L_hi [m], != 0: hitch point to the preceding axle, > 0 behind it")
+      .def(py::pickle([](const Trailer& t) { return py::make_tuple(t.length, t.hitch_offset); },
+                      [](const py::tuple& t) {
+                        return Trailer{t[0].cast<double>(), t[1].cast<double>()};
+                      }))
       .def("__repr__", [](const Trailer& t) {
         return "TrailerParams(length=" + repr_number(t.length) +
                ", hitch_offset=" + repr_number(t.hitch_offset) + ")";
@@ -414,6 +430,15 @@ PYBIND11_MODULE(_ntrailer, m) {
                              "2 r / b omega_w,max [rad/s] (Eq. 41), inf without a limit")
       .def_property_readonly("max_linear_velocity", &Vehicle::max_linear_velocity,
                              "r omega_w,max [m/s] (Eq. 41), inf without a limit")
+      .def(py::pickle(
+          [](const Vehicle& v) {
+            std::vector<Trailer> t;
+            for (int i = 0; i < v.trailer_count(); ++i) t.push_back(v.trailer(i));
+            return py::make_tuple(v.tractor(), t);
+          },
+          [](const py::tuple& t) {
+            return Vehicle(t[0].cast<Tractor>(), t[1].cast<std::vector<Trailer>>());
+          }))
       .def("__repr__", [](const Vehicle& v) {
         return "Vehicle(trailers=" + std::to_string(v.trailer_count()) +
                ", lengths=" + repr_vec(v.lengths()) +
@@ -695,6 +720,16 @@ PYBIND11_MODULE(_ntrailer, m) {
             return py::str(nt::check_message(c));
           },
           "params"_a, "Non-raising validation: None when valid, else the error message.")
+      .def(py::pickle(
+          [](const Params& p) {
+            return py::make_tuple(p.vfo.task, p.vfo.k_a, p.vfo.k_p, p.vfo.eta, p.vfo.sigma,
+                                  p.vfo.epsilon, p.w, p.delta);
+          },
+          [](const py::tuple& t) {
+            return Params{Vfo{t[0].cast<nt::Task>(), t[1].cast<double>(), t[2].cast<double>(),
+                              t[3].cast<double>(), t[4].cast<double>(), t[5].cast<double>()},
+                          t[6].cast<double>(), t[7].cast<double>()};
+          }))
       .def("__repr__", [](const Params& p) {
         return std::string("ControllerParams(task=") +
                (p.vfo.task == nt::Task::tracking ? "tracking" : "set_point") +

@@ -168,3 +168,17 @@ def test_simulate_runs_in_threads():
     assert np.array_equal(runs[0]["x_N"], runs[3]["x_N"])
     assert np.array_equal(runs[1]["x_N"], nt.simulate(scenarios[1])["x_N"])
     assert not np.array_equal(runs[0]["x_N"], runs[2]["x_N"])
+
+
+def test_parameters_pickle_and_copy(vehicle):
+    # Parameter studies hand parameters to worker processes: they must survive pickling.
+    import copy
+    import pickle
+    params = nt.ControllerParams(task="tracking", k_a=3.0, epsilon=0.01)
+    for obj in (nt.Posture(1.0, 2.0, 3.0), nt.TractorParams(max_wheel_speed=6.0),
+                nt.TrailerParams(0.2, -0.03), vehicle, params):
+        back = pickle.loads(pickle.dumps(obj))
+        assert type(back) is type(obj) and repr(back) == repr(obj)
+        assert repr(copy.deepcopy(obj)) == repr(obj)
+    assert pickle.loads(pickle.dumps(params)).task is nt.Task.tracking
+    assert np.array_equal(pickle.loads(pickle.dumps(vehicle)).hitch_offsets, vehicle.hitch_offsets)

@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python module, plots and their tests (Debian's /usr/bin/python3)
   python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
+  # `pip install .` into a venv, offline (README, Python)
+  python3-venv python3-setuptools python3-wheel
   # tree hygiene
   clang-format
 )

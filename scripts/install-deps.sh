@@ -16,6 +16,8 @@ packages=(
   python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
   # tree hygiene
   clang-format
+  # microcontroller build (Cortex-M4F) and its emulator
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 dry_run=0

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -11,8 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -38,34 +37,44 @@ nlohmann::json reference_json(const Reference<double>& ref) {
   if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
     j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
   } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax},       {"ay", e->ay}, {"omega", e->omega},
-                       {"phase", e->phase}, {"cx", e->cx},       {"cy", e->cy}};
+    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
+                       {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
   } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
-                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
-                       {"cy", l->cy}};
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
+                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
+                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
   }
   return j;
 }
 
 }  // namespace
 
-void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
-  std::string line;
-  for (const std::string& c : table.columns) line += c + ",";
-  line += "status\n";
-  out << line;
+std::string trajectory_csv(const TrajectoryTable& table) {
   const std::size_t cols = table.columns.size();
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    line.clear();
-    for (std::size_t c = 0; c < cols; ++c) {
-      append_number(line, table.values[r * cols + c]);
-      line += ',';
-    }
-    line += to_string(table.status[r]);
-    line += '\n';
-    out << line;
+  std::string text;
+  // Shortest round-trip doubles rarely exceed 24 characters with their separator.
+  constexpr std::size_t kTypicalFieldWidth = 24;
+  text.reserve((table.rows() + 1) * (cols + 1) * kTypicalFieldWidth);
+  for (const std::string& c : table.columns) {
+    text += c;
+    text += ',';
   }
+  text += "status\n";
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const double* row = table.values.data() + r * cols;
+    for (std::size_t c = 0; c < cols; ++c) {
+      append_number(text, row[c]);
+      text += ',';
+    }
+    text += to_string(table.status[r]);
+    text += '\n';
+  }
+  return text;
+}
+
+void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
+  const std::string text = trajectory_csv(table);
+  out.write(text.data(), std::streamsize(text.size()));
 }
 
 std::string summary_json(const Scenario& sc, const RunSummary& s) {
@@ -86,8 +95,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["convergence_time"] = optional_json(s.convergence_time);
   j["convergence_bound"] = tracking ? sc.summary.tracking_tolerance : sc.controller.delta;
   j["final_error_norm"] = s.final_error_norm;
-  j["final_error"] = {{"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]},
-                      {"e_y", s.final_error[2]}};
+  j["final_error"] = {
+      {"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]}, {"e_y", s.final_error[2]}};
   j["max_abs_beta"] = s.max_abs_beta;
   j["folding_angle"] = s.folding_angle;
   j["folded"] = s.folded;
@@ -114,8 +123,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
 
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)
-    trailers.push_back({{"length", sc.trailers[i].length},
-                        {"hitch_offset", sc.trailers[i].hitch_offset}});
+    trailers.push_back(
+        {{"length", sc.trailers[i].length}, {"hitch_offset", sc.trailers[i].hitch_offset}});
   j["vehicle"] = {{"tractor",
                    {{"wheel_radius", sc.tractor.wheel_radius},
                     {"wheel_base", sc.tractor.wheel_base},
@@ -172,10 +181,9 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 
   // Both texts are complete in memory before either file is touched.
-  std::ostringstream csv_text;
-  write_trajectory_csv(csv_text, result.trajectory);
+  const std::string csv_text = trajectory_csv(result.trajectory);
   const std::string json_text = summary_json(sc, result.summary);
-  write_file_atomically(csv.string(), csv_text.str());
+  write_file_atomically(csv.string(), csv_text);
   write_file_atomically(json.string(), json_text);
 }
 

@@ -94,6 +94,14 @@ class CascadedVfoController {
   CascadedVfoController(const Vehicle<Scalar, N>& model, const ControllerParams<Scalar>& params)
       : model_(model), params_(params) {
     if (const CheckResult c = check_controller(params); !c) detail::raise(c);
+    // Eq. 9's constant factors, once: the step then multiplies instead of dividing.
+    const int n = model_.trailer_count();
+    chain_a_.resize(n);
+    chain_b_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      chain_b_[i] = Scalar(1) / model_.hitch_offsets()[i];
+      chain_a_[i] = -model_.lengths()[i] * chain_b_[i];
+    }
   }
 
   /// One control step at a control instant.
@@ -122,7 +130,7 @@ class CascadedVfoController {
       return out;
     }
     out.phi = vfo.phi;
-    out.nominal = inner_loop(model_, beta, vfo.phi);  // Eq. 20-21
+    out.nominal = propagate_chain(beta, vfo.phi);                                       // Eq. 20-21
     const ScaledCommand<Scalar> scaled = scale_command(model_.tractor(), out.nominal);  // Eq. 38-40
     if (!(std::isfinite(scaled.command[0]) && std::isfinite(scaled.command[1]) &&
           std::isfinite(scaled.wheels.right) && std::isfinite(scaled.wheels.left))) {
@@ -154,9 +162,25 @@ class CascadedVfoController {
            r.acceleration.allFinite() && beta.allFinite();
   }
 
+  // Eq. 20: inner_loop() with the constants of Eq. 9 folded in (chain_a_, chain_b_).
+  Velocity<Scalar> propagate_chain(const Eigen::Ref<const Joints>& beta,
+                                   const Velocity<Scalar>& phi) const noexcept {
+    using std::cos;
+    using std::sin;
+    Velocity<Scalar> u = phi;
+    for (int i = model_.trailer_count() - 1; i >= 0; --i) {
+      const Scalar b = beta[i], c = cos(b), s = sin(b);
+      u = detail::apply_inverse_joint_folded(model_.lengths()[i], chain_a_[i], chain_b_[i], c, s,
+                                             u);
+    }
+    return u;
+  }
+
   Vehicle<Scalar, N> model_;
   ControllerParams<Scalar> params_;
   VfoMemory<Scalar> memory_;
+  Joints chain_a_;  ///< -L_i / L_hi (dim N)
+  Joints chain_b_;  ///< 1 / L_hi [1/m] (dim N)
 };
 
 }  // namespace ntrailer

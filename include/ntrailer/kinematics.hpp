@@ -47,6 +47,14 @@ inline Velocity<Scalar> apply_inverse_joint(Scalar L, Scalar L_h, Scalar c, Scal
                                             const Velocity<Scalar>& u) noexcept {
   return {(-L * c * u[0] + s * u[1]) / L_h, L * s * u[0] + c * u[1]};
 }
+
+// Eq. 9 applied to a vector with the division by L_hi folded into the constants
+// a = -L_i / L_hi and b = 1 / L_hi: u_(i-1) = [a c u_0 + b s u_1, L_i s u_0 + c u_1].
+template <typename Scalar>
+inline Velocity<Scalar> apply_inverse_joint_folded(Scalar L, Scalar a, Scalar b, Scalar c, Scalar s,
+                                                   const Velocity<Scalar>& u) noexcept {
+  return {a * c * u[0] + b * s * u[1], L * s * u[0] + c * u[1]};
+}
 }  // namespace detail
 
 /// Eq. 11: the velocity u_N = J_N ... J_1 u_0 of the last trailer for tractor input u_0.
@@ -84,7 +92,8 @@ Velocity<Scalar> propagate_from_last_trailer(const Vehicle<Scalar, N>& v,
 /// y_N' = v_N sin theta_N, where u_i follows from u_0 by Eq. 7-8.
 template <typename Scalar, int N, typename Derived, typename OutDerived>
 void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
-                      const Velocity<Scalar>& u0, const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+                      const Velocity<Scalar>& u0,
+                      const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
   using std::cos;
   using std::sin;
   auto& qdot = const_cast<Eigen::MatrixBase<OutDerived>&>(qdot_out);
@@ -116,8 +125,11 @@ StateVector<Scalar, N> state_derivative(const Vehicle<Scalar, N>& v,
 template <typename Scalar, int N>
 struct Rk4Workspace {
   explicit Rk4Workspace(int trailer_count)
-      : k1(trailer_count + 3), k2(trailer_count + 3), k3(trailer_count + 3),
-        k4(trailer_count + 3), tmp(trailer_count + 3) {}
+      : k1(trailer_count + 3),
+        k2(trailer_count + 3),
+        k3(trailer_count + 3),
+        k4(trailer_count + 3),
+        tmp(trailer_count + 3) {}
   StateVector<Scalar, N> k1, k2, k3, k4, tmp;
 };
 
@@ -146,8 +158,9 @@ struct SegmentPose {
 
 /// Postures of all segments from q, tractor first: out[0] is the tractor, out[i] trailer i
 /// (i = 1..N); `out` needs N + 1 entries (any container with operator[]).
-/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi g(theta_(i-1))
-/// with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq. 6).
+/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi
+/// g(theta_(i-1)) with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq.
+/// 6).
 template <typename Scalar, int N, typename Derived, typename Out>
 void segment_poses(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
                    Out& out) noexcept {

@@ -21,6 +21,9 @@ class OutputError : public std::runtime_error {
 /// round-trip form (at least 12 significant digits, bit-exact when read back).
 void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table);
 
+/// The text write_trajectory_csv() writes, built in one pre-sized string.
+std::string trajectory_csv(const TrajectoryTable& table);
+
 /// summary.json: the summary, plus the scenario's vehicle, controller and reference so that the
 /// run directory is self-describing (the plotting tools need nothing else).
 std::string summary_json(const Scenario& scenario, const RunSummary& summary);

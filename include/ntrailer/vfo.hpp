@@ -19,19 +19,39 @@ enum class Task : unsigned char {
 template <typename Scalar>
 struct VfoParams {
   Task task{Task::set_point};
-  Scalar k_a{2};      ///< orienting gain k_a > 0 [1/s] (Eq. 25)
-  Scalar k_p{1};      ///< position gain k_p > 0 [1/s] (Eq. 25)
+  Scalar k_a{2};            ///< orienting gain k_a > 0 [1/s] (Eq. 25)
+  Scalar k_p{1};            ///< position gain k_p > 0 [1/s] (Eq. 25)
   Scalar eta{Scalar(0.8)};  ///< directing gain eta in (0, k_p) [1/s], set-point only (Eq. 32)
-  Scalar sigma{-1};   ///< decision factor: -1 backward, +1 forward (Eq. 27)
-  Scalar epsilon{0};  ///< envelope on ||h*|| [m/s], >= 0 (Remark 1, Eq. 33-34)
+  Scalar sigma{-1};         ///< decision factor: -1 backward, +1 forward (Eq. 27)
+  Scalar epsilon{0};        ///< envelope on ||h*|| [m/s], >= 0 (Remark 1, Eq. 33-34)
 };
 
-/// What the outer loop keeps between control instants: the last theta_a (Eq. 27, 29).
+/// What the outer loop keeps between control instants: the last theta_a (Eq. 27, 29), and the
+/// direction g(theta_Nr) of the last set-point, so that a constant set-point costs no sine or
+/// cosine after its first instant.
 template <typename Scalar>
 struct VfoMemory {
   Scalar theta_a{0};
   bool has_theta_a{false};
+  bool has_reference_direction{false};  ///< reference_direction is g(reference_theta)
+  Scalar reference_theta{0};            ///< theta_Nr of reference_direction [rad]
+  Vec2<Scalar> reference_direction{Vec2<Scalar>::Zero()};  ///< [cos theta_Nr, sin theta_Nr]
 };
+
+namespace detail {
+// g(theta_Nr) = [cos theta_Nr, sin theta_Nr], recomputed only when theta_Nr changes.
+template <typename Scalar>
+inline Vec2<Scalar> reference_direction(Scalar theta_r, VfoMemory<Scalar>& memory) noexcept {
+  using std::cos;
+  using std::sin;
+  if (!memory.has_reference_direction || !(memory.reference_theta == theta_r)) {
+    memory.reference_direction = {cos(theta_r), sin(theta_r)};
+    memory.reference_theta = theta_r;
+    memory.has_reference_direction = true;
+  }
+  return memory.reference_direction;
+}
+}  // namespace detail
 
 /// The outer loop's result at one instant.
 template <typename Scalar>
@@ -80,18 +100,19 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
   using std::atan2;
   using std::cos;
   using std::sin;
-  using std::sqrt;
   VfoOutput<Scalar> out;
   out.error = posture_error(ref.posture, q);
   const Vec2<Scalar> e_star = out.error.template tail<2>();
   const Vec2<Scalar> g{cos(q.theta), sin(q.theta)};
 
-  // Eq. 30-32: the feed-forward velocity v*.
+  // Eq. 30-32: the feed-forward velocity v*. Only the set-point task needs ||e*|| and
+  // g(theta_Nr) (Eq. 32); tracking takes v_r* as given (Eq. 31).
   const bool set_point = p.task == Task::set_point;
-  const Scalar e_norm = e_star.norm();
-  const Vec2<Scalar> g_r{cos(ref.posture.theta), sin(ref.posture.theta)};
+  const Scalar e_norm = set_point ? e_star.norm() : Scalar(0);
+  const Vec2<Scalar> g_r =
+      set_point ? detail::reference_direction(ref.posture.theta, memory) : Vec2<Scalar>::Zero();
   const Vec2<Scalar> v_star = set_point ? Vec2<Scalar>(-p.eta * p.sigma * e_norm * g_r)  // (32)
-                                        : ref.velocity;                                 // (31)
+                                        : ref.velocity;                                  // (31)
 
   // Eq. 25: h* and Eq. 23: the pushing control phi_v = h*^T g_2(q_N).
   out.h_star = p.k_p * e_star + v_star;
@@ -99,7 +120,8 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
   const Scalar hx = out.h_star.x(), hy = out.h_star.y();
   const Scalar h2 = hx * hx + hy * hy;
 
-  if (sqrt(h2) > p.epsilon && h2 > 0) {
+  // ||h*|| > epsilon, compared squared (epsilon >= 0): no square root.
+  if (h2 > p.epsilon * p.epsilon && h2 > 0) {
     // Eq. 27: theta_a = Atan2c(sigma h_y, sigma h_x), discrete branch rule.
     const Scalar raw = atan2(p.sigma * hy, p.sigma * hx);
     out.theta_a = nearest_branch(raw, memory.has_theta_a ? memory.theta_a : q.theta);

@@ -2,6 +2,13 @@ cmake_minimum_required(VERSION 3.18)
 project(ntrailer VERSION 0.1.0 DESCRIPTION "Cascaded VFO control of non-standard N-trailer robots"
         LANGUAGES CXX)
 
+# The microcontroller build (preset cortex-m4f): the firmware over the header-only core, nothing
+# that needs the host's libraries.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(firmware)
+  return()
+endif()
+
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" NTRAILER_TOP_LEVEL)
 option(NTRAILER_BUILD_APPS "Build the ntrailer command-line tool" ON)
 option(NTRAILER_BUILD_TESTS "Build the test suite" ${NTRAILER_TOP_LEVEL})

@@ -8,6 +8,7 @@
 #include <ntrailer/kinematics.hpp>
 #include <ntrailer/reference.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ntrailer {
@@ -23,7 +24,8 @@ struct SimulationParams {
   long periods() const noexcept { return std::lround(duration / control_period); }
 };
 
-/// Checks duration > 0, T_p > 0 (both finite), substeps >= 1 and duration = K T_p (to 1e-9 T_p).
+/// Checks duration > 0, T_p > 0 (both finite), substeps >= 1 and duration = K T_p (to 1e-6 T_p, or
+/// to Scalar's rounding of K when that is coarser).
 template <typename Scalar>
 CheckResult check_simulation(const SimulationParams<Scalar>& s) noexcept {
   using std::isfinite;
@@ -36,7 +38,12 @@ CheckResult check_simulation(const SimulationParams<Scalar>& s) noexcept {
   if (s.substeps < 1)
     return CheckResult::fail("simulation", -1, "substeps", double(s.substeps), "must be >= 1");
   const double k = double(s.duration) / double(s.control_period);
-  if (std::fabs(k - std::round(k)) > 1e-6)
+  // 1e-6 periods, or the rounding of duration and T_p themselves where Scalar is coarser: in
+  // float, 40 s / 0.01 s is 4000.00009 periods.
+  constexpr double kPeriodTolerance = 1e-6;
+  const double tolerance =
+      std::max(kPeriodTolerance, 4 * double(Constants<Scalar>::epsilon()) * std::fabs(k));
+  if (std::fabs(k - std::round(k)) > tolerance)
     return CheckResult::fail("simulation", -1, "duration", double(s.duration),
                              "must be an integer multiple of control_period");
   return CheckResult::pass();

@@ -63,14 +63,17 @@ inline Scalar wrap_to_pi(Scalar angle) noexcept {
   using std::floor;
   const Scalar pi = Constants<Scalar>::pi();
   const Scalar two_pi = Constants<Scalar>::two_pi();
+  // Already in range (the usual case for errors and branch steps): the formula below would
+  // return it unchanged, without its division and floor.
+  if (angle >= -pi && angle < pi) return angle;
   Scalar wrapped = angle - two_pi * floor((angle + pi) / two_pi);
   // Rounding can land exactly on +pi; the range is half-open.
   if (wrapped >= pi) wrapped -= two_pi;
   return wrapped;
 }
 
-/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle - previous).
-/// This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
+/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle -
+/// previous). This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
 template <typename Scalar>
 inline Scalar nearest_branch(Scalar angle, Scalar previous) noexcept {
   return previous + wrap_to_pi(angle - previous);

@@ -31,3 +31,6 @@ else()
   message(WARNING "arm-none-eabi-g++ or qemu-system-arm missing (scripts/install-deps.sh): "
                   "the firmware test is not registered")
 endif()
+
+# No allocation in the real-time calls (operator new counted, EIGEN_RUNTIME_NO_MALLOC).
+ntrailer_add_gtest(test_no_allocation unit/test_no_allocation.cpp)

@@ -102,6 +102,10 @@ class CascadedVfoController {
       chain_b_[i] = Scalar(1) / model_.hitch_offsets()[i];
       chain_a_[i] = -model_.lengths()[i] * chain_b_[i];
     }
+    inv_wheel_radius_ = Scalar(1) / model_.tractor().wheel_radius;
+    inv_max_wheel_speed_ = model_.tractor().has_wheel_limit()
+                               ? Scalar(1) / model_.tractor().max_wheel_speed
+                               : Scalar(0);
   }
 
   /// One control step at a control instant.
@@ -130,10 +134,13 @@ class CascadedVfoController {
       return out;
     }
     out.phi = vfo.phi;
-    out.nominal = propagate_chain(beta, vfo.phi);                                       // Eq. 20-21
-    const ScaledCommand<Scalar> scaled = scale_command(model_.tractor(), out.nominal);  // Eq. 38-40
-    if (!(std::isfinite(scaled.command[0]) && std::isfinite(scaled.command[1]) &&
-          std::isfinite(scaled.wheels.right) && std::isfinite(scaled.wheels.left))) {
+    out.nominal = propagate_chain(beta, vfo.phi);  // Eq. 20-21
+    const ScaledCommand<Scalar> scaled = detail::scale_command_folded(
+        model_.tractor(), inv_wheel_radius_, inv_max_wheel_speed_, out.nominal);  // Eq. 37-40
+    // All four finite (see finite_inputs).
+    if (!(scaled.command[0] * 0 + scaled.command[1] * 0 + scaled.wheels.right * 0 +
+              scaled.wheels.left * 0 ==
+          0)) {
       out.status = ControlStatus::numerical_failure;
       out.nominal.setZero();
       out.phi.setZero();
@@ -156,10 +163,13 @@ class CascadedVfoController {
  private:
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
                             const Eigen::Ref<const Joints>& beta) noexcept {
-    using std::isfinite;
-    return isfinite(q.theta) && isfinite(q.x) && isfinite(q.y) && isfinite(r.posture.theta) &&
-           isfinite(r.posture.x) && isfinite(r.posture.y) && r.velocity.allFinite() &&
-           r.acceleration.allFinite() && beta.allFinite();
+    // x * 0 is (+-)0 for every finite x and NaN for an infinity or a NaN, so one comparison of
+    // the sum checks every input (IEEE-754 arithmetic; no -ffinite-math-only).
+    Scalar zero = q.theta * 0 + q.x * 0 + q.y * 0 + r.posture.theta * 0 + r.posture.x * 0 +
+                  r.posture.y * 0 + r.velocity[0] * 0 + r.velocity[1] * 0 + r.acceleration[0] * 0 +
+                  r.acceleration[1] * 0;
+    for (Eigen::Index i = 0; i < beta.size(); ++i) zero += beta[i] * 0;
+    return zero == 0;
   }
 
   // Eq. 20: inner_loop() with the constants of Eq. 9 folded in (chain_a_, chain_b_).
@@ -179,8 +189,10 @@ class CascadedVfoController {
   Vehicle<Scalar, N> model_;
   ControllerParams<Scalar> params_;
   VfoMemory<Scalar> memory_;
-  Joints chain_a_;  ///< -L_i / L_hi (dim N)
-  Joints chain_b_;  ///< 1 / L_hi [1/m] (dim N)
+  Joints chain_a_;                 ///< -L_i / L_hi (dim N)
+  Joints chain_b_;                 ///< 1 / L_hi [1/m] (dim N)
+  Scalar inv_wheel_radius_{1};     ///< 1 / r [1/m]
+  Scalar inv_max_wheel_speed_{0};  ///< 1 / omega_w,max [s/rad], 0 without a limit
 };
 
 }  // namespace ntrailer

@@ -20,14 +20,16 @@ struct WheelSpeeds {
 /// Eq. 37: [omega_R, omega_L] = T^-1 u_0 with T = [[r/b, -r/b], [r/2, r/2]], i.e.
 /// omega_R = (v_0 + b omega_0 / 2) / r and omega_L = (v_0 - b omega_0 / 2) / r.
 template <typename Scalar>
-WheelSpeeds<Scalar> wheel_speeds(const TractorParams<Scalar>& t, const Velocity<Scalar>& u0) noexcept {
+WheelSpeeds<Scalar> wheel_speeds(const TractorParams<Scalar>& t,
+                                 const Velocity<Scalar>& u0) noexcept {
   const Scalar turn = t.wheel_base * u0[0] / Scalar(2);
   return {(u0[1] + turn) / t.wheel_radius, (u0[1] - turn) / t.wheel_radius};
 }
 
 /// The inverse of Eq. 37: u_0 = T [omega_R, omega_L].
 template <typename Scalar>
-Velocity<Scalar> tractor_velocity(const TractorParams<Scalar>& t, const WheelSpeeds<Scalar>& w) noexcept {
+Velocity<Scalar> tractor_velocity(const TractorParams<Scalar>& t,
+                                  const WheelSpeeds<Scalar>& w) noexcept {
   return {t.wheel_radius * (w.right - w.left) / t.wheel_base,
           t.wheel_radius * (w.right + w.left) / Scalar(2)};
 }
@@ -45,7 +47,8 @@ struct ScaledCommand {
 /// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept. Without a
 /// wheel limit (max_wheel_speed = +inf) the command passes unchanged.
 template <typename Scalar>
-ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Velocity<Scalar>& u0c) noexcept {
+ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
+                                    const Velocity<Scalar>& u0c) noexcept {
   using std::abs;
   ScaledCommand<Scalar> out;
   const WheelSpeeds<Scalar> w = wheel_speeds(t, u0c);
@@ -58,5 +61,32 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
   out.saturated = s > 1;
   return out;
 }
+
+namespace detail {
+/// scale_command() with 1/r and 1/omega_w,max given (0 for no limit): no division unless the
+/// command is scaled, and then one.
+template <typename Scalar>
+inline ScaledCommand<Scalar> scale_command_folded(const TractorParams<Scalar>& t, Scalar inv_r,
+                                                  Scalar inv_max_wheel_speed,
+                                                  const Velocity<Scalar>& u0c) noexcept {
+  using std::abs;
+  ScaledCommand<Scalar> out;
+  const Scalar turn = t.wheel_base * u0c[0] / Scalar(2);  // Eq. 37
+  const Scalar right = (u0c[1] + turn) * inv_r, left = (u0c[1] - turn) * inv_r;
+  const Scalar s = std::max(
+      {Scalar(1), abs(right) * inv_max_wheel_speed, abs(left) * inv_max_wheel_speed});  // Eq. 38
+  if (s > 1) {
+    const Scalar k_s = Scalar(1) / s;  // Eq. 39-40
+    out.command = u0c * k_s;
+    out.wheels = {right * k_s, left * k_s};
+    out.scale = k_s;
+    out.saturated = true;
+  } else {
+    out.command = u0c;
+    out.wheels = {right, left};
+  }
+  return out;
+}
+}  // namespace detail
 
 }  // namespace ntrailer

@@ -100,24 +100,36 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
   using std::atan2;
   using std::cos;
   using std::sin;
+  using std::sqrt;
+  // The kernel works on scalars: 2-vectors assembled from separately computed parts (sincos
+  // writes its two results apart) and read back as one would stall on store forwarding.
   VfoOutput<Scalar> out;
-  out.error = posture_error(ref.posture, q);
-  const Vec2<Scalar> e_star = out.error.template tail<2>();
-  const Vec2<Scalar> g{cos(q.theta), sin(q.theta)};
+  // Eq. 16, as posture_error().
+  const Scalar e_x = ref.posture.x - q.x, e_y = ref.posture.y - q.y;
+  out.error = {wrap_to_pi(ref.posture.theta - q.theta), e_x, e_y};
+  const Scalar c = cos(q.theta), s = sin(q.theta);  // g = g_2(q_N) = [c, s]
 
   // Eq. 30-32: the feed-forward velocity v*. Only the set-point task needs ||e*|| and
   // g(theta_Nr) (Eq. 32); tracking takes v_r* as given (Eq. 31).
   const bool set_point = p.task == Task::set_point;
-  const Scalar e_norm = set_point ? e_star.norm() : Scalar(0);
-  const Vec2<Scalar> g_r =
-      set_point ? detail::reference_direction(ref.posture.theta, memory) : Vec2<Scalar>::Zero();
-  const Vec2<Scalar> v_star = set_point ? Vec2<Scalar>(-p.eta * p.sigma * e_norm * g_r)  // (32)
-                                        : ref.velocity;                                  // (31)
+  Scalar e_norm = 0, g_rx = 0, g_ry = 0, vx, vy;
+  if (set_point) {
+    e_norm = sqrt(e_x * e_x + e_y * e_y);
+    const Vec2<Scalar> g_r = detail::reference_direction(ref.posture.theta, memory);
+    g_rx = g_r.x();
+    g_ry = g_r.y();
+    const Scalar gain = -p.eta * p.sigma * e_norm;  // (32)
+    vx = gain * g_rx;
+    vy = gain * g_ry;
+  } else {
+    vx = ref.velocity.x();  // (31)
+    vy = ref.velocity.y();
+  }
 
   // Eq. 25: h* and Eq. 23: the pushing control phi_v = h*^T g_2(q_N).
-  out.h_star = p.k_p * e_star + v_star;
-  const Scalar phi_v = out.h_star.dot(g);
-  const Scalar hx = out.h_star.x(), hy = out.h_star.y();
+  const Scalar hx = p.k_p * e_x + vx, hy = p.k_p * e_y + vy;
+  out.h_star = {hx, hy};
+  const Scalar phi_v = hx * c + hy * s;
   const Scalar h2 = hx * hx + hy * hy;
 
   // ||h*|| > epsilon, compared squared (epsilon >= 0): no square root.
@@ -129,16 +141,19 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
     memory.has_theta_a = true;
 
     // h*' in closed form with v_N = phi_v.
-    Vec2<Scalar> h_dot;
+    Scalar hdx, hdy;
     if (set_point) {
-      const Vec2<Scalar> e_star_dot = -phi_v * g;
-      const Scalar e_norm_dot = e_norm > 0 ? e_star.dot(e_star_dot) / e_norm : Scalar(0);
-      h_dot = p.k_p * e_star_dot - p.eta * p.sigma * e_norm_dot * g_r;
+      const Scalar edx = -phi_v * c, edy = -phi_v * s;  // e*' = -v_N g
+      const Scalar e_norm_dot = e_norm > 0 ? (e_x * edx + e_y * edy) / e_norm : Scalar(0);
+      const Scalar gain_dot = p.eta * p.sigma * e_norm_dot;
+      hdx = p.k_p * edx - gain_dot * g_rx;
+      hdy = p.k_p * edy - gain_dot * g_ry;
     } else {
-      h_dot = p.k_p * (ref.velocity - phi_v * g) + ref.acceleration;
+      hdx = p.k_p * (ref.velocity.x() - phi_v * c) + ref.acceleration.x();
+      hdy = p.k_p * (ref.velocity.y() - phi_v * s) + ref.acceleration.y();
     }
     // Eq. 28.
-    out.theta_a_dot = (h_dot.y() * hx - hy * h_dot.x()) / h2;
+    out.theta_a_dot = (hdy * hx - hy * hdx) / h2;
   } else {
     out.in_envelope = true;
     out.theta_a = memory.has_theta_a ? memory.theta_a : q.theta;

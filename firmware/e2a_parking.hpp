@@ -61,15 +61,18 @@ Scalar trig_floor(const Scalar* angles, int count, Scalar y, Scalar x) noexcept 
   return acc;
 }
 
-/// Hooks that do nothing (the host).
+/// Hooks that do nothing (the host). The firmware's hooks bracket each piece of work with marker
+/// calls and compiler barriers, and take the piece's results (`keep`) before its end marker, so
+/// that no computation moves out of (or into) the bracket it is counted in.
 struct NoHooks {
   void step_begin() noexcept {}
   void floor_begin() noexcept {}
   void plant_begin() noexcept {}
+  template <typename Scalar>
+  void keep(Scalar) noexcept {}
+  void opaque(const void*) noexcept {}
   void end() noexcept {}
   void end_idle() noexcept {}
-  template <typename Scalar>
-  void floor_result(Scalar) noexcept {}
 };
 
 /// Runs E2A in closed loop; `hooks` brackets each control step, its trig floor and each period's
@@ -111,7 +114,12 @@ E2aResult<Scalar> run_e2a(Hooks& hooks) noexcept {
     const Posture<Scalar> q_N{q[kTrailers], q[kTrailers + 1], q[kTrailers + 2]};
 
     hooks.step_begin();
+    hooks.opaque(&ref);
+    hooks.opaque(&q_N);
+    hooks.opaque(q.data());
     const ControlOutput<Scalar> control = controller.step(ref, q_N, q.template head<kTrailers>());
+    hooks.keep(control.command[0]);
+    hooks.keep(control.command[1]);
     if (control.status == ControlStatus::goal_reached)
       hooks.end_idle();
     else
@@ -120,9 +128,10 @@ E2aResult<Scalar> run_e2a(Hooks& hooks) noexcept {
     // The floor on this instant's own inputs: beta_1..beta_N, theta_N, and h* for atan2.
     const Scalar angles[kTrailers + 1] = {q[0], q[1], q[2], q[kTrailers]};
     hooks.floor_begin();
-    const Scalar floor = trig_floor(angles, kTrailers + 1, control.error[2], control.error[1]);
+    hooks.opaque(angles);
+    hooks.opaque(&control);
+    hooks.keep(trig_floor(angles, kTrailers + 1, control.error[2], control.error[1]));
     hooks.end();
-    hooks.floor_result(floor);
 
     ++result.instants;
     if (control.status == ControlStatus::goal_reached && result.goal_instant < 0)
@@ -133,7 +142,9 @@ E2aResult<Scalar> run_e2a(Hooks& hooks) noexcept {
     result.final_error_norm = control.weighted_error_norm;
     if (k == periods) break;
     hooks.plant_begin();
+    hooks.opaque(q.data());
     for (int s = 0; s < sim.substeps; ++s) rk4_step(*vehicle, q, control.command, h, work);
+    hooks.keep(q[kTrailers + 2]);
     hooks.end();
   }
   return result;

@@ -12,7 +12,10 @@
  * writes one line per region:
  *   NAME count=<brackets> mean=<instructions> min=<..> max=<..>
  * each bracket's count including the markers' own few instructions (measure an empty bracket
- * and subtract it). */
+ * and subtract it).
+ *
+ * profile=PATH additionally writes, for the first region named, how often each instruction
+ * address ran inside its brackets ("0xADDR count" per line; map them to functions with nm). */
 #include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -65,6 +68,15 @@ static uint64_t executed; /* guest instructions so far (one vCPU) */
 static int current = END_REGION;
 static uint64_t started;
 
+#define PROFILE_SLOTS (1u << 18) /* Thumb instructions in the first 512 KiB of code */
+static char profile_path[512];
+static uint64_t* profile;
+
+static void on_profiled_insn(unsigned int vcpu, void* userdata) {
+  (void)vcpu;
+  if (current == 0) ++profile[(uintptr_t)userdata];
+}
+
 static void on_marker(unsigned int vcpu, void* userdata) {
   (void)vcpu;
   const intptr_t k = (intptr_t)userdata;
@@ -91,6 +103,9 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
     struct qemu_plugin_insn* insn = qemu_plugin_tb_get_insn(tb, i);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &executed, 1);
     const uint64_t pc = qemu_plugin_insn_vaddr(insn);
+    if (profile && pc / 2 < PROFILE_SLOTS)
+      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_profiled_insn, QEMU_PLUGIN_CB_NO_REGS,
+                                             (void*)(uintptr_t)(pc / 2));
     if (pc == end_addr)
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_marker, QEMU_PLUGIN_CB_NO_REGS,
                                              (void*)(intptr_t)END_REGION);
@@ -128,6 +143,12 @@ static void on_exit_report(qemu_plugin_id_t id, void* userdata) {
         qemu_plugin_outs(line);
     }
   if (out) fclose(out);
+  FILE* prof = profile ? fopen(profile_path, "w") : NULL;
+  if (prof) {
+    for (uint64_t i = 0; i < PROFILE_SLOTS; ++i)
+      if (profile[i]) fprintf(prof, "0x%" PRIx64 " %" PRIu64 "\n", i * 2, profile[i]);
+    fclose(prof);
+  }
 }
 
 __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t id,
@@ -141,6 +162,12 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
     const char* value = eq + 1;
     if (key_len == 3 && strncmp(argv[i], "out", 3) == 0) {
       snprintf(out_path, sizeof out_path, "%s", value);
+      continue;
+    }
+    if (key_len == 7 && strncmp(argv[i], "profile", 7) == 0) {
+      snprintf(profile_path, sizeof profile_path, "%s", value);
+      profile = calloc(PROFILE_SLOTS, sizeof *profile);
+      if (!profile) return -1;
       continue;
     }
     const uint64_t addr = strtoull(value, NULL, 0) & ~(uint64_t)1; /* Thumb bit */

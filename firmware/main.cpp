@@ -69,13 +69,34 @@ void* __wrap__sbrk(std::ptrdiff_t increment) {
 
 namespace {
 
+// The markers, each with a compiler barrier on its inner side: the bracketed work cannot be
+// scheduled across it, and keep() makes each result exist before the end marker.
 struct MarkerHooks {
-  void step_begin() noexcept { ntrailer_mark_step_begin(); }
-  void floor_begin() noexcept { ntrailer_mark_floor_begin(); }
-  void plant_begin() noexcept { ntrailer_mark_plant_begin(); }
-  void end() noexcept { ntrailer_mark_end(); }
-  void end_idle() noexcept { ntrailer_mark_end_idle(); }
-  void floor_result(float f) noexcept { sink += f; }
+  static void barrier() noexcept { __asm__ volatile("" ::: "memory"); }
+  void step_begin() noexcept {
+    ntrailer_mark_step_begin();
+    barrier();
+  }
+  void floor_begin() noexcept {
+    ntrailer_mark_floor_begin();
+    barrier();
+  }
+  void plant_begin() noexcept {
+    ntrailer_mark_plant_begin();
+    barrier();
+  }
+  void keep(float f) noexcept { sink = f; }
+  void end() noexcept {
+    barrier();
+    ntrailer_mark_end();
+  }
+  void end_idle() noexcept {
+    barrier();
+    ntrailer_mark_end_idle();
+  }
+  // The bracketed work's inputs: the compiler must assume the barrier read and changed them, so
+  // that nothing computed from them is hoisted above the begin marker.
+  void opaque(const void* p) noexcept { __asm__ volatile("" : : "r"(p) : "memory"); }
   volatile float sink{0};
 };
 

@@ -1,6 +1,7 @@
-// A parameter sweep: E2A parkings from a grid of 16 initial postures, each a whole run_scenario
-// (closed loop, log and summary), shared out to 1 or 2 worker threads through an atomic index.
-// Reported as runs per wall second; the speed-up is the 2-thread rate over the 1-thread rate.
+// A parameter sweep: E2A parkings (40 s) from a grid of 16 initial postures, each a whole
+// run_scenario (closed loop, log and summary), shared out to 1 or 2 worker threads through an
+// atomic index. Reported as runs per wall second; the speed-up is the 2-thread rate over the
+// 1-thread rate.
 #include "bench_common.hpp"
 
 #include <ntrailer/run.hpp>
@@ -21,7 +22,6 @@ std::vector<Scenario> sweep_grid() {
       Scenario s = base;
       s.initial_posture.theta = theta;
       s.initial_posture.y = y;
-      s.simulation.duration = 20;
       grid.push_back(s);
     }
   return grid;

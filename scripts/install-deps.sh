@@ -20,6 +20,8 @@ packages=(
   clang-format
   # browser test of animation.html: Debian's Chromium, driven by playwright-core from npm
   chromium nodejs
+  # microcontroller build (Cortex-M4F) and its emulator
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 dry_run=0

@@ -50,26 +50,36 @@ nlohmann::json reference_json(const Reference<double>& ref) {
 
 }  // namespace
 
-void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
-  std::string line;
-  for (const std::string& c : table.columns) line += c + ",";
-  line += table.mode.empty() ? "status\n" : "status,mode\n";
-  out << line;
+std::string trajectory_csv(const TrajectoryTable& table) {
   const std::size_t cols = table.columns.size();
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    line.clear();
-    for (std::size_t c = 0; c < cols; ++c) {
-      append_number(line, table.values[r * cols + c]);
-      line += ',';
-    }
-    line += to_string(table.status[r]);
-    if (!table.mode.empty()) {
-      line += ',';
-      line += to_string(table.mode[r]);
-    }
-    line += '\n';
-    out << line;
+  std::string text;
+  // Shortest round-trip doubles rarely exceed 24 characters with their separator.
+  constexpr std::size_t kTypicalFieldWidth = 24;
+  text.reserve((table.rows() + 1) * (cols + 1) * kTypicalFieldWidth);
+  for (const std::string& c : table.columns) {
+    text += c;
+    text += ',';
   }
+  text += table.mode.empty() ? "status\n" : "status,mode\n";
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const double* row = table.values.data() + r * cols;
+    for (std::size_t c = 0; c < cols; ++c) {
+      append_number(text, row[c]);
+      text += ',';
+    }
+    text += to_string(table.status[r]);
+    if (!table.mode.empty()) {
+      text += ',';
+      text += to_string(table.mode[r]);
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
+  const std::string text = trajectory_csv(table);
+  out.write(text.data(), std::streamsize(text.size()));
 }
 
 std::string summary_json(const Scenario& sc, const RunSummary& s) {
@@ -190,10 +200,9 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 
   // Both texts are complete in memory before either file is touched.
-  std::ostringstream csv_text;
-  write_trajectory_csv(csv_text, result.trajectory);
+  const std::string csv_text = trajectory_csv(result.trajectory);
   const std::string json_text = summary_json(sc, result.summary);
-  write_file_atomically(csv.string(), csv_text.str());
+  write_file_atomically(csv.string(), csv_text);
   write_file_atomically(json.string(), json_text);
 }
 

@@ -83,3 +83,24 @@ if(TARGET ntrailer_cli)
   set_tests_properties(browser_animation PROPERTIES FIXTURES_REQUIRED browser_runs TIMEOUT 180
     ENVIRONMENT "NTRAILER_ANIMATIONS=${plot_runs_dir}/e2a/animation.html:${plot_runs_dir}/e4/animation.html:${plot_runs_dir}/n20-set-point/animation.html;NTRAILER_SCREENSHOTS=${CMAKE_CURRENT_BINARY_DIR}/browser-screenshots")
 endif()
+
+# The microcontroller build, checked from the host: the host float reference of the firmware's
+# loop, then a script that cross-builds the firmware, runs it in qemu-system-arm (with the
+# instruction-counting plugin) and compares the two final states.
+add_executable(e2a_host_reference firmware/e2a_host_reference.cpp)
+target_link_libraries(e2a_host_reference PRIVATE ntrailer::ntrailer ntrailer_warnings)
+find_program(NTRAILER_ARM_GXX arm-none-eabi-g++)
+find_program(NTRAILER_QEMU_ARM qemu-system-arm)
+if(NTRAILER_ARM_GXX AND NTRAILER_QEMU_ARM)
+  add_test(NAME firmware_e2a_qemu
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/firmware/run_firmware_test.py
+                   --source ${PROJECT_SOURCE_DIR} --build ${CMAKE_CURRENT_BINARY_DIR}/firmware-cross
+                   --host-reference $<TARGET_FILE:e2a_host_reference>)
+  set_tests_properties(firmware_e2a_qemu PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "arm-none-eabi-g++ or qemu-system-arm missing (scripts/install-deps.sh): "
+                  "the firmware test is not registered")
+endif()
+
+# No allocation in the real-time calls (operator new counted, EIGEN_RUNTIME_NO_MALLOC).
+ntrailer_add_gtest(test_no_allocation unit/test_no_allocation.cpp)

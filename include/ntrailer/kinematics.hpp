@@ -47,6 +47,14 @@ inline Velocity<Scalar> apply_inverse_joint(Scalar L, Scalar L_h, Scalar c, Scal
                                             const Velocity<Scalar>& u) noexcept {
   return {(-L * c * u[0] + s * u[1]) / L_h, L * s * u[0] + c * u[1]};
 }
+
+// Eq. 9 applied to a vector with the division by L_hi folded into the constants
+// a = -L_i / L_hi and b = 1 / L_hi: u_(i-1) = [a c u_0 + b s u_1, L_i s u_0 + c u_1].
+template <typename Scalar>
+inline Velocity<Scalar> apply_inverse_joint_folded(Scalar L, Scalar a, Scalar b, Scalar c, Scalar s,
+                                                   const Velocity<Scalar>& u) noexcept {
+  return {a * c * u[0] + b * s * u[1], L * s * u[0] + c * u[1]};
+}
 }  // namespace detail
 
 /// Eq. 11: the velocity u_N = J_N ... J_1 u_0 of the last trailer for tractor input u_0.

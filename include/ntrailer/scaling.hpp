@@ -62,4 +62,31 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
   return out;
 }
 
+namespace detail {
+/// scale_command() with 1/r and 1/omega_w,max given (0 for no limit): no division unless the
+/// command is scaled, and then one.
+template <typename Scalar>
+inline ScaledCommand<Scalar> scale_command_folded(const TractorParams<Scalar>& t, Scalar inv_r,
+                                                  Scalar inv_max_wheel_speed,
+                                                  const Velocity<Scalar>& u0c) noexcept {
+  using std::abs;
+  ScaledCommand<Scalar> out;
+  const Scalar turn = t.wheel_base * u0c[0] / Scalar(2);  // Eq. 37
+  const Scalar right = (u0c[1] + turn) * inv_r, left = (u0c[1] - turn) * inv_r;
+  const Scalar s = std::max(
+      {Scalar(1), abs(right) * inv_max_wheel_speed, abs(left) * inv_max_wheel_speed});  // Eq. 38
+  if (s > 1) {
+    const Scalar k_s = Scalar(1) / s;  // Eq. 39-40
+    out.command = u0c * k_s;
+    out.wheels = {right * k_s, left * k_s};
+    out.scale = k_s;
+    out.saturated = true;
+  } else {
+    out.command = u0c;
+    out.wheels = {right, left};
+  }
+  return out;
+}
+}  // namespace detail
+
 }  // namespace ntrailer

@@ -63,6 +63,9 @@ inline Scalar wrap_to_pi(Scalar angle) noexcept {
   using std::floor;
   const Scalar pi = Constants<Scalar>::pi();
   const Scalar two_pi = Constants<Scalar>::two_pi();
+  // Already in range (the usual case for errors and branch steps): the formula below would
+  // return it unchanged, without its division and floor.
+  if (angle >= -pi && angle < pi) return angle;
   Scalar wrapped = angle - two_pi * floor((angle + pi) / two_pi);
   // Rounding can land exactly on +pi; the range is half-open.
   if (wrapped >= pi) wrapped -= two_pi;

@@ -125,5 +125,6 @@ def test_objects_die_with_their_last_reference():
     del v, ctl, run
     gc.collect()
     assert [r() for r in refs] == [None, None, None]
-    assert column[0] == 0.2  # a column outlives its result: it owns its data
+    # a column outlives its result: it owns its data
+    assert column[0] == SMALL_RUN["initial"]["x"]
 

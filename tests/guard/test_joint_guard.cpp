@@ -175,8 +175,11 @@ TEST(JointGuardRecovery, BlockedParkingPullsUpAndCompletes) {
   EXPECT_TRUE(saw_resumed);
   // The pull-up drives forward: v_0 > 0 while in pull_up mode.
   const int v0 = r.trajectory.column("v_0");
-  for (std::size_t i = 0; i < r.trajectory.rows(); ++i)
-    if (r.trajectory.mode[i] == GuardMode::pull_up) ASSERT_GE(r.trajectory.at(i, v0), 0.0);
+  for (std::size_t i = 0; i < r.trajectory.rows(); ++i) {
+    if (r.trajectory.mode[i] == GuardMode::pull_up) {
+      ASSERT_GE(r.trajectory.at(i, v0), 0.0) << i;
+    }
+  }
 
   // Without the guard the same start violates the limit.
   const RunResult plain = run_scenario(limited("e2a", 1.0, false, false));

@@ -73,6 +73,9 @@ struct ControlOutput {
   Scalar theta_a{0};                                   ///< Eq. 27 [rad]
   Scalar theta_a_dot{0};                               ///< Eq. 28 [rad/s]
   bool in_envelope{false};                             ///< ||h*|| <= epsilon (Remark 1)
+  /// 0, except when the product of the J_i^-1 overflows: then `nominal` is u_0c's direction
+  /// (max-norm in [1, 2)), u_0c = nominal * 2^nominal_exponent, and the command is still Eq. 40.
+  int nominal_exponent{0};
 };
 
 /// Eq. 20: u_0c = J_1^-1(beta_1) ... J_N^-1(beta_N) Phi, with the controller's model.
@@ -100,11 +103,16 @@ class CascadedVfoController {
   /// @param reference the reference posture (and, for tracking, its derivatives) at this instant
   /// @param q_N       the last trailer's posture (measured or estimated) [rad, m, m]
   /// @param beta      measured joint angles beta_1..beta_N [rad] (dim N)
-  /// noexcept, no allocation. A non-finite input or result gives a zero command and a status.
+  /// noexcept, no allocation. Whatever the inputs, the command is finite and its wheel speeds
+  /// (`wheels`, = T^-1 command) satisfy |omega_R|, |omega_L| <= omega_w,max exactly in floating
+  /// point. A non-finite input or a beta of the wrong size gives a zero command and
+  /// invalid_input; a result that cannot be represented gives a zero command and
+  /// numerical_failure. A chain whose J_i^-1 product overflows still gets its Eq. 40 command
+  /// (see nominal_exponent) when the wheels are limited.
   ControlOutput<Scalar> step(const ReferenceSample<Scalar>& reference, const Posture<Scalar>& q_N,
                              const Eigen::Ref<const Joints>& beta) noexcept {
     ControlOutput<Scalar> out;
-    if (!finite_inputs(reference, q_N, beta)) {
+    if (beta.size() != model_.trailer_count() || !finite_inputs(reference, q_N, beta)) {
       out.status = ControlStatus::invalid_input;
       out.theta_a = memory_.theta_a;
       return out;
@@ -122,15 +130,18 @@ class CascadedVfoController {
       return out;
     }
     out.phi = vfo.phi;
+    if (!vfo.phi.allFinite()) return numerical_failure(out);
     out.nominal = inner_loop(model_, beta, vfo.phi);  // Eq. 20-21
-    const ScaledCommand<Scalar> scaled = scale_command(model_.tractor(), out.nominal);  // Eq. 38-40
-    if (!(std::isfinite(scaled.command[0]) && std::isfinite(scaled.command[1]) &&
-          std::isfinite(scaled.wheels.right) && std::isfinite(scaled.wheels.left))) {
-      out.status = ControlStatus::numerical_failure;
-      out.nominal.setZero();
-      out.phi.setZero();
-      return out;
+    if (!out.nominal.allFinite()) {
+      // The product of the J_i^-1 left the range of Scalar: carry the direction instead.
+      const NormalizedVelocity<Scalar> nv =
+          propagate_from_last_trailer_normalized(model_, beta, vfo.phi);
+      out.nominal = nv.direction;
+      out.nominal_exponent = nv.exponent;
     }
+    const ScaledCommand<Scalar> scaled =
+        scale_command(model_.tractor(), out.nominal, out.nominal_exponent);  // Eq. 38-40
+    if (!scaled.bounded) return numerical_failure(out);
     out.command = scaled.command;
     out.wheels = scaled.wheels;
     out.scale = scaled.scale;
@@ -146,6 +157,14 @@ class CascadedVfoController {
   const VfoMemory<Scalar>& memory() const noexcept { return memory_; }
 
  private:
+  static ControlOutput<Scalar>& numerical_failure(ControlOutput<Scalar>& out) noexcept {
+    out.status = ControlStatus::numerical_failure;
+    out.nominal.setZero();
+    out.nominal_exponent = 0;
+    out.phi.setZero();
+    return out;
+  }
+
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
                             const Eigen::Ref<const Joints>& beta) noexcept {
     using std::isfinite;

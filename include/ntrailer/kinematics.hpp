@@ -6,7 +6,9 @@
 #include <ntrailer/types.hpp>
 #include <ntrailer/vehicle.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ntrailer {
 
@@ -79,12 +81,68 @@ Velocity<Scalar> propagate_from_last_trailer(const Vehicle<Scalar, N>& v,
   return u;
 }
 
+/// A velocity held as `direction` * 2^exponent, with max(|direction_i|) in [1, 2) (or zero), so
+/// that chains whose product of J_i^-1 leaves the floating-point range keep their direction.
+template <typename Scalar>
+struct NormalizedVelocity {
+  Velocity<Scalar> direction{Velocity<Scalar>::Zero()};
+  int exponent{0};
+};
+
+namespace detail {
+// (a 2^-k, b) normalised, for a and b finite and any k: exact up to the final rounding of ldexp.
+template <typename Scalar>
+inline NormalizedVelocity<Scalar> normalize_pair(Scalar a, int k, Scalar b) noexcept {
+  using std::ilogb;
+  using std::ldexp;
+  constexpr int kZero = std::numeric_limits<int>::min();
+  const int ea = a != 0 ? ilogb(a) - k : kZero;
+  const int eb = b != 0 ? ilogb(b) : kZero;
+  const int e = std::max(ea, eb);
+  if (e == kZero) return {};
+  return {{ldexp(a, -k - e), ldexp(b, -e)}, e};
+}
+}  // namespace detail
+
+/// Eq. 12 like propagate_from_last_trailer(), but renormalising after every joint so that no
+/// intermediate overflows or underflows: u_0 = result.direction * 2^result.exponent, for chains
+/// where the product of the J_i^-1 (gain ~ prod L_i / |L_hi|) exceeds the range of Scalar (e.g.
+/// N = 500 with L_i / L_hi = 5, or offsets of 1e-300 m). Slower (ilogb/ldexp per joint): the
+/// controller calls it only when the plain product is not finite. noexcept, no allocation.
+template <typename Scalar, int N, typename Derived>
+NormalizedVelocity<Scalar> propagate_from_last_trailer_normalized(
+    const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& beta,
+    const Velocity<Scalar>& uN) noexcept {
+  using std::cos;
+  using std::frexp;
+  using std::sin;
+  NormalizedVelocity<Scalar> u = detail::normalize_pair(uN[0], 0, uN[1]);
+  for (int i = v.trailer_count() - 1; i >= 0 && (u.direction[0] != 0 || u.direction[1] != 0); --i) {
+    const Scalar L = v.lengths()[i], c = Scalar(cos(beta[i])), s = Scalar(sin(beta[i]));
+    const Velocity<Scalar>& d = u.direction;
+    // Eq. 9 on the direction: [(-L c d_0 + s d_1) / L_h, L s d_0 + c d_1], with L_h = m 2^k,
+    // m in [0.5, 1), so that the division by a tiny L_h cannot overflow.
+    int k = 0;
+    const Scalar m = frexp(v.hitch_offsets()[i], &k);
+    const NormalizedVelocity<Scalar> next =
+        detail::normalize_pair((-L * c * d[0] + s * d[1]) / m, k, L * s * d[0] + c * d[1]);
+    u.direction = next.direction;
+    // Clamped far outside any representable magnitude, so that even 10^6 joints cannot wrap it.
+    constexpr int kClamp = 1 << 24;
+    u.exponent = next.direction[0] != 0 || next.direction[1] != 0
+                     ? std::clamp(u.exponent + next.exponent, -kClamp, kClamp)
+                     : 0;
+  }
+  return u;
+}
+
 /// Eq. 10: q' = S(q) u_0 with q = [beta_1..beta_N, theta_N, x_N, y_N]:
 /// beta_i' = omega_(i-1) - omega_i, theta_N' = omega_N, x_N' = v_N cos theta_N,
 /// y_N' = v_N sin theta_N, where u_i follows from u_0 by Eq. 7-8.
 template <typename Scalar, int N, typename Derived, typename OutDerived>
 void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
-                      const Velocity<Scalar>& u0, const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+                      const Velocity<Scalar>& u0,
+                      const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
   using std::cos;
   using std::sin;
   auto& qdot = const_cast<Eigen::MatrixBase<OutDerived>&>(qdot_out);
@@ -116,8 +174,11 @@ StateVector<Scalar, N> state_derivative(const Vehicle<Scalar, N>& v,
 template <typename Scalar, int N>
 struct Rk4Workspace {
   explicit Rk4Workspace(int trailer_count)
-      : k1(trailer_count + 3), k2(trailer_count + 3), k3(trailer_count + 3),
-        k4(trailer_count + 3), tmp(trailer_count + 3) {}
+      : k1(trailer_count + 3),
+        k2(trailer_count + 3),
+        k3(trailer_count + 3),
+        k4(trailer_count + 3),
+        tmp(trailer_count + 3) {}
   StateVector<Scalar, N> k1, k2, k3, k4, tmp;
 };
 
@@ -146,8 +207,9 @@ struct SegmentPose {
 
 /// Postures of all segments from q, tractor first: out[0] is the tractor, out[i] trailer i
 /// (i = 1..N); `out` needs N + 1 entries (any container with operator[]).
-/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi g(theta_(i-1))
-/// with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq. 6).
+/// Geometry (Fig. 1, footnote 1): H_i = P_i + L_i g(theta_i) and P_(i-1) = H_i + L_hi
+/// g(theta_(i-1)) with g(theta) = [cos theta, sin theta] and theta_(i-1) = theta_i + beta_i (Eq.
+/// 6).
 template <typename Scalar, int N, typename Derived, typename Out>
 void segment_poses(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
                    Out& out) noexcept {

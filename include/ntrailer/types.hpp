@@ -66,11 +66,19 @@ inline Scalar wrap_to_pi(Scalar angle) noexcept {
   Scalar wrapped = angle - two_pi * floor((angle + pi) / two_pi);
   // Rounding can land exactly on +pi; the range is half-open.
   if (wrapped >= pi) wrapped -= two_pi;
+  // For |angle| far beyond 2 pi (e.g. 1e300) the product above loses every digit; the exact
+  // remainder keeps the promise of [-pi, pi) (NaN stays NaN).
+  if (!(wrapped >= -pi && wrapped < pi) && std::isfinite(angle)) {
+    using std::remainder;
+    wrapped = remainder(angle, two_pi);
+    if (wrapped >= pi) wrapped -= two_pi;
+    if (wrapped < -pi) wrapped += two_pi;
+  }
   return wrapped;
 }
 
-/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle - previous).
-/// This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
+/// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle -
+/// previous). This is the discrete Atan2c of the paper (Eq. 27) once `angle` is an atan2 value.
 template <typename Scalar>
 inline Scalar nearest_branch(Scalar angle, Scalar previous) noexcept {
   return previous + wrap_to_pi(angle - previous);

@@ -6,6 +6,7 @@
 #include <ntrailer/types.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace ntrailer {
 
@@ -99,7 +100,9 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
   const Scalar hx = out.h_star.x(), hy = out.h_star.y();
   const Scalar h2 = hx * hx + hy * hy;
 
-  if (sqrt(h2) > p.epsilon && h2 > 0) {
+  // Below ||h*|| = sqrt(min normal) theta_a is as indeterminate as at 0 (Atan2c(0, 0), Remark 1)
+  // and Eq. 28's division by ||h*||^2 would overflow: it is treated as inside the envelope.
+  if (sqrt(h2) > p.epsilon && h2 >= std::numeric_limits<Scalar>::min()) {
     // Eq. 27: theta_a = Atan2c(sigma h_y, sigma h_x), discrete branch rule.
     const Scalar raw = atan2(p.sigma * hy, p.sigma * hx);
     out.theta_a = nearest_branch(raw, memory.has_theta_a ? memory.theta_a : q.theta);

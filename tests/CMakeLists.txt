@@ -13,3 +13,6 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+
+# Guarantees: the step cannot be broken (unit hazards and a seeded random campaign).
+ntrailer_add_gtest(test_step_safety property/test_step_safety.cpp)

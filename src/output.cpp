@@ -111,6 +111,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                         {"invalid_input", s.status_counts[2]},
                         {"numerical_failure", s.status_counts[3]}};
   j["final_state"] = s.final_state;
+  j["warnings"] = sc.warnings;
 
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)

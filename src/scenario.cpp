@@ -3,15 +3,83 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 namespace ntrailer {
 namespace {
 
-// Files beyond this size are refused before parsing: a scenario is a few hundred bytes.
-constexpr std::size_t kMaxScenarioBytes = 16u << 20;
+// Keys, values and YAML messages are shown on one line: control characters become '?'.
+std::string printable(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
+// Refuses, before parsing, what is not a scenario text: binary data, bytes that are not UTF-8,
+// and flow collections nested beyond kMaxScenarioDepth (which would only cost stack and time).
+void check_text(const std::string& text, const std::string& source) {
+  std::size_t line = 1, column = 0;
+  int depth = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    ++column;
+    if (c == 0)
+      throw ScenarioError(source + ": is binary (a NUL byte at offset " + std::to_string(i) +
+                          "); expected a YAML text file");
+    if (c >= 0x80) {
+      // One UTF-8 sequence: a lead byte and 1-3 continuation bytes (no overlongs, <= U+10FFFF).
+      const int extra = (c >= 0xc2 && c <= 0xdf)   ? 1
+                        : (c >= 0xe0 && c <= 0xef) ? 2
+                        : (c >= 0xf0 && c <= 0xf4) ? 3
+                                                   : -1;
+      bool valid = extra > 0 && i + std::size_t(extra) < text.size();
+      for (int k = 1; valid && k <= extra; ++k)
+        valid = (static_cast<unsigned char>(text[i + std::size_t(k)]) & 0xc0) == 0x80;
+      if (valid && extra == 2 && c == 0xe0) valid = static_cast<unsigned char>(text[i + 1]) >= 0xa0;
+      if (valid && extra == 3 && c == 0xf0) valid = static_cast<unsigned char>(text[i + 1]) >= 0x90;
+      if (valid && extra == 3 && c == 0xf4) valid = static_cast<unsigned char>(text[i + 1]) < 0x90;
+      if (!valid) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", unsigned(c));
+        throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                            ": is not UTF-8 text (byte " + hex + ")");
+      }
+      i += std::size_t(extra);
+      continue;
+    }
+    if (c == '\n') {
+      ++line, column = 0;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"')
+        ++i, ++column;
+      else if (c == static_cast<unsigned char>(quote))
+        quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n'))
+      comment = true;
+    else if (c == '"' || c == '\'')
+      quote = char(c);
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxScenarioDepth)
+        throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                            ": is nested more than " + std::to_string(kMaxScenarioDepth) +
+                            " levels deep; a scenario needs 4");
+    } else if ((c == ']' || c == '}') && depth > 0)
+      --depth;
+  }
+}
 
 int edit_distance(const std::string& a, const std::string& b) {
   std::vector<int> row(b.size() + 1);
@@ -32,14 +100,18 @@ int edit_distance(const std::string& a, const std::string& b) {
 std::string shown(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Scalar: {
-      std::string s = n.Scalar();
+      std::string s = printable(n.Scalar());
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return s.empty() ? "an empty string" : s;
     }
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Null: return "nothing";
-    default: return "nothing";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "nothing";
   }
 }
 
@@ -53,8 +125,15 @@ class Section {
   Section(const YAML::Node& node, std::string path, std::vector<std::string> allowed)
       : node_(node), path_(std::move(path)), allowed_(std::move(allowed)) {
     if (!node_.IsMap()) fail(path_.empty() ? "scenario" : path_, "must be a mapping", shown(node_));
+    std::vector<std::string> seen;
     for (const auto& kv : node_) {
+      if (!kv.first.IsScalar())
+        fail(path_.empty() ? "scenario" : path_, "keys must be plain names", shown(kv.first));
       const std::string key = kv.first.Scalar();
+      if (std::find(seen.begin(), seen.end(), key) != seen.end())
+        fail(child_path(printable(key)), "is given twice; each key may appear once",
+             "a second '" + printable(key) + "'");
+      seen.push_back(key);
       if (std::find(allowed_.begin(), allowed_.end(), key) != allowed_.end()) continue;
       std::string rule = "is not a known key";
       const std::string* best = nullptr;
@@ -63,9 +142,11 @@ class Section {
         const int d = edit_distance(key, a);
         if (d < best_d) best_d = d, best = &a;
       }
-      if (best) rule += "; did you mean '" + *best + "'?";
-      else rule += " here; known keys: " + join(allowed_);
-      fail(child_path(key), rule, "'" + key + "'");
+      if (best)
+        rule += "; did you mean '" + *best + "'?";
+      else
+        rule += " here; known keys: " + join(allowed_);
+      fail(child_path(printable(key)), rule, "'" + printable(key) + "'");
     }
   }
 
@@ -107,18 +188,25 @@ class Section {
   static double as_number(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) fail(path, "must be a number", shown(n));
     const std::string& s = n.Scalar();
+    const std::string got = s.empty() ? "an empty string" : "'" + printable(s) + "'";
+    // YAML's own spellings of the special values.
+    for (const char* inf : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf",
+                            "-.INF", ".nan", ".NaN", ".NAN"})
+      if (s == inf) fail(path, "must be a finite number", printable(s));
+    // A plain decimal number, as YAML's core schema writes it: optional sign, digits, point,
+    // exponent. No hex, no "inf"/"nan" words, no thousands separators.
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    if (first != last && *first == '+' && last - first > 1 && first[1] != '-') ++first;
+    if (first == last ||
+        !(std::isdigit(static_cast<unsigned char>(*first)) || *first == '.' || *first == '-'))
+      fail(path, "must be a number", got);
     double value = 0;
-    std::istringstream in(s);
-    in.imbue(std::locale::classic());
-    in >> value;
-    if (in.fail() || !in.eof()) {
-      // YAML's own spellings of the special values.
-      if (s == ".inf" || s == ".Inf" || s == "+.inf") value = HUGE_VAL;
-      else if (s == "-.inf" || s == "-.Inf") value = -HUGE_VAL;
-      else if (s == ".nan" || s == ".NaN") value = NAN;
-      else fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
-    }
-    if (!std::isfinite(value)) fail(path, "must be a finite number", s);
+    const auto res = std::from_chars(first, last, value, std::chars_format::general);
+    if (res.ec == std::errc::result_out_of_range)
+      fail(path, "must be a finite number within the range of double", got);
+    if (res.ec != std::errc() || res.ptr != last) fail(path, "must be a number", got);
+    if (!std::isfinite(value)) fail(path, "must be a finite number", got);
     return value;
   }
 
@@ -137,7 +225,9 @@ void require(const CheckResult& c, const std::string& prefix = "") {
   if (!c) throw ScenarioError(check_message(c, prefix));
 }
 
-std::string got_number(double v) { return format_number(v); }
+std::string got_number(double v) {
+  return format_number(v);
+}
 
 Reference<double> parse_trajectory(const Section& ref) {
   const YAML::Node n = ref.node("trajectory");
@@ -181,9 +271,94 @@ Reference<double> parse_trajectory(const Section& ref) {
   fail(path + ".type", "must be one of: ellipse, lissajous", "'" + type + "'");
 }
 
+// The paper's tuning advice, checked on a scenario that is otherwise valid. Never an error: a
+// user may have reasons (folding admissible, footnote 3; a deliberate model mismatch).
+std::vector<std::string> scenario_warnings(const Scenario& sc) {
+  std::vector<std::string> w;
+  const VfoParams<double>& v = sc.controller.vfo;
+  const auto num = [](double x) { return format_number(x); };
+
+  // Remark 2, 1: k_p in (0, 5) from experience; 2: k_a = 2 k_p.
+  if (v.k_p >= 5)
+    w.push_back("controller.k_p: " + num(v.k_p) +
+                " is above the (0, 5) that Remark 2 suggests; expect a high control cost and "
+                "sensitivity to measurement noise");
+  if (v.k_a < v.k_p)
+    w.push_back("controller.k_a: " + num(v.k_a) + " is below k_p = " + num(v.k_p) +
+                "; Remark 2 takes k_a = 2 k_p = " + num(2 * v.k_p) +
+                " since orienting is the crucial VFO subprocess; expect a slow, wide approach");
+
+  // Remark 3: one sigma serves all joints only with hitch offsets of one sign; Eq. 36 then asks
+  // sigma = -sgn(L_hi) to avoid folding.
+  int positive = 0, negative = 0;
+  for (const TrailerParams<double>& t : sc.trailers) (t.hitch_offset > 0 ? positive : negative)++;
+  if (positive > 0 && negative > 0) {
+    w.push_back("vehicle.trailers: hitch offsets of both signs (" + std::to_string(positive) +
+                " positive, " + std::to_string(negative) +
+                " negative): heterogeneous hitching, no sigma satisfies Eq. 36 for every joint and "
+                "the vehicle may fold (Remark 3)");
+  } else {
+    const double wanted = positive > 0 ? -1 : 1;
+    if (v.sigma != wanted)
+      w.push_back(std::string("controller.sigma: ") + num(v.sigma) + " drives " +
+                  (v.sigma > 0 ? "forward" : "backward") + " with " +
+                  (positive > 0 ? "positive" : "negative") +
+                  " hitch offsets; Eq. 36 asks sigma = " + num(wanted) +
+                  " (-sgn(L_h)), otherwise the vehicle may fold");
+  }
+
+  // The controller's model against the vehicle: a different sign inverts that joint's inner loop.
+  for (std::size_t i = 0; i < sc.model_hitch_offsets.size() && i < sc.trailers.size(); ++i)
+    if ((sc.model_hitch_offsets[i] > 0) != (sc.trailers[i].hitch_offset > 0))
+      w.push_back("controller.hitch_offsets[" + std::to_string(i) + "]: " +
+                  num(sc.model_hitch_offsets[i]) + " has the opposite sign of vehicle.trailers[" +
+                  std::to_string(i) + "].hitch_offset = " + num(sc.trailers[i].hitch_offset) +
+                  "; the inner loop (Eq. 20) then turns that joint the wrong way");
+
+  // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The minimum speed is
+  // exact for an ellipse and sampled for a Lissajous curve.
+  if (v.task == Task::tracking) {
+    double min_speed = 0, at = 0;
+    if (const auto* e = std::get_if<EllipseTrajectory<double>>(&sc.reference)) {
+      min_speed = std::abs(e->omega) * std::min(e->ax, e->ay);
+    } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&sc.reference)) {
+      const double T = sc.simulation.duration;
+      const long samples = std::min<long>(200000, std::max<long>(2, sc.simulation.periods() + 1));
+      min_speed = HUGE_VAL;
+      for (long k = 0; k < samples; ++k) {
+        const double t = T * double(k) / double(samples - 1);
+        const double speed = l->evaluate(t).velocity.norm();
+        if (speed < min_speed) min_speed = speed, at = t;
+      }
+    }
+    if (min_speed < 1e-9)
+      w.push_back("reference.trajectory: its speed falls to " + num(min_speed) + " m/s (t = " +
+                  num(at) + " s); A2 asks v_Nr != 0, and theta_Nr is undefined where it stops");
+    else if (v.epsilon >= min_speed)
+      w.push_back("controller.epsilon: " + num(v.epsilon) +
+                  " is not below the reference's minimum speed " + num(min_speed) +
+                  " m/s (Eq. 34); theta_a freezes on the reference and tracking may stall");
+  }
+
+  // Tiny offsets: the inner loop's gain L_i / |L_hi| per joint multiplies the command.
+  for (std::size_t i = 0; i < sc.trailers.size(); ++i) {
+    const double gain = sc.trailers[i].length / std::abs(sc.trailers[i].hitch_offset);
+    if (gain > 1e3) {
+      w.push_back("vehicle.trailers[" + std::to_string(i) +
+                  "].hitch_offset: L / |L_h| = " + num(gain) +
+                  " makes the inner loop (Eq. 9, 20) ill-conditioned; commands will saturate "
+                  "the wheels");
+      break;
+    }
+  }
+  return w;
+}
+
 }  // namespace
 
-Vehicle<double> Scenario::vehicle() const { return Vehicle<double>(tractor, trailers); }
+Vehicle<double> Scenario::vehicle() const {
+  return Vehicle<double>(tractor, trailers);
+}
 
 Vehicle<double> Scenario::controller_model() const {
   std::vector<TrailerParams<double>> model = trailers;
@@ -210,14 +385,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source + ": is " + std::to_string(yaml_text.size()) +
                         " bytes; a scenario file may have at most " +
                         std::to_string(kMaxScenarioBytes) + " bytes");
+  check_text(yaml_text, source);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+                        std::to_string(e.mark.column + 1) +
+                        ": not valid YAML: " + printable(e.msg));
   }
-  if (!root || root.IsNull()) throw ScenarioError(source + ": is empty; expected a scenario mapping");
+  if (!root || root.IsNull())
+    throw ScenarioError(source + ": is empty; expected a scenario mapping");
   if (!root.IsMap())
     throw ScenarioError(source + ": must be a mapping of scenario sections (got " + shown(root) +
                         ")");
@@ -239,6 +417,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const YAML::Node trailers = veh.node("trailers");
   if (!trailers.IsSequence() || trailers.size() == 0)
     fail("vehicle.trailers", "must be a list of at least 1 trailer", shown(trailers));
+  if (trailers.size() > std::size_t(kMaxScenarioTrailers))
+    fail("vehicle.trailers",
+         "must list at most " + std::to_string(kMaxScenarioTrailers) + " trailers",
+         std::to_string(trailers.size()) + " trailers");
   for (std::size_t i = 0; i < trailers.size(); ++i) {
     const Section t(trailers[i], "vehicle.trailers[" + std::to_string(i) + "]",
                     {"length", "hitch_offset"});
@@ -255,9 +437,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                                                  "w", "delta", "lengths", "hitch_offsets"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
-  if (task == "set_point") vfo.task = Task::set_point;
-  else if (task == "tracking") vfo.task = Task::tracking;
-  else fail("controller.task", "must be set_point or tracking", "'" + task + "'");
+  if (task == "set_point")
+    vfo.task = Task::set_point;
+  else if (task == "tracking")
+    vfo.task = Task::tracking;
+  else
+    fail("controller.task", "must be set_point or tracking", "'" + task + "'");
   const bool set_point = vfo.task == Task::set_point;
   vfo.k_a = ctl.number("k_a");
   vfo.k_p = ctl.number("k_p");
@@ -318,13 +503,31 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     fail("simulation.substeps", "must be an integer in [1, 1000000]", got_number(substeps));
   sc.simulation.substeps = int(substeps);
   require(check_simulation(sc.simulation));
-  if (sc.simulation.periods() > 100'000'000)
-    fail("simulation.duration", "must not exceed 1e8 control periods", got_number(sc.simulation.duration));
+  // Bounded memory and time: run_scenario logs every instant, and integrates every substep.
+  const double instants = double(sc.simulation.periods()) + 1;
+  const double columns = 24.0 + 4.0 * n;  // trajectory.csv: t, q, 22 signals, 3 N poses, status
+  if (instants * columns > kMaxTrajectoryValues)
+    fail("simulation.duration",
+         "must keep the log within " + format_number(kMaxTrajectoryValues) +
+             " values (instants x columns); this run would log " + format_number(instants) +
+             " instants x " + format_number(columns) + " columns",
+         got_number(sc.simulation.duration));
+  if (double(sc.simulation.periods()) * sc.simulation.substeps > kMaxIntegrationSteps)
+    fail("simulation.substeps",
+         "must keep control periods x substeps within " + format_number(kMaxIntegrationSteps) +
+             " integration steps",
+         got_number(sc.simulation.substeps));
 
   // summary options
   if (top.has("summary")) {
     const Section sum =
         top.section("summary", {"folding_angle", "settling_time", "tracking_tolerance", "w"});
+    if (set_point)
+      for (const char* key : {"settling_time", "tracking_tolerance", "w"})
+        if (sum.has(key))
+          fail(sum.child_path(key),
+               "applies to the tracking task only (set-point uses controller.w and delta)",
+               shown(sum.node(key)));
     SummaryOptions& o = sc.summary;
     o.folding_angle = sum.number_or("folding_angle", o.folding_angle);
     if (!(o.folding_angle > 0))
@@ -341,6 +544,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     o.w = sum.number_or("w", o.w);
     if (!(o.w > 0 && o.w <= 1)) fail("summary.w", "must lie in (0, 1]", got_number(o.w));
   }
+  sc.warnings = scenario_warnings(sc);
   return sc;
 }
 

@@ -54,6 +54,11 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
             << s.tractor_reversals << " tractor reversals\n";
 }
 
+// Warnings go to stderr, one line each, before anything else is printed.
+void print_warnings(const ntrailer::Scenario& sc) {
+  for (const std::string& w : sc.warnings) std::cerr << "warning: " << w << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,10 +111,12 @@ int main(int argc, char** argv) {
     }
     if (*validate) {
       const ntrailer::Scenario sc = ntrailer::load_scenario(validate_arg);
+      print_warnings(sc);
       std::cout << sc.name << ": valid (" << sc.trailer_count() << " trailers)\n";
       return 0;
     }
     const ntrailer::Scenario sc = ntrailer::load_scenario(scenario_arg);
+    print_warnings(sc);
     const ntrailer::RunResult result = ntrailer::run_scenario(sc);
     ntrailer::write_run(out_dir, sc, result, force);
     if (!quiet) {

@@ -34,12 +34,21 @@ struct SummaryOptions {
   double w{0.0316227766016838};
 };
 
+/// Limits that keep loading and running a scenario within bounded time and memory.
+inline constexpr std::size_t kMaxScenarioBytes = 1u << 20;  ///< file size [bytes]
+inline constexpr int kMaxScenarioDepth = 32;                ///< nesting of mappings and lists
+inline constexpr int kMaxScenarioTrailers = 1000;           ///< N
+/// Logged values (instants x columns) that run_scenario may hold in memory (~400 MB).
+inline constexpr double kMaxTrajectoryValues = 5e7;
+/// RK4 steps of a run (control periods x substeps).
+inline constexpr double kMaxIntegrationSteps = 1e9;
+
 /// A complete, validated scenario (double precision, N given at run time).
 struct Scenario {
   std::string name;
   std::string description;
   TractorParams<double> tractor;
-  std::vector<TrailerParams<double>> trailers;   ///< trailer 1 first
+  std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
   ControllerParams<double> controller;
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;
@@ -49,6 +58,10 @@ struct Scenario {
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
   SimulationParams<double> simulation;
   SummaryOptions summary;
+  /// What the file asks for that the paper advises against, without being wrong: tuning outside
+  /// Remark 2, sigma != -sgn(L_hi) (Eq. 36), heterogeneous hitching (Remark 3), epsilon not
+  /// below the reference speed (Eq. 34). Each is "<key path>: <what it means>", one line.
+  std::vector<std::string> warnings;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// The true vehicle.

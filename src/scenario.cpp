@@ -225,7 +225,13 @@ void require(const CheckResult& c, const std::string& prefix = "") {
   if (!c) throw ScenarioError(check_message(c, prefix));
 }
 
+// Integral values as integers ("1000000", not "1e+06"), others in their shortest form.
 std::string got_number(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   return format_number(v);
 }
 
@@ -318,9 +324,10 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
   // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The minimum speed is
   // exact for an ellipse and sampled for a Lissajous curve.
   if (v.task == Task::tracking) {
-    double min_speed = 0, at = 0;
+    double min_speed = 0, max_speed = 0, at = 0;
     if (const auto* e = std::get_if<EllipseTrajectory<double>>(&sc.reference)) {
       min_speed = std::abs(e->omega) * std::min(e->ax, e->ay);
+      max_speed = std::abs(e->omega) * std::max(e->ax, e->ay);
     } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&sc.reference)) {
       const double T = sc.simulation.duration;
       const long samples = std::min<long>(200000, std::max<long>(2, sc.simulation.periods() + 1));
@@ -329,11 +336,14 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
         const double t = T * double(k) / double(samples - 1);
         const double speed = l->evaluate(t).velocity.norm();
         if (speed < min_speed) min_speed = speed, at = t;
+        max_speed = std::max(max_speed, speed);
       }
     }
-    if (min_speed < 1e-9)
-      w.push_back("reference.trajectory: its speed falls to " + num(min_speed) + " m/s (t = " +
-                  num(at) + " s); A2 asks v_Nr != 0, and theta_Nr is undefined where it stops");
+    // A2 (v_Nr != 0) as far as sampling can tell: a speed dip below 1e-3 of the peak.
+    if (min_speed <= 1e-3 * max_speed)
+      w.push_back("reference.trajectory: its speed falls to " + num(min_speed) +
+                  " m/s at t = " + num(at) + " s (peak " + num(max_speed) +
+                  " m/s); A2 asks v_Nr != 0: theta_Nr turns abruptly where it nearly stops");
     else if (v.epsilon >= min_speed)
       w.push_back("controller.epsilon: " + num(v.epsilon) +
                   " is not below the reference's minimum speed " + num(min_speed) +
@@ -508,13 +518,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const double columns = 24.0 + 4.0 * n;  // trajectory.csv: t, q, 22 signals, 3 N poses, status
   if (instants * columns > kMaxTrajectoryValues)
     fail("simulation.duration",
-         "must keep the log within " + format_number(kMaxTrajectoryValues) +
-             " values (instants x columns); this run would log " + format_number(instants) +
-             " instants x " + format_number(columns) + " columns",
+         "must keep the log within " + got_number(kMaxTrajectoryValues) +
+             " values (instants x columns); this run would log " + got_number(instants) +
+             " instants x " + got_number(columns) + " columns",
          got_number(sc.simulation.duration));
   if (double(sc.simulation.periods()) * sc.simulation.substeps > kMaxIntegrationSteps)
     fail("simulation.substeps",
-         "must keep control periods x substeps within " + format_number(kMaxIntegrationSteps) +
+         "must keep control periods x substeps within " + got_number(kMaxIntegrationSteps) +
              " integration steps",
          got_number(sc.simulation.substeps));
 

@@ -16,3 +16,18 @@ ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 
 # Guarantees: the step cannot be broken (unit hazards and a seeded random campaign).
 ntrailer_add_gtest(test_step_safety property/test_step_safety.cpp)
+
+# Guarantees: broken scenario files through the CLI binary, with their exact messages.
+ntrailer_add_gtest(test_bad_scenarios cli/test_bad_scenarios.cpp)
+target_compile_definitions(test_bad_scenarios PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(test_bad_scenarios ntrailer_cli)
+ntrailer_add_gtest(test_outputs cli/test_outputs.cpp)
+target_compile_definitions(test_outputs PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(test_outputs ntrailer_cli)
+
+# Guarantees: a 24-hour simulated E4 through the library (a few seconds optimised; the
+# release-only label keeps it out of the sanitizer run).
+add_executable(test_long_run property/test_long_run.cpp)
+target_link_libraries(test_long_run PRIVATE ntrailer::ntrailer GTest::gtest_main ntrailer_warnings)
+gtest_discover_tests(test_long_run DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "release-only;long"
+                     TIMEOUT 300)

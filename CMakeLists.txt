@@ -79,6 +79,30 @@ if(NTRAILER_BUILD_APPS)
   add_subdirectory(apps/ntrailer)
 endif()
 
+# Fuzzers: libFuzzer needs clang, so fuzz/ is a project of its own, built here as an external
+# project with clang (ASan + UBSan) and run by ctest (tests/CMakeLists.txt). Off in sanitizer
+# builds, which already instrument everything with the other compiler.
+find_program(NTRAILER_CLANGXX NAMES clang++-14 clang++)
+set(ntrailer_fuzz_default OFF)
+if(NTRAILER_TOP_LEVEL AND NTRAILER_CLANGXX AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(ntrailer_fuzz_default ON)
+endif()
+option(NTRAILER_BUILD_FUZZERS "Build the libFuzzer targets (clang) and run them in ctest"
+       ${ntrailer_fuzz_default})
+set(NTRAILER_FUZZ_SECONDS 40 CACHE STRING "Seconds each fuzzer runs under ctest")
+if(NTRAILER_BUILD_FUZZERS)
+  if(NOT NTRAILER_CLANGXX)
+    message(FATAL_ERROR "NTRAILER_BUILD_FUZZERS needs clang++ (scripts/install-deps.sh)")
+  endif()
+  include(ExternalProject)
+  ExternalProject_Add(ntrailer_fuzzers
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${PROJECT_BINARY_DIR}/fuzz
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${NTRAILER_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND "")
+endif()
+
 if(NTRAILER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -16,6 +16,8 @@ packages=(
   python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
   # tree hygiene
   clang-format
+  # guarantees: libFuzzer targets (clang), memcheck of the CLI
+  clang libclang-rt-14-dev valgrind
 )
 
 dry_run=0

@@ -31,3 +31,36 @@ add_executable(test_long_run property/test_long_run.cpp)
 target_link_libraries(test_long_run PRIVATE ntrailer::ntrailer GTest::gtest_main ntrailer_warnings)
 gtest_discover_tests(test_long_run DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "release-only;long"
                      TIMEOUT 300)
+
+# Guarantees: the fuzzers, each for a bounded time over its committed seed corpus; a crash, a
+# sanitizer report or a broken invariant fails the test and leaves its reproducer in
+# build/<preset>/fuzz-runs/<target>/artifacts/.
+if(NTRAILER_BUILD_FUZZERS)
+  foreach(target scenario_loader control_step)
+    string(REGEX REPLACE "_.*" "" corpus ${target})
+    if(corpus STREQUAL "control")
+      set(corpus step)
+    endif()
+    add_test(NAME fuzz_${target}
+             COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run-fuzzer.sh ${PROJECT_BINARY_DIR}/fuzz/fuzz_${target}
+                     ${PROJECT_SOURCE_DIR}/fuzz/corpus/${corpus}
+                     ${PROJECT_BINARY_DIR}/fuzz-runs/${target} ${NTRAILER_FUZZ_SECONDS})
+    set_tests_properties(fuzz_${target} PROPERTIES LABELS "fuzz;release-only"
+                         TIMEOUT 300)
+  endforeach()
+endif()
+
+# Guarantees: valgrind's memcheck on the CLI over a paper scenario, and over a rejected file.
+find_program(NTRAILER_VALGRIND valgrind)
+if(NTRAILER_VALGRIND AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(memcheck ${NTRAILER_VALGRIND} --error-exitcode=99 --leak-check=full
+      --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect -q)
+  add_test(NAME valgrind_cli_simulate_e1a
+           COMMAND ${memcheck} $<TARGET_FILE:ntrailer_cli> simulate e1a
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/valgrind-e1a --force -q)
+  add_test(NAME valgrind_cli_rejected_scenario
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" ${memcheck} $<TARGET_FILE:ntrailer_cli>
+                   validate ${PROJECT_SOURCE_DIR}/fuzz/corpus/scenario/bad-eta-equals-k_p.yaml)
+  set_tests_properties(valgrind_cli_simulate_e1a valgrind_cli_rejected_scenario PROPERTIES
+                       LABELS "release-only;memcheck" TIMEOUT 300)
+endif()

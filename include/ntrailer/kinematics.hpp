@@ -95,6 +95,12 @@ template <typename Scalar>
 inline NormalizedVelocity<Scalar> normalize_pair(Scalar a, int k, Scalar b) noexcept {
   using std::ilogb;
   using std::ldexp;
+  // A non-finite component (e.g. L_i ~ 1e308 times a direction of 2) stays non-finite, for the
+  // caller to report; ilogb of it would be INT_MAX.
+  if (!(std::isfinite(a) && std::isfinite(b))) {
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+    return {{nan, nan}, 0};
+  }
   constexpr int kZero = std::numeric_limits<int>::min();
   const int ea = a != 0 ? ilogb(a) - k : kZero;
   const int eb = b != 0 ? ilogb(b) : kZero;

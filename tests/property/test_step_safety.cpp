@@ -180,6 +180,19 @@ TEST(TinyOffsets, IllConditionedInnerLoopStaysBounded) {
   }
 }
 
+// Fuzz finding (fuzz_control_step, crash-eddcc46c): a trailer length near DBL_MAX made the
+// renormalised inner loop compute ilogb(inf) = INT_MAX and overflow an int. Non-finite
+// intermediate values now end in numerical_failure.
+TEST(TinyOffsets, HugeLengthInTheRenormalisedLoopIsANumericalFailure) {
+  const Vehicle<double> v({0.0293, 0.15, 6.0}, chain(3, 1e308, 1e-300));
+  CascadedVfoController<double> c(v, tracking_params(-1.0, 0.0));
+  const Eigen::Vector3d beta{0.1, -0.2, 0.3};
+  const ControlOutput<double> out =
+      c.step(moving_reference(0.5, 1.0, 0.5, 0.1), Posture<double>{0.2, 0, 0}, beta);
+  ASSERT_TRUE(is_safe(v.tractor(), out));
+  EXPECT_EQ(out.status, ControlStatus::numerical_failure);
+}
+
 TEST(TinyOffsets, WithoutWheelLimitAnOverflowIsANumericalFailure) {
   const Vehicle<double> v({0.0293, 0.15, Constants<double>::infinity()}, chain(3, 0.229, 1e-300));
   CascadedVfoController<double> c(v, tracking_params(-1.0, 0.0));

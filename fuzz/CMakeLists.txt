@@ -1,0 +1,46 @@
+# libFuzzer targets for the scenario loader and the control step. A project of its own, built
+# with clang (-fsanitize=fuzzer,address,undefined) by the top-level build as an external project
+# when clang++ is available (NTRAILER_BUILD_FUZZERS); ctest runs each for a bounded time over
+# the seed corpus in fuzz/corpus/.
+cmake_minimum_required(VERSION 3.18)
+project(ntrailer_fuzz LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+get_filename_component(root ${PROJECT_SOURCE_DIR} DIRECTORY)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+if(TARGET yaml-cpp::yaml-cpp)
+  set(yaml_target yaml-cpp::yaml-cpp)
+else()
+  set(yaml_target yaml-cpp)
+endif()
+
+set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+# The built-in scenarios, embedded exactly as in the library.
+file(GLOB scenario_files ${root}/scenarios/*.yaml)
+set(builtin_cpp ${PROJECT_BINARY_DIR}/generated/builtin_scenarios.cpp)
+add_custom_command(
+  OUTPUT ${builtin_cpp}
+  COMMAND ${CMAKE_COMMAND} "-DSCENARIO_FILES=${scenario_files}" -DOUTPUT=${builtin_cpp}
+          -P ${root}/cmake/embed_scenarios.cmake
+  DEPENDS ${scenario_files} ${root}/cmake/embed_scenarios.cmake VERBATIM)
+
+add_library(ntrailer_fuzz_scenario STATIC ${root}/src/scenario.cpp ${builtin_cpp})
+target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
+target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target})
+target_compile_options(ntrailer_fuzz_scenario PUBLIC ${sanitize} -fsanitize=fuzzer-no-link)
+target_link_options(ntrailer_fuzz_scenario PUBLIC ${sanitize})
+
+foreach(target fuzz_scenario_loader fuzz_control_step)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE ntrailer_fuzz_scenario)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer -Wall -Wextra -Wpedantic)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

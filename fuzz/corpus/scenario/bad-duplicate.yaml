@@ -1,0 +1,3 @@
+controller:
+  k_p: 1
+  k_p: 2

@@ -20,11 +20,11 @@ enum class Task : unsigned char {
 template <typename Scalar>
 struct VfoParams {
   Task task{Task::set_point};
-  Scalar k_a{2};      ///< orienting gain k_a > 0 [1/s] (Eq. 25)
-  Scalar k_p{1};      ///< position gain k_p > 0 [1/s] (Eq. 25)
+  Scalar k_a{2};            ///< orienting gain k_a > 0 [1/s] (Eq. 25)
+  Scalar k_p{1};            ///< position gain k_p > 0 [1/s] (Eq. 25)
   Scalar eta{Scalar(0.8)};  ///< directing gain eta in (0, k_p) [1/s], set-point only (Eq. 32)
-  Scalar sigma{-1};   ///< decision factor: -1 backward, +1 forward (Eq. 27)
-  Scalar epsilon{0};  ///< envelope on ||h*|| [m/s], >= 0 (Remark 1, Eq. 33-34)
+  Scalar sigma{-1};         ///< decision factor: -1 backward, +1 forward (Eq. 27)
+  Scalar epsilon{0};        ///< envelope on ||h*|| [m/s], >= 0 (Remark 1, Eq. 33-34)
 };
 
 /// What the outer loop keeps between control instants: the last theta_a (Eq. 27, 29).
@@ -92,7 +92,7 @@ VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<
   const Scalar e_norm = e_star.norm();
   const Vec2<Scalar> g_r{cos(ref.posture.theta), sin(ref.posture.theta)};
   const Vec2<Scalar> v_star = set_point ? Vec2<Scalar>(-p.eta * p.sigma * e_norm * g_r)  // (32)
-                                        : ref.velocity;                                 // (31)
+                                        : ref.velocity;                                  // (31)
 
   // Eq. 25: h* and Eq. 23: the pushing control phi_v = h*^T g_2(q_N).
   out.h_star = p.k_p * e_star + v_star;

@@ -330,7 +330,7 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
       max_speed = std::abs(e->omega) * std::max(e->ax, e->ay);
     } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&sc.reference)) {
       const double T = sc.simulation.duration;
-      const long samples = std::min<long>(20000, std::max<long>(2, sc.simulation.periods() + 1));
+      const long samples = std::min<long>(4096, std::max<long>(2, sc.simulation.periods() + 1));
       min_speed = HUGE_VAL;
       for (long k = 0; k < samples; ++k) {
         const double t = T * double(k) / double(samples - 1);

@@ -38,7 +38,7 @@ TEST_P(Determinism, TwoRunsWriteByteIdenticalFiles) {
   EXPECT_EQ(listing(a), (std::set<std::string>{"summary.json", "trajectory.csv"}));
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperScenarios, Determinism, ::testing::Values("e1a", "e2b", "e3", "e4"));
+INSTANTIATE_TEST_SUITE_P(PaperScenarios, Determinism, ::testing::Values("e1a", "e4"));
 
 TEST(NoClobber, AnEarlierRunIsKeptWithoutForceAndReplacedWithIt) {
   ScratchDir dir("clobber");

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -38,12 +38,12 @@ nlohmann::json reference_json(const Reference<double>& ref) {
   if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
     j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
   } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax},       {"ay", e->ay}, {"omega", e->omega},
-                       {"phase", e->phase}, {"cx", e->cx},       {"cy", e->cy}};
+    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
+                       {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
   } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
-                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
-                       {"cy", l->cy}};
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
+                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
+                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
   }
   return j;
 }
@@ -86,8 +86,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["convergence_time"] = optional_json(s.convergence_time);
   j["convergence_bound"] = tracking ? sc.summary.tracking_tolerance : sc.controller.delta;
   j["final_error_norm"] = s.final_error_norm;
-  j["final_error"] = {{"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]},
-                      {"e_y", s.final_error[2]}};
+  j["final_error"] = {
+      {"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]}, {"e_y", s.final_error[2]}};
   j["max_abs_beta"] = s.max_abs_beta;
   j["folding_angle"] = s.folding_angle;
   j["folded"] = s.folded;
@@ -115,8 +115,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
 
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)
-    trailers.push_back({{"length", sc.trailers[i].length},
-                        {"hitch_offset", sc.trailers[i].hitch_offset}});
+    trailers.push_back(
+        {{"length", sc.trailers[i].length}, {"hitch_offset", sc.trailers[i].hitch_offset}});
   j["vehicle"] = {{"tractor",
                    {{"wheel_radius", sc.tractor.wheel_radius},
                     {"wheel_base", sc.tractor.wheel_base},
@@ -140,26 +140,50 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
+namespace {
+
+// Writes `text` to a temporary file next to `target`, flushed and synced; returns its path.
+fs::path write_temporary(const fs::path& target, const std::string& text) {
   const fs::path tmp = target.parent_path() /
                        ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                    std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-    const int err = errno;
-    if (std::fclose(f) != 0 || !ok) {
-      std::remove(tmp.c_str());
-      throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
-    }
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                  std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+  const int err = errno;
+  if (std::fclose(f) != 0 || !ok) {
     std::remove(tmp.c_str());
-    throw OutputError(path + ": cannot be written: " + std::strerror(err));
+    throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
   }
+  return tmp;
+}
+
+// Gives the temporary file its final name. Without `overwrite` this is link(2), which fails
+// atomically if the target appeared meanwhile (another run into the same directory).
+void commit(const fs::path& tmp, const fs::path& target, bool overwrite, const std::string& dir) {
+  const bool done = overwrite ? std::rename(tmp.c_str(), target.c_str()) == 0
+                              : ::link(tmp.c_str(), target.c_str()) == 0;
+  const int err = errno;
+  std::remove(tmp.c_str());  // after a link, the temporary name; after a failure, the file
+  if (done) return;
+  if (!overwrite && err == EEXIST)
+    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
+  throw OutputError(target.string() + ": cannot be written: " + std::strerror(err));
+}
+
+// Makes the renames themselves durable.
+void sync_directory(const fs::path& dir) {
+  std::FILE* d = std::fopen(dir.c_str(), "r");
+  if (!d) return;
+  fsync(fileno(d));
+  std::fclose(d);
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  commit(write_temporary(target, text), target, true, target.parent_path().string());
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
@@ -172,12 +196,27 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   fs::create_directories(d, ec);
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 
-  // Both texts are complete in memory before either file is touched.
+  // Both texts are complete in memory, then both files are complete on disk under temporary
+  // names, before either final name is touched: a failure leaves the earlier run as it was.
   std::ostringstream csv_text;
   write_trajectory_csv(csv_text, result.trajectory);
   const std::string json_text = summary_json(sc, result.summary);
-  write_file_atomically(csv.string(), csv_text.str());
-  write_file_atomically(json.string(), json_text);
+  const fs::path csv_tmp = write_temporary(csv, csv_text.str());
+  fs::path json_tmp;
+  try {
+    json_tmp = write_temporary(json, json_text);
+  } catch (...) {
+    std::remove(csv_tmp.c_str());
+    throw;
+  }
+  try {
+    commit(csv_tmp, csv, overwrite, dir);
+  } catch (...) {
+    std::remove(json_tmp.c_str());
+    throw;
+  }
+  commit(json_tmp, json, overwrite, dir);
+  sync_directory(d);
 }
 
 }  // namespace ntrailer

@@ -3,6 +3,8 @@
 // --force; no temporary file survives a run.
 #include "cli_runner.hpp"
 
+#include <ntrailer/scenario.hpp>
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -21,6 +23,17 @@ std::set<std::string> listing(const std::filesystem::path& dir) {
   for (const auto& e : std::filesystem::directory_iterator(dir))
     names.insert(e.path().filename().string());
   return names;
+}
+
+// A built-in scenario cut to one second and written to `dir`, for the tests that only need some
+// run's files.
+std::string short_scenario(const ScratchDir& dir, const std::string& name) {
+  std::string text = ntrailer::find_builtin_scenario(name)->yaml;
+  const std::string from = "duration: 40.0";
+  text.replace(text.find(from), from.size(), "duration: 1.0");
+  const auto path = dir / (name + "-1s.yaml");
+  write_text(path, text);
+  return path.string();
 }
 
 class Determinism : public ::testing::TestWithParam<const char*> {};
@@ -43,12 +56,13 @@ INSTANTIATE_TEST_SUITE_P(PaperScenarios, Determinism, ::testing::Values("e1a", "
 TEST(NoClobber, AnEarlierRunIsKeptWithoutForceAndReplacedWithIt) {
   ScratchDir dir("clobber");
   const auto out = dir / "run";
-  ASSERT_EQ(run_cli(dir, {"simulate", "e2a", "-o", out.string(), "-q"}).exit_code, 0);
+  const std::string e2a = short_scenario(dir, "e2a"), e1a = short_scenario(dir, "e1a");
+  ASSERT_EQ(run_cli(dir, {"simulate", e2a, "-o", out.string(), "-q"}).exit_code, 0);
   const std::string csv = read_text(out / "trajectory.csv");
   write_text(out / "summary.json", "{\"edited\": true}\n");  // the user's own edit
 
   // Another scenario into the same directory: refused, nothing touched.
-  const CliResult r = run_cli(dir, {"simulate", "e1a", "-o", out.string(), "-q"});
+  const CliResult r = run_cli(dir, {"simulate", e1a, "-o", out.string(), "-q"});
   EXPECT_EQ(r.exit_code, 2);
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_EQ(r.err_lines()[0], "ntrailer: " + out.string() +
@@ -59,7 +73,7 @@ TEST(NoClobber, AnEarlierRunIsKeptWithoutForceAndReplacedWithIt) {
   EXPECT_EQ(listing(out), (std::set<std::string>{"summary.json", "trajectory.csv"}));
 
   // With --force both files are replaced, and nothing else is left behind.
-  ASSERT_EQ(run_cli(dir, {"simulate", "e1a", "-o", out.string(), "-q", "--force"}).exit_code, 0);
+  ASSERT_EQ(run_cli(dir, {"simulate", e1a, "-o", out.string(), "-q", "--force"}).exit_code, 0);
   EXPECT_NE(read_text(out / "summary.json").find("\"name\": \"e1a\""), std::string::npos);
   EXPECT_FALSE(read_text(out / "trajectory.csv") == csv);
   EXPECT_EQ(listing(out), (std::set<std::string>{"summary.json", "trajectory.csv"}));
@@ -70,7 +84,9 @@ TEST(NoClobber, OtherFilesInTheDirectoryAreLeftAlone) {
   const auto out = dir / "run";
   std::filesystem::create_directories(out);
   write_text(out / "notes.txt", "mine\n");
-  ASSERT_EQ(run_cli(dir, {"simulate", "e2c", "-o", out.string(), "-q"}).exit_code, 0);
+  ASSERT_EQ(
+      run_cli(dir, {"simulate", short_scenario(dir, "e2c"), "-o", out.string(), "-q"}).exit_code,
+      0);
   EXPECT_EQ(read_text(out / "notes.txt"), "mine\n");
   EXPECT_EQ(listing(out), (std::set<std::string>{"notes.txt", "summary.json", "trajectory.csv"}));
 }
@@ -79,7 +95,8 @@ TEST(NoClobber, AnUnwritableOutputIsOneLineAndExitTwo) {
   ScratchDir dir("unwritable");
   write_text(dir / "file", "x");
   const auto out = dir / "file" / "run";  // a directory below a regular file
-  const CliResult r = run_cli(dir, {"simulate", "e2c", "-o", out.string(), "-q"});
+  const CliResult r =
+      run_cli(dir, {"simulate", short_scenario(dir, "e2c"), "-o", out.string(), "-q"});
   EXPECT_EQ(r.exit_code, 2);
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_EQ(r.err_lines()[0].rfind("ntrailer: " + out.string() + ": cannot be created: ", 0), 0u)

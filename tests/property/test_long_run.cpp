@@ -60,6 +60,7 @@ TEST(LongRun, TwentyFourHoursOfE4StayBoundedWithoutDrift) {
         const double pos = std::hypot(c.error[1], c.error[2]);
         max_pos_settled = std::max(max_pos_settled, pos);
         max_theta_settled = std::max(max_theta_settled, std::abs(c.error[0]));
+        for (int i = 0; i < n; ++i) max_beta_settled = std::max(max_beta_settled, std::abs(s.q[i]));
         if (s.t < kSettled + kHour) max_pos_first_hour = std::max(max_pos_first_hour, pos);
         if (s.t >= kDay - kHour) max_pos_last_hour = std::max(max_pos_last_hour, pos);
       });

@@ -22,6 +22,8 @@ packages=(
   chromium nodejs
   # microcontroller build (Cortex-M4F) and its emulator
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+  # guarantees: libFuzzer targets (clang), memcheck of the CLI
+  clang libclang-rt-14-dev valgrind
 )
 
 dry_run=0

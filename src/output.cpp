@@ -138,6 +138,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                         {"invalid_input", s.status_counts[2]},
                         {"numerical_failure", s.status_counts[3]}};
   j["final_state"] = s.final_state;
+  j["warnings"] = sc.warnings;
 
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)
@@ -167,26 +168,50 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
+namespace {
+
+// Writes `text` to a temporary file next to `target`, flushed and synced; returns its path.
+fs::path write_temporary(const fs::path& target, const std::string& text) {
   const fs::path tmp = target.parent_path() /
                        ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                    std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-    const int err = errno;
-    if (std::fclose(f) != 0 || !ok) {
-      std::remove(tmp.c_str());
-      throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
-    }
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                  std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+  const int err = errno;
+  if (std::fclose(f) != 0 || !ok) {
     std::remove(tmp.c_str());
-    throw OutputError(path + ": cannot be written: " + std::strerror(err));
+    throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
   }
+  return tmp;
+}
+
+// Gives the temporary file its final name. Without `overwrite` this is link(2), which fails
+// atomically if the target appeared meanwhile (another run into the same directory).
+void commit(const fs::path& tmp, const fs::path& target, bool overwrite, const std::string& dir) {
+  const bool done = overwrite ? std::rename(tmp.c_str(), target.c_str()) == 0
+                              : ::link(tmp.c_str(), target.c_str()) == 0;
+  const int err = errno;
+  std::remove(tmp.c_str());  // after a link, the temporary name; after a failure, the file
+  if (done) return;
+  if (!overwrite && err == EEXIST)
+    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
+  throw OutputError(target.string() + ": cannot be written: " + std::strerror(err));
+}
+
+// Makes the renames themselves durable.
+void sync_directory(const fs::path& dir) {
+  std::FILE* d = std::fopen(dir.c_str(), "r");
+  if (!d) return;
+  fsync(fileno(d));
+  std::fclose(d);
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  commit(write_temporary(target, text), target, true, target.parent_path().string());
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
@@ -199,11 +224,26 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   fs::create_directories(d, ec);
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 
-  // Both texts are complete in memory before either file is touched.
+  // Both texts are complete in memory, then both files are complete on disk under temporary
+  // names, before either final name is touched: a failure leaves the earlier run as it was.
   const std::string csv_text = trajectory_csv(result.trajectory);
   const std::string json_text = summary_json(sc, result.summary);
-  write_file_atomically(csv.string(), csv_text);
-  write_file_atomically(json.string(), json_text);
+  const fs::path csv_tmp = write_temporary(csv, csv_text);
+  fs::path json_tmp;
+  try {
+    json_tmp = write_temporary(json, json_text);
+  } catch (...) {
+    std::remove(csv_tmp.c_str());
+    throw;
+  }
+  try {
+    commit(csv_tmp, csv, overwrite, dir);
+  } catch (...) {
+    std::remove(json_tmp.c_str());
+    throw;
+  }
+  commit(json_tmp, json, overwrite, dir);
+  sync_directory(d);
 }
 
 }  // namespace ntrailer

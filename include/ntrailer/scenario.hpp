@@ -35,6 +35,15 @@ struct SummaryOptions {
   double w{0.0316227766016838};
 };
 
+/// Limits that keep loading and running a scenario within bounded time and memory.
+inline constexpr std::size_t kMaxScenarioBytes = 1u << 20;  ///< file size [bytes]
+inline constexpr int kMaxScenarioDepth = 32;                ///< nesting of mappings and lists
+inline constexpr int kMaxScenarioTrailers = 1000;           ///< N
+/// Logged values (instants x columns) that run_scenario may hold in memory (~400 MB).
+inline constexpr double kMaxTrajectoryValues = 5e7;
+/// RK4 steps of a run (control periods x substeps).
+inline constexpr double kMaxIntegrationSteps = 1e9;
+
 /// A complete, validated scenario (double precision, N given at run time).
 struct Scenario {
   std::string name;
@@ -53,6 +62,10 @@ struct Scenario {
   /// The joint-limit guard and pull-up (`controller.joint_guard`); used when any trailer has a
   /// `joint_limit`.
   JointGuardParams<double> joint_guard;
+  /// What the file asks for that the paper advises against, without being wrong: tuning outside
+  /// Remark 2, sigma != -sgn(L_hi) (Eq. 36), heterogeneous hitching (Remark 3), epsilon not
+  /// below the reference speed (Eq. 34). Each is "<key path>: <what it means>", one line.
+  std::vector<std::string> warnings;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// Whether any trailer has a joint limit (the run then uses the guarded controller).

@@ -195,8 +195,11 @@ py::dict scenario_dict(const nt::Scenario& sc) {
                    "wheel_base"_a = sc.tractor.wheel_base);
   if (sc.tractor.has_wheel_limit()) tractor["max_wheel_speed"] = sc.tractor.max_wheel_speed;
   py::list trailers;
-  for (const auto& t : sc.trailers)
-    trailers.append(py::dict("length"_a = t.length, "hitch_offset"_a = t.hitch_offset));
+  for (const auto& t : sc.trailers) {
+    py::dict d("length"_a = t.length, "hitch_offset"_a = t.hitch_offset);
+    if (std::isfinite(t.joint_limit)) d["joint_limit"] = t.joint_limit;
+    trailers.append(d);
+  }
   const auto& c = sc.controller;
   const bool set_point = c.vfo.task == nt::Task::set_point;
   py::dict ctl("task"_a = set_point ? "set_point" : "tracking", "k_a"_a = c.vfo.k_a,
@@ -208,9 +211,13 @@ py::dict scenario_dict(const nt::Scenario& sc) {
   }
   if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
   if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
-  py::dict summary("folding_angle"_a = sc.summary.folding_angle,
-                   "tracking_tolerance"_a = sc.summary.tracking_tolerance, "w"_a = sc.summary.w);
-  if (sc.summary.settling_time) summary["settling_time"] = *sc.summary.settling_time;
+  // The tracking-only summary keys are refused for a set-point, as in a file.
+  py::dict summary("folding_angle"_a = sc.summary.folding_angle);
+  if (c.vfo.task == nt::Task::tracking) {
+    summary["tracking_tolerance"] = sc.summary.tracking_tolerance;
+    summary["w"] = sc.summary.w;
+    if (sc.summary.settling_time) summary["settling_time"] = *sc.summary.settling_time;
+  }
   return py::dict(
       "name"_a = sc.name, "description"_a = sc.description,
       "vehicle"_a = py::dict("tractor"_a = tractor, "trailers"_a = trailers), "controller"_a = ctl,
@@ -541,7 +548,12 @@ PYBIND11_MODULE(_ntrailer, m) {
       .def_readonly("wheels", &Scaled::wheels)
       .def_readonly("scale", &Scaled::scale, "k_s in (0, 1]")
       .def_readonly("saturated", &Scaled::saturated, "k_s < 1");
-  m.def("scale_command", &nt::scale_command<double>, "tractor"_a, "u0c"_a,
+  m.def(
+      "scale_command",
+      [](const nt::TractorParams<double>& t, const nt::Velocity<double>& u0c) {
+        return nt::scale_command(t, u0c);
+      },
+      "tractor"_a, "u0c"_a,
         "Eq. 38-40: scales u_0c so that both wheels stay within max_wheel_speed, keeping its "
         "curvature.");
 

@@ -65,17 +65,22 @@ TEST(Controller, NonFiniteMeasurementGivesZeroCommandAndStatus) {
   EXPECT_FALSE(c.memory().has_theta_a);  // a rejected input leaves the memory alone
 }
 
-TEST(Controller, OverflowingChainGivesZeroCommandAndStatus) {
+TEST(Controller, OverflowingChainStillGivesABoundedCommand) {
   // 500 trailers with L/L_h = 5 at beta = 0: |omega_0| = 5^500 |omega_N| ~ 1e349, past the
-  // double range, so the command is non-finite: numerical_failure and u_0 = 0.
+  // double range. The inner loop then carries the direction with a power-of-two exponent and
+  // the scaling brings it back within the wheel limit: a finite, bounded, turning command.
   const std::vector<TrailerParams<double>> t(500, {0.25, 0.05});
   const Vehicle<double> v(TractorParams<double>{0.0293, 0.15, 10.0}, t);
   CascadedVfoController<double> c(v, tracking_params());
   ReferenceSample<double> r;
   r.posture = {0, 10, 10};
   const ControlOutput<double> out = c.step(r, Posture<double>{0, 0, 0}, Eigen::VectorXd::Zero(500));
-  EXPECT_EQ(out.status, ControlStatus::numerical_failure);
-  EXPECT_EQ(out.command, Velocity<double>::Zero());
+  EXPECT_EQ(out.status, ControlStatus::ok);
+  EXPECT_TRUE(out.command.allFinite());
+  EXPECT_TRUE(out.saturated);
+  EXPECT_LE(std::abs(out.wheels.right), 10.0);
+  EXPECT_LE(std::abs(out.wheels.left), 10.0);
+  EXPECT_NE(out.command[0], 0.0);
 }
 
 TEST(Controller, ModelMismatchUsesTheModel) {

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import textwrap
 
 import matplotlib
 
@@ -44,9 +45,10 @@ TASK_SPACE = "task_space"
 TIME_PLOTS = "time_plots"
 
 
-def _title(run: Run) -> str:
+def _title(run: Run, width: int = 70) -> str:
+    """'name: description', wrapped to lines of at most `width` characters."""
     desc = run.summary.get("description") or ""
-    return f"{run.name}: {desc}" if desc else run.name
+    return textwrap.fill(f"{run.name}: {desc}" if desc else run.name, width)
 
 
 def draw_vehicle(ax, run: Run, poses: np.ndarray, color: str, *, fill_alpha: float = 0.25,
@@ -333,7 +335,7 @@ def time_plots_figure(run: Run) -> Figure:
     for ax in axes[: len(panels)][-ncols:]:
         ax.set_xlabel("t [s]")
         ax.xaxis.set_tick_params(labelbottom=True)
-    fig.suptitle(_title(run), fontsize=10)
+    fig.suptitle(_title(run, 120), fontsize=10)
     _freeze_layout(fig)
     return fig
 

@@ -32,6 +32,13 @@ if(TARGET ntrailer_cli)
   set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
 
+  # An installed tree renders with its own copy of the package.
+  add_test(NAME plot_install_tree
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/plot-install -DRUN=${plot_runs_dir}/e1b
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_install_tree.cmake)
+  set_tests_properties(plot_install_tree PROPERTIES FIXTURES_REQUIRED plot_runs)
+
   # The animations: e4 through the CLI as a user makes it, the others with the module alone.
   add_test(NAME browser_animation_setup_e4
            COMMAND $<TARGET_FILE:ntrailer_cli> plot ${plot_runs_dir}/e4 --format png -q)

@@ -401,8 +401,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) +
-                        ": not valid YAML: " + printable(e.msg));
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " +
+                        // yaml-cpp reports its nesting limit (about 500 levels) as "bad file".
+                        (e.msg == YAML::ErrorMsg::BAD_FILE
+                             ? std::string("nested too deeply; a scenario needs 4 levels")
+                             : printable(e.msg)));
   }
   if (!root || root.IsNull())
     throw ScenarioError(source + ": is empty; expected a scenario mapping");

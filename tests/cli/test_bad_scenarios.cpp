@@ -80,6 +80,14 @@ std::string aliased_trailers(int n) {
   return s + "]";
 }
 
+// A block mapping nested `levels` deep, one more space of indentation per level.
+std::string deep_block_mapping(int levels) {
+  std::string s;
+  for (int i = 0; i < levels; ++i)
+    s += std::string(std::size_t(i), ' ') + "k" + std::to_string(i) + ":\n";
+  return s + std::string(std::size_t(levels), ' ') + "1\n";
+}
+
 struct BadCase {
   const char* name;
   std::string yaml;
@@ -108,6 +116,8 @@ std::vector<BadCase> bad_cases() {
       {"latin1_byte", "name: caf\xe9\n", "{file}:1:10: is not UTF-8 text (byte 0xe9)"},
       {"deep_flow_nesting", "a: " + std::string(100000, '['),
        "{file}:1:36: is nested more than 32 levels deep; a scenario needs 4"},
+      {"deep_block_nesting", deep_block_mapping(600),
+       "{file}:499:504: not valid YAML: nested too deeply; a scenario needs 4 levels"},
       // Keys.
       {"misspelt_section", sp("vehicle:", "vehicel:"),
        "vehicel: is not a known key; did you mean 'vehicle'? (got 'vehicel')"},

@@ -41,9 +41,9 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
     std::cout << " (||We|| <= delta = " << sc.controller.delta << ")";
   std::cout << "; final ||We|| = " << fixed(s.final_error_norm, 4) << "\n";
   if (tracking && s.rms_position_error)
-    std::cout << "  after " << fixed(*s.settling_time, 1)
-              << " s: RMS position error " << fixed(*s.rms_position_error * 1000, 2)
-              << " mm, RMS orientation error " << fixed(*s.rms_orientation_error, 4) << " rad\n";
+    std::cout << "  after " << fixed(*s.settling_time, 1) << " s: RMS position error "
+              << fixed(*s.rms_position_error * 1000, 2) << " mm, RMS orientation error "
+              << fixed(*s.rms_orientation_error, 4) << " rad\n";
   std::size_t worst = 0;
   for (std::size_t i = 1; i < s.max_abs_beta.size(); ++i)
     if (s.max_abs_beta[i] > s.max_abs_beta[worst]) worst = i;
@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
   try {
     if (*list) {
       for (const auto& b : ntrailer::builtin_scenarios())
-        std::cout << b.name << std::string(6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
+        std::cout << b.name
+                  << std::string(6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
                   << b.description << "\n";
       return 0;
     }

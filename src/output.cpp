@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -17,12 +18,6 @@ namespace ntrailer {
 namespace fs = std::filesystem;
 
 namespace {
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
 
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -51,24 +46,32 @@ nlohmann::json reference_json(const Reference<double>& ref) {
 
 std::string trajectory_csv(const TrajectoryTable& table) {
   const std::size_t cols = table.columns.size();
-  std::string text;
-  // Shortest round-trip doubles rarely exceed 24 characters with their separator.
-  constexpr std::size_t kTypicalFieldWidth = 24;
-  text.reserve((table.rows() + 1) * (cols + 1) * kTypicalFieldWidth);
+  std::string header;
   for (const std::string& c : table.columns) {
-    text += c;
-    text += ',';
+    header += c;
+    header += ',';
   }
-  text += "status\n";
+  header += "status\n";
+  // Numbers go straight into the text with to_chars: an upper bound of the size first (a
+  // shortest round-trip double has at most 24 characters; a status name fewer than 24), then
+  // one resize to what was written.
+  constexpr std::size_t kMaxNumber = 24, kMaxStatus = 24;
+  const std::size_t bound =
+      header.size() + table.rows() * ((kMaxNumber + 1) * cols + kMaxStatus + 1);
+  std::string text(bound, '\0');
+  char* p = text.data();
+  char* const end = p + text.size();
+  p = std::copy(header.begin(), header.end(), p);
   for (std::size_t r = 0; r < table.rows(); ++r) {
     const double* row = table.values.data() + r * cols;
     for (std::size_t c = 0; c < cols; ++c) {
-      append_number(text, row[c]);
-      text += ',';
+      p = std::to_chars(p, end, row[c]).ptr;
+      *p++ = ',';
     }
-    text += to_string(table.status[r]);
-    text += '\n';
+    for (const char* name = to_string(table.status[r]); *name; ++name) *p++ = *name;
+    *p++ = '\n';
   }
+  text.resize(std::size_t(p - text.data()));
   return text;
 }
 

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -44,25 +45,31 @@ nlohmann::json reference_json(const Reference<double>& ref) {
 
 }  // namespace
 
-std::string trajectory_csv(const TrajectoryTable& table) {
-  const std::size_t cols = table.columns.size();
+namespace {
+
+std::string csv_header(const TrajectoryTable& table) {
   std::string header;
   for (const std::string& c : table.columns) {
     header += c;
     header += ',';
   }
   header += "status\n";
-  // Numbers go straight into the text with to_chars: an upper bound of the size first (a
-  // shortest round-trip double has at most 24 characters; a status name fewer than 24), then
-  // one resize to what was written.
+  return header;
+}
+
+// Upper bound of one CSV row: a shortest round-trip double has at most 24 characters, a status
+// name fewer than 24; each field is followed by its separator.
+std::size_t csv_row_bound(const TrajectoryTable& table) {
   constexpr std::size_t kMaxNumber = 24, kMaxStatus = 24;
-  const std::size_t bound =
-      header.size() + table.rows() * ((kMaxNumber + 1) * cols + kMaxStatus + 1);
-  std::string text(bound, '\0');
-  char* p = text.data();
-  char* const end = p + text.size();
-  p = std::copy(header.begin(), header.end(), p);
-  for (std::size_t r = 0; r < table.rows(); ++r) {
+  return (kMaxNumber + 1) * table.columns.size() + kMaxStatus + 1;
+}
+
+// Rows [first, last) formatted with to_chars straight into p, which has room for
+// (last - first) * csv_row_bound(table) characters; returns the end of what was written.
+char* format_csv_rows(const TrajectoryTable& table, std::size_t first, std::size_t last, char* p,
+                      char* const end) {
+  const std::size_t cols = table.columns.size();
+  for (std::size_t r = first; r < last; ++r) {
     const double* row = table.values.data() + r * cols;
     for (std::size_t c = 0; c < cols; ++c) {
       p = std::to_chars(p, end, row[c]).ptr;
@@ -71,6 +78,40 @@ std::string trajectory_csv(const TrajectoryTable& table) {
     for (const char* name = to_string(table.status[r]); *name; ++name) *p++ = *name;
     *p++ = '\n';
   }
+  return p;
+}
+
+// Writes `path` through a temporary file in the same directory and a rename; produce(FILE*)
+// writes the content and returns false on a write error.
+template <typename Produce>
+void write_atomically(const std::string& path, Produce&& produce) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
+    const bool ok = produce(f) && std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+    const int err = errno;
+    if (std::fclose(f) != 0 || !ok) {
+      std::remove(tmp.c_str());
+      throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
+    }
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot be written: " + std::strerror(err));
+  }
+}
+
+}  // namespace
+
+std::string trajectory_csv(const TrajectoryTable& table) {
+  const std::string header = csv_header(table);
+  std::string text(header.size() + table.rows() * csv_row_bound(table), '\0');
+  char* p = std::copy(header.begin(), header.end(), text.data());
+  p = format_csv_rows(table, 0, table.rows(), p, text.data() + text.size());
   text.resize(std::size_t(p - text.data()));
   return text;
 }
@@ -152,25 +193,9 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() /
-                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                    std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-    const int err = errno;
-    if (std::fclose(f) != 0 || !ok) {
-      std::remove(tmp.c_str());
-      throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
-    }
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw OutputError(path + ": cannot be written: " + std::strerror(err));
-  }
+  write_atomically(path, [&](std::FILE* f) {
+    return std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  });
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
@@ -183,10 +208,27 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   fs::create_directories(d, ec);
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 
-  // Both texts are complete in memory before either file is touched.
-  const std::string csv_text = trajectory_csv(result.trajectory);
+  // summary.json's text is complete before either file is touched; trajectory.csv (megabytes
+  // for a long run) is formatted in chunks straight into its temporary file, which is renamed
+  // only when complete, so a reader still never sees half a file.
   const std::string json_text = summary_json(sc, result.summary);
-  write_file_atomically(csv.string(), csv_text);
+  const TrajectoryTable& table = result.trajectory;
+  write_atomically(csv.string(), [&](std::FILE* f) {
+    const std::string header = csv_header(table);
+    if (std::fwrite(header.data(), 1, header.size(), f) != header.size()) return false;
+    constexpr std::size_t kChunkBytes = 64 * 1024;
+    const std::size_t row_bound = csv_row_bound(table);
+    const std::size_t rows_per_chunk = std::max<std::size_t>(1, kChunkBytes / row_bound);
+    std::vector<char> chunk(rows_per_chunk * row_bound);
+    for (std::size_t first = 0; first < table.rows(); first += rows_per_chunk) {
+      const std::size_t last = std::min(table.rows(), first + rows_per_chunk);
+      const char* end =
+          format_csv_rows(table, first, last, chunk.data(), chunk.data() + chunk.size());
+      const std::size_t n = std::size_t(end - chunk.data());
+      if (std::fwrite(chunk.data(), 1, n, f) != n) return false;
+    }
+    return true;
+  });
   write_file_atomically(json.string(), json_text);
 }
 

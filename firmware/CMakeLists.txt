@@ -16,7 +16,7 @@ target_compile_features(ntrailer_core_mcu INTERFACE cxx_std_17)
 add_executable(ntrailer_firmware main.cpp startup.c)
 set_target_properties(ntrailer_firmware PROPERTIES SUFFIX ".elf")
 target_link_libraries(ntrailer_firmware PRIVATE ntrailer_core_mcu)
-target_compile_options(ntrailer_firmware PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+target_compile_options(ntrailer_firmware PRIVATE -Wall -Wextra -Wpedantic)
 target_link_options(ntrailer_firmware PRIVATE
   -nostartfiles --specs=nano.specs --specs=rdimon.specs
   -Wl,--wrap=_sbrk,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r

@@ -17,23 +17,24 @@ void Fault_Handler(void) {
   }
 }
 
-__attribute__((section(".isr_vector"), used)) static void (*const vector_table[16])(void) = {
-    (void (*)(void))(&_estack), /* initial stack pointer */
-    Reset_Handler,              /* reset */
-    Fault_Handler,              /* NMI */
-    Fault_Handler,              /* HardFault */
-    Fault_Handler,              /* MemManage */
-    Fault_Handler,              /* BusFault */
-    Fault_Handler,              /* UsageFault */
+/* Entries as addresses: the first is the initial stack pointer, a data address. */
+__attribute__((section(".isr_vector"), used)) static const uintptr_t vector_table[16] = {
+    (uintptr_t)&_estack,      /* initial stack pointer */
+    (uintptr_t)Reset_Handler, /* reset */
+    (uintptr_t)Fault_Handler, /* NMI */
+    (uintptr_t)Fault_Handler, /* HardFault */
+    (uintptr_t)Fault_Handler, /* MemManage */
+    (uintptr_t)Fault_Handler, /* BusFault */
+    (uintptr_t)Fault_Handler, /* UsageFault */
     0,
     0,
     0,
-    0,             /* reserved */
-    Fault_Handler, /* SVCall */
-    Fault_Handler, /* DebugMonitor */
-    0,             /* reserved */
-    Fault_Handler, /* PendSV */
-    Fault_Handler, /* SysTick */
+    0,                        /* reserved */
+    (uintptr_t)Fault_Handler, /* SVCall */
+    (uintptr_t)Fault_Handler, /* DebugMonitor */
+    0,                        /* reserved */
+    (uintptr_t)Fault_Handler, /* PendSV */
+    (uintptr_t)Fault_Handler, /* SysTick */
 };
 
 void Reset_Handler(void) {

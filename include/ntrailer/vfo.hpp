@@ -95,8 +95,8 @@ bool within_precision(const Vec3<Scalar>& e, Scalar w, Scalar delta) noexcept {
 ///   h*' = k_p e*' + (v_v*)' with d||e*||/dt = (e* . e*') / ||e*|| (0 at e* = 0),
 ///   g = [cos theta_N, sin theta_N].
 template <typename Scalar>
-VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
-                              const Posture<Scalar>& q, VfoMemory<Scalar>& memory) noexcept {
+inline VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
+                                     const Posture<Scalar>& q, VfoMemory<Scalar>& memory) noexcept {
   using std::atan2;
   using std::cos;
   using std::sin;

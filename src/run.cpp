@@ -2,6 +2,7 @@
 
 #include <ntrailer/kinematics.hpp>
 #include <ntrailer/simulation.hpp>
+#include <ntrailer/testbed.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -27,13 +28,21 @@ namespace {
 std::vector<std::string> trajectory_columns(int n) {
   std::vector<std::string> c{"t"};
   for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
-  for (const char* s : {"theta_N", "x_N", "y_N", "omega_0", "v_0", "e_theta", "e_x", "e_y",
-                        "theta_r", "x_r", "y_r", "omega_Nr", "v_Nr", "omega_N", "v_N", "omega_0c",
-                        "v_0c", "omega_R", "omega_L", "k_s", "We_norm", "theta_a"})
+  for (const char* s :
+       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
+        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
+        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
     c.emplace_back(s);
   for (int i = 0; i < n; ++i)
     for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
   return c;
+}
+
+// Columns the testbed adds after the core's, when any of its models is on.
+void append_testbed_columns(std::vector<std::string>& c, int n) {
+  for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
+  for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
+  for (const char* s : {"omega_R_actual", "omega_L_actual", "vision"}) c.emplace_back(s);
 }
 
 }  // namespace
@@ -50,6 +59,8 @@ RunResult run_scenario(const Scenario& sc) {
   RunResult result;
   TrajectoryTable& tab = result.trajectory;
   tab.columns = trajectory_columns(n);
+  const bool testbed = sc.testbed.any_enabled();
+  if (testbed) append_testbed_columns(tab.columns, n);
   const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
   tab.values.reserve(rows * tab.columns.size());
   tab.status.reserve(rows);
@@ -65,9 +76,10 @@ RunResult run_scenario(const Scenario& sc) {
   s.omega_0_max = plant.max_angular_velocity();
   s.v_0_max = plant.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
-  s.settling_time = tracking ? std::optional<double>(sc.summary.settling_time.value_or(
-                                   sc.simulation.duration / 2))
-                             : std::nullopt;
+  s.settling_time =
+      tracking
+          ? std::optional<double>(sc.summary.settling_time.value_or(sc.simulation.duration / 2))
+          : std::nullopt;
 
   std::vector<SegmentPose<double>> poses(n + 1);
   std::vector<double> norms;  // ||We|| (set-point) or ||e*|| (tracking) per instant
@@ -75,20 +87,21 @@ RunResult run_scenario(const Scenario& sc) {
   std::size_t saturated = 0, settled = 0;
   double sum_pos2 = 0, sum_theta2 = 0, max_pos = 0;
   int last_sign = 0;
+  double last_omega_0 = 0, variation = 0;
+  double sum_est2 = 0, sum_est_theta2 = 0, max_est = 0;
 
-  simulate_closed_loop(plant, controller, reference, sc.simulation, q,
-                       [&](const SimulationSample<double, kDynamic>& x) {
+  auto record = [&](const SimulationSample<double, kDynamic>& x) {
     const ControlOutput<double>& c = x.control;
     const ReferenceSample<double>& r = x.reference;
     segment_poses(plant, x.q, poses);
     auto& v = tab.values;
     v.push_back(x.t);
     for (int i = 0; i < n + 3; ++i) v.push_back(x.q[i]);
-    for (double d : {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2],
-                     r.posture.theta, r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1],
-                     x.last_trailer_velocity[0], x.last_trailer_velocity[1], c.nominal[0],
-                     c.nominal[1], c.wheels.right, c.wheels.left, c.scale, c.weighted_error_norm,
-                     c.theta_a})
+    for (double d :
+         {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2], r.posture.theta,
+          r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1], x.last_trailer_velocity[0],
+          x.last_trailer_velocity[1], c.nominal[0], c.nominal[1], c.wheels.right, c.wheels.left,
+          c.scale, c.weighted_error_norm, c.theta_a})
       v.push_back(d);
     for (int i = 0; i < n; ++i) {
       v.push_back(poses[i].posture.theta);
@@ -120,9 +133,40 @@ RunResult run_scenario(const Scenario& sc) {
     }
     s.final_error = c.error;
     s.final_error_norm = weighted_error_norm(c.error, w);
-  });
+    if (x.k > 0) variation += std::abs(c.command[0] - last_omega_0);
+    last_omega_0 = c.command[0];
+  };
+  if (!testbed) {
+    simulate_closed_loop(plant, controller, reference, sc.simulation, q, record);
+  } else {
+    simulate_testbed(plant, controller, reference, sc.simulation, sc.testbed, q,
+                     [&](const TestbedSample<double, kDynamic>& x) {
+                       record(x.base);
+                       auto& v = tab.values;
+                       for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y})
+                         v.push_back(d);
+                       for (int i = 0; i < n; ++i) v.push_back(x.beta_measured[i]);
+                       v.push_back(x.wheels_actual.right);
+                       v.push_back(x.wheels_actual.left);
+                       v.push_back(x.vision_delivered ? 1.0 : 0.0);
+                       // estimate error: feedback vs the true last-trailer posture
+                       const double ex = x.feedback.x - x.base.q[n + 1];
+                       const double ey = x.feedback.y - x.base.q[n + 2];
+                       const double et = wrap_to_pi(x.feedback.theta - x.base.q[n]);
+                       const double ep = std::hypot(ex, ey);
+                       sum_est2 += ep * ep;
+                       sum_est_theta2 += et * et;
+                       max_est = std::max(max_est, ep);
+                     });
+  }
 
   s.samples = tab.rows();
+  s.omega_0_variation = s.duration > 0 ? variation / s.duration : 0.0;
+  if (testbed && s.samples > 0) {
+    s.rms_estimation_position_error = std::sqrt(sum_est2 / double(s.samples));
+    s.rms_estimation_orientation_error = std::sqrt(sum_est_theta2 / double(s.samples));
+    s.max_estimation_position_error = max_est;
+  }
   s.saturation_fraction = s.samples ? double(saturated) / double(s.samples) : 0.0;
   for (int i = 0; i < n; ++i)
     if (s.max_abs_beta[i] > s.folding_angle) s.folded_joints.push_back(i + 1);

@@ -3,7 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -36,10 +39,14 @@ std::string shown(const YAML::Node& n) {
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return s.empty() ? "an empty string" : s;
     }
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Null: return "nothing";
-    default: return "nothing";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "nothing";
   }
 }
 
@@ -63,8 +70,10 @@ class Section {
         const int d = edit_distance(key, a);
         if (d < best_d) best_d = d, best = &a;
       }
-      if (best) rule += "; did you mean '" + *best + "'?";
-      else rule += " here; known keys: " + join(allowed_);
+      if (best)
+        rule += "; did you mean '" + *best + "'?";
+      else
+        rule += " here; known keys: " + join(allowed_);
       fail(child_path(key), rule, "'" + key + "'");
     }
   }
@@ -113,10 +122,14 @@ class Section {
     in >> value;
     if (in.fail() || !in.eof()) {
       // YAML's own spellings of the special values.
-      if (s == ".inf" || s == ".Inf" || s == "+.inf") value = HUGE_VAL;
-      else if (s == "-.inf" || s == "-.Inf") value = -HUGE_VAL;
-      else if (s == ".nan" || s == ".NaN") value = NAN;
-      else fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
+      if (s == ".inf" || s == ".Inf" || s == "+.inf")
+        value = HUGE_VAL;
+      else if (s == "-.inf" || s == "-.Inf")
+        value = -HUGE_VAL;
+      else if (s == ".nan" || s == ".NaN")
+        value = NAN;
+      else
+        fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
     }
     if (!std::isfinite(value)) fail(path, "must be a finite number", s);
     return value;
@@ -137,7 +150,9 @@ void require(const CheckResult& c, const std::string& prefix = "") {
   if (!c) throw ScenarioError(check_message(c, prefix));
 }
 
-std::string got_number(double v) { return format_number(v); }
+std::string got_number(double v) {
+  return format_number(v);
+}
 
 Reference<double> parse_trajectory(const Section& ref) {
   const YAML::Node n = ref.node("trajectory");
@@ -181,9 +196,164 @@ Reference<double> parse_trajectory(const Section& ref) {
   fail(path + ".type", "must be one of: ellipse, lissajous", "'" + type + "'");
 }
 
+// --- testbed sections: sensors:, estimation:, actuators:, seed:, controller.wheel_radius/base --
+
+bool flag_or(const Section& s, const std::string& key, bool fallback) {
+  if (!s.has(key)) return fallback;
+  const YAML::Node n = s.node(key);
+  if (n.IsScalar()) {
+    const std::string& v = n.Scalar();
+    if (v == "true" || v == "yes" || v == "on") return true;
+    if (v == "false" || v == "no" || v == "off") return false;
+  }
+  fail(s.child_path(key), "must be true or false", shown(n));
+}
+
+int integer_in(const Section& s, const std::string& key, int fallback, int lo, int hi) {
+  if (!s.has(key)) return fallback;
+  const double v = s.number(key);
+  if (v != std::floor(v) || v < lo || v > hi)
+    fail(s.child_path(key),
+         "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+         got_number(v));
+  return int(v);
+}
+
+double nonnegative_or(const Section& s, const std::string& key, double fallback) {
+  const double v = s.number_or(key, fallback);
+  if (!(v >= 0)) fail(s.child_path(key), "must be >= 0", got_number(v));
+  return v;
+}
+
+double positive_or(const Section& s, const std::string& key, double fallback) {
+  const double v = s.number_or(key, fallback);
+  if (!(v > 0)) fail(s.child_path(key), "must be > 0", got_number(v));
+  return v;
+}
+
+void parse_controller_model_tractor(const Section& ctl, Scenario& sc) {
+  if (ctl.has("wheel_radius")) sc.model_wheel_radius = positive_or(ctl, "wheel_radius", 1);
+  if (ctl.has("wheel_base")) sc.model_wheel_base = positive_or(ctl, "wheel_base", 1);
+}
+
+std::uint64_t parse_seed(const Section& top) {
+  const YAML::Node n = top.node("seed");
+  const std::string s = n.IsScalar() ? n.Scalar() : "";
+  const bool digits = !s.empty() && s.size() <= 20 &&
+                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(s.c_str(), nullptr, 10) : 0;
+  if (!digits || errno == ERANGE) fail("seed", "must be an integer in [0, 2^64)", shown(n));
+  return std::uint64_t(v);
+}
+
+void parse_vision(const Section& s, const SimulationParams<double>& sim, VisionParams<double>& v) {
+  v.enabled = flag_or(s, "enabled", true);
+  const double period = positive_or(s, "period", 4 * sim.control_period);
+  const double m = period / sim.control_period;
+  if (std::fabs(m - std::round(m)) > 1e-6 || std::round(m) < 1 || m > 1e6)
+    fail(s.child_path("period"), "must be a positive integer multiple of simulation.control_period",
+         got_number(period));
+  v.period_steps = int(std::round(m));
+  v.latency = nonnegative_or(s, "latency", v.latency);
+  v.position_resolution = nonnegative_or(s, "position_resolution", v.position_resolution);
+  v.orientation_resolution = nonnegative_or(s, "orientation_resolution", v.orientation_resolution);
+  v.position_noise = nonnegative_or(s, "position_noise", v.position_noise);
+  v.orientation_noise = nonnegative_or(s, "orientation_noise", v.orientation_noise);
+  v.dropout_probability = nonnegative_or(s, "dropout", v.dropout_probability);
+  if (!(v.latency < period))
+    fail(s.child_path("latency"), "must be less than the vision period", got_number(v.latency));
+  if (!(v.dropout_probability < 1))
+    fail(s.child_path("dropout"), "must lie in [0, 1)", got_number(v.dropout_probability));
+}
+
+void parse_testbed(const Section& top, Scenario& sc) {
+  TestbedParams<double>& tb = sc.testbed;
+  const int n = sc.trailer_count();
+  if (top.has("seed")) tb.seed = parse_seed(top);
+  if (top.has("sensors")) {
+    const Section sen = top.section("sensors", {"vision", "joint_encoders", "wheel_encoders"});
+    if (sen.has("vision"))
+      parse_vision(sen.section("vision", {"enabled", "period", "latency", "position_resolution",
+                                          "orientation_resolution", "position_noise",
+                                          "orientation_noise", "dropout"}),
+                   sc.simulation, tb.vision);
+    if (sen.has("joint_encoders")) {
+      const Section j =
+          sen.section("joint_encoders", {"enabled", "bits", "noise", "offset", "offsets"});
+      JointEncoderParams<double>& e = tb.joint_encoders;
+      e.enabled = flag_or(j, "enabled", true);
+      e.bits = integer_in(j, "bits", e.bits, 0, 32);
+      e.noise = nonnegative_or(j, "noise", e.noise);
+      e.offset = j.number_or("offset", 0);
+      if (j.has("offsets")) {
+        const std::vector<double> o = j.numbers("offsets");
+        if (int(o.size()) != n)
+          fail(j.child_path("offsets"),
+               "must list one value per trailer (" + std::to_string(n) + ")",
+               std::to_string(o.size()) + " values");
+        tb.joint_offsets = Eigen::Map<const Eigen::VectorXd>(o.data(), n);
+      }
+    }
+    if (sen.has("wheel_encoders")) {
+      const Section w = sen.section("wheel_encoders",
+                                    {"enabled", "pulses_per_revolution", "wheel_radius", "track"});
+      WheelEncoderParams<double>& e = tb.wheel_encoders;
+      e.enabled = flag_or(w, "enabled", true);
+      e.pulses_per_revolution =
+          integer_in(w, "pulses_per_revolution", e.pulses_per_revolution, 1, 1 << 30);
+      e.wheel_radius = positive_or(w, "wheel_radius", e.wheel_radius);
+      e.track = positive_or(w, "track", e.track);
+    }
+  }
+  if (top.has("estimation")) {
+    const Section e =
+        top.section("estimation", {"enabled", "odometry", "vision_weight", "initial_error"});
+    EstimatorParams<double>& p = tb.estimator;
+    p.enabled = flag_or(e, "enabled", true);
+    const std::string odo = e.text_or("odometry", "pbe");
+    if (odo == "pbe")
+      p.source = OdometrySource::prediction;
+    else if (odo == "mbe")
+      p.source = OdometrySource::measurement;
+    else
+      fail(e.child_path("odometry"), "must be pbe or mbe", "'" + odo + "'");
+    p.vision_weight = e.number_or("vision_weight", p.vision_weight);
+    if (!(p.vision_weight >= 0 && p.vision_weight <= 1))
+      fail(e.child_path("vision_weight"), "must lie in [0, 1] (w_1 + w_2 = 1, Eq. 42)",
+           got_number(p.vision_weight));
+    if (e.has("initial_error")) {
+      const Section i = e.section("initial_error", {"theta", "x", "y"});
+      p.initial_error = {i.number_or("theta", 0), i.number_or("x", 0), i.number_or("y", 0)};
+    }
+    if (p.enabled && p.source == OdometrySource::measurement && !tb.wheel_encoders.enabled)
+      fail(e.child_path("odometry"), "mbe needs sensors.wheel_encoders", "'mbe'");
+  }
+  if (top.has("actuators")) {
+    const Section a =
+        top.section("actuators", {"enabled", "time_constant", "max_wheel_speed", "speed_factor"});
+    ActuatorParams<double>& p = tb.actuators;
+    p.enabled = flag_or(a, "enabled", true);
+    p.time_constant = nonnegative_or(a, "time_constant", p.time_constant);
+    p.max_wheel_speed = positive_or(a, "max_wheel_speed", p.max_wheel_speed);
+    if (a.has("speed_factor")) {
+      if (a.node("speed_factor").IsMap()) {
+        const Section f = a.section("speed_factor", {"right", "left"});
+        p.right_speed_factor = positive_or(f, "right", 1);
+        p.left_speed_factor = positive_or(f, "left", 1);
+      } else {
+        p.right_speed_factor = p.left_speed_factor = positive_or(a, "speed_factor", 1);
+      }
+    }
+  }
+  require(check_testbed(tb, sc.simulation.control_period));
+}
+
 }  // namespace
 
-Vehicle<double> Scenario::vehicle() const { return Vehicle<double>(tractor, trailers); }
+Vehicle<double> Scenario::vehicle() const {
+  return Vehicle<double>(tractor, trailers);
+}
 
 Vehicle<double> Scenario::controller_model() const {
   std::vector<TrailerParams<double>> model = trailers;
@@ -191,7 +361,10 @@ Vehicle<double> Scenario::controller_model() const {
     if (!model_lengths.empty()) model[i].length = model_lengths[i];
     if (!model_hitch_offsets.empty()) model[i].hitch_offset = model_hitch_offsets[i];
   }
-  return Vehicle<double>(tractor, model);
+  TractorParams<double> t = tractor;
+  if (model_wheel_radius) t.wheel_radius = *model_wheel_radius;
+  if (model_wheel_base) t.wheel_base = *model_wheel_base;
+  return Vehicle<double>(t, model);
 }
 
 StateVector<double, kDynamic> Scenario::initial_state() const {
@@ -217,14 +390,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  if (!root || root.IsNull()) throw ScenarioError(source + ": is empty; expected a scenario mapping");
+  if (!root || root.IsNull())
+    throw ScenarioError(source + ": is empty; expected a scenario mapping");
   if (!root.IsMap())
     throw ScenarioError(source + ": must be a mapping of scenario sections (got " + shown(root) +
                         ")");
 
   const Section top(root, "",
                     {"name", "description", "vehicle", "controller", "reference", "initial",
-                     "simulation", "summary"});
+                     "simulation", "summary", "seed", "sensors", "estimation", "actuators"});
   Scenario sc;
   sc.name = top.text_or("name", default_name.empty() ? source : default_name);
   sc.description = top.text_or("description", "");
@@ -251,13 +425,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const int n = sc.trailer_count();
 
   // controller
-  const Section ctl = top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon",
-                                                 "w", "delta", "lengths", "hitch_offsets"});
+  const Section ctl =
+      top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta",
+                                 "lengths", "hitch_offsets", "wheel_radius", "wheel_base"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
-  if (task == "set_point") vfo.task = Task::set_point;
-  else if (task == "tracking") vfo.task = Task::tracking;
-  else fail("controller.task", "must be set_point or tracking", "'" + task + "'");
+  if (task == "set_point")
+    vfo.task = Task::set_point;
+  else if (task == "tracking")
+    vfo.task = Task::tracking;
+  else
+    fail("controller.task", "must be set_point or tracking", "'" + task + "'");
   const bool set_point = vfo.task == Task::set_point;
   vfo.k_a = ctl.number("k_a");
   vfo.k_p = ctl.number("k_p");
@@ -287,6 +465,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     }
     (std::string(key) == "lengths" ? sc.model_lengths : sc.model_hitch_offsets) = std::move(v);
   }
+
+  parse_controller_model_tractor(ctl, sc);
 
   // reference
   const Section ref = top.section("reference", {"set_point", "trajectory"});
@@ -319,7 +499,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   sc.simulation.substeps = int(substeps);
   require(check_simulation(sc.simulation));
   if (sc.simulation.periods() > 100'000'000)
-    fail("simulation.duration", "must not exceed 1e8 control periods", got_number(sc.simulation.duration));
+    fail("simulation.duration", "must not exceed 1e8 control periods",
+         got_number(sc.simulation.duration));
 
   // summary options
   if (top.has("summary")) {
@@ -341,6 +522,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     o.w = sum.number_or("w", o.w);
     if (!(o.w > 0 && o.w <= 1)) fail("summary.w", "must lie in (0, 1]", got_number(o.w));
   }
+  parse_testbed(top, sc);
   return sc;
 }
 

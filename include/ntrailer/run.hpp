@@ -51,6 +51,13 @@ struct RunSummary {
   double omega_0_max{0}, v_0_max{0}, max_wheel_speed{0};  ///< Eq. 41 (+inf without a limit)
   double saturation_fraction{0};
   int tractor_reversals{0};
+  /// Total variation of omega_0 per second, sum_k |omega_0(t_k) - omega_0(t_(k-1))| / duration
+  /// [rad/s^2]: how much the tractor's turning command oscillates.
+  double omega_0_variation{0};
+  /// Testbed only: RMS and max of the outer loop's feedback error (estimate - truth) over all
+  /// instants: position [m], orientation [rad].
+  std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error,
+      max_estimation_position_error;
   // tracking only
   std::optional<double> settling_time;
   std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
@@ -68,7 +75,9 @@ struct RunResult {
 /// Minimum |v_0| [m/s] for an instant to count in tractor_reversals.
 inline constexpr double kReversalSpeedThreshold = 1e-4;
 
-/// Runs a scenario in closed loop (perfect sensing, ideal actuators).
+/// Runs a scenario in closed loop: perfect sensing and ideal actuators unless the scenario turns
+/// testbed models on (then simulate_testbed, testbed.hpp, and the trajectory gains the columns
+/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision).
 RunResult run_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

@@ -6,6 +6,7 @@
 #include <ntrailer/cascade.hpp>
 #include <ntrailer/reference.hpp>
 #include <ntrailer/simulation.hpp>
+#include <ntrailer/testbed.hpp>
 #include <ntrailer/vehicle.hpp>
 
 #include <optional>
@@ -39,21 +40,27 @@ struct Scenario {
   std::string name;
   std::string description;
   TractorParams<double> tractor;
-  std::vector<TrailerParams<double>> trailers;   ///< trailer 1 first
+  std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
   ControllerParams<double> controller;
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;
   std::vector<double> model_hitch_offsets;
+  /// The controller's r and b (keys controller.wheel_radius, controller.wheel_base) [m]; empty
+  /// means the true value.
+  std::optional<double> model_wheel_radius, model_wheel_base;
   Reference<double> reference;
   std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
   SimulationParams<double> simulation;
   SummaryOptions summary;
+  /// Sensors, estimator, actuators and the noise seed (sections sensors:, estimation:,
+  /// actuators:, key seed:); all off by default.
+  TestbedParams<double> testbed;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// The true vehicle.
   Vehicle<double> vehicle() const;
-  /// The controller's model: the true vehicle with the model's lengths and offsets.
+  /// The controller's model: the true vehicle with the model's lengths, offsets, r and b.
   Vehicle<double> controller_model() const;
   /// The initial configuration q(0) = [beta, theta_N, x_N, y_N].
   StateVector<double, kDynamic> initial_state() const;

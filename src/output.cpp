@@ -4,7 +4,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -38,12 +38,12 @@ nlohmann::json reference_json(const Reference<double>& ref) {
   if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
     j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
   } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
-                       {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
+    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax},       {"ay", e->ay}, {"omega", e->omega},
+                       {"phase", e->phase}, {"cx", e->cx},       {"cy", e->cy}};
   } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
-                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
-                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
+                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
+                       {"cy", l->cy}};
   }
   return j;
 }
@@ -86,8 +86,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["convergence_time"] = optional_json(s.convergence_time);
   j["convergence_bound"] = tracking ? sc.summary.tracking_tolerance : sc.controller.delta;
   j["final_error_norm"] = s.final_error_norm;
-  j["final_error"] = {
-      {"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]}, {"e_y", s.final_error[2]}};
+  j["final_error"] = {{"e_theta", s.final_error[0]}, {"e_x", s.final_error[1]},
+                      {"e_y", s.final_error[2]}};
   j["max_abs_beta"] = s.max_abs_beta;
   j["folding_angle"] = s.folding_angle;
   j["folded"] = s.folded;
@@ -121,8 +121,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
 
   json trailers = json::array();
   for (int i = 0; i < sc.trailer_count(); ++i)
-    trailers.push_back(
-        {{"length", sc.trailers[i].length}, {"hitch_offset", sc.trailers[i].hitch_offset}});
+    trailers.push_back({{"length", sc.trailers[i].length},
+                        {"hitch_offset", sc.trailers[i].hitch_offset}});
   j["vehicle"] = {{"tractor",
                    {{"wheel_radius", sc.tractor.wheel_radius},
                     {"wheel_base", sc.tractor.wheel_base},

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -39,14 +39,10 @@ std::string shown(const YAML::Node& n) {
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return s.empty() ? "an empty string" : s;
     }
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Null:
-      return "nothing";
-    default:
-      return "nothing";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "nothing";
+    default: return "nothing";
   }
 }
 
@@ -70,10 +66,8 @@ class Section {
         const int d = edit_distance(key, a);
         if (d < best_d) best_d = d, best = &a;
       }
-      if (best)
-        rule += "; did you mean '" + *best + "'?";
-      else
-        rule += " here; known keys: " + join(allowed_);
+      if (best) rule += "; did you mean '" + *best + "'?";
+      else rule += " here; known keys: " + join(allowed_);
       fail(child_path(key), rule, "'" + key + "'");
     }
   }
@@ -122,14 +116,10 @@ class Section {
     in >> value;
     if (in.fail() || !in.eof()) {
       // YAML's own spellings of the special values.
-      if (s == ".inf" || s == ".Inf" || s == "+.inf")
-        value = HUGE_VAL;
-      else if (s == "-.inf" || s == "-.Inf")
-        value = -HUGE_VAL;
-      else if (s == ".nan" || s == ".NaN")
-        value = NAN;
-      else
-        fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
+      if (s == ".inf" || s == ".Inf" || s == "+.inf") value = HUGE_VAL;
+      else if (s == "-.inf" || s == "-.Inf") value = -HUGE_VAL;
+      else if (s == ".nan" || s == ".NaN") value = NAN;
+      else fail(path, "must be a number", s.empty() ? "an empty string" : "'" + s + "'");
     }
     if (!std::isfinite(value)) fail(path, "must be a finite number", s);
     return value;
@@ -150,9 +140,7 @@ void require(const CheckResult& c, const std::string& prefix = "") {
   if (!c) throw ScenarioError(check_message(c, prefix));
 }
 
-std::string got_number(double v) {
-  return format_number(v);
-}
+std::string got_number(double v) { return format_number(v); }
 
 Reference<double> parse_trajectory(const Section& ref) {
   const YAML::Node n = ref.node("trajectory");
@@ -351,9 +339,7 @@ void parse_testbed(const Section& top, Scenario& sc) {
 
 }  // namespace
 
-Vehicle<double> Scenario::vehicle() const {
-  return Vehicle<double>(tractor, trailers);
-}
+Vehicle<double> Scenario::vehicle() const { return Vehicle<double>(tractor, trailers); }
 
 Vehicle<double> Scenario::controller_model() const {
   std::vector<TrailerParams<double>> model = trailers;
@@ -390,8 +376,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  if (!root || root.IsNull())
-    throw ScenarioError(source + ": is empty; expected a scenario mapping");
+  if (!root || root.IsNull()) throw ScenarioError(source + ": is empty; expected a scenario mapping");
   if (!root.IsMap())
     throw ScenarioError(source + ": must be a mapping of scenario sections (got " + shown(root) +
                         ")");
@@ -425,17 +410,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const int n = sc.trailer_count();
 
   // controller
-  const Section ctl =
-      top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta",
-                                 "lengths", "hitch_offsets", "wheel_radius", "wheel_base"});
+  const Section ctl = top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon",
+                                                 "w", "delta", "lengths", "hitch_offsets",
+                                                 "wheel_radius", "wheel_base"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
-  if (task == "set_point")
-    vfo.task = Task::set_point;
-  else if (task == "tracking")
-    vfo.task = Task::tracking;
-  else
-    fail("controller.task", "must be set_point or tracking", "'" + task + "'");
+  if (task == "set_point") vfo.task = Task::set_point;
+  else if (task == "tracking") vfo.task = Task::tracking;
+  else fail("controller.task", "must be set_point or tracking", "'" + task + "'");
   const bool set_point = vfo.task == Task::set_point;
   vfo.k_a = ctl.number("k_a");
   vfo.k_p = ctl.number("k_p");
@@ -499,8 +481,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   sc.simulation.substeps = int(substeps);
   require(check_simulation(sc.simulation));
   if (sc.simulation.periods() > 100'000'000)
-    fail("simulation.duration", "must not exceed 1e8 control periods",
-         got_number(sc.simulation.duration));
+    fail("simulation.duration", "must not exceed 1e8 control periods", got_number(sc.simulation.duration));
 
   // summary options
   if (top.has("summary")) {

@@ -40,7 +40,7 @@ struct Scenario {
   std::string name;
   std::string description;
   TractorParams<double> tractor;
-  std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
+  std::vector<TrailerParams<double>> trailers;   ///< trailer 1 first
   ControllerParams<double> controller;
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;

@@ -158,7 +158,6 @@ RunResult run_scenario(const Scenario& sc) {
                      });
   }
 
-
   s.samples = tab.rows();
   s.omega_0_variation = s.duration > 0 ? variation / s.duration : 0.0;
   if (testbed && s.samples > 0) {

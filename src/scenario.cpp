@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -410,9 +410,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const int n = sc.trailer_count();
 
   // controller
-  const Section ctl = top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon",
-                                                 "w", "delta", "lengths", "hitch_offsets",
-                                                 "wheel_radius", "wheel_base"});
+  const Section ctl =
+      top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta",
+                                 "lengths", "hitch_offsets", "wheel_radius", "wheel_base"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
   if (task == "set_point") vfo.task = Task::set_point;

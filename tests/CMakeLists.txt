@@ -13,3 +13,6 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+
+# Testbed: sensors, estimator, actuators, model errors, seeds, sweeps and the paper's findings.
+ntrailer_add_gtest(test_testbed_models testbed/test_testbed_models.cpp)

@@ -67,9 +67,11 @@ add_library(ntrailer
   src/output.cpp
   src/run.cpp
   src/scenario.cpp
+  src/sweep.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
-target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE ${NTRAILER_YAML_TARGET}
+find_package(Threads REQUIRED)
+target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE Threads::Threads ${NTRAILER_YAML_TARGET}
                       nlohmann_json::nlohmann_json $<BUILD_INTERFACE:ntrailer_warnings>)
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)

@@ -4,11 +4,17 @@
 #include <ntrailer/output.hpp>
 #include <ntrailer/run.hpp>
 #include <ntrailer/scenario.hpp>
+#include <ntrailer/sweep.hpp>
 #include <ntrailer/version.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 
@@ -54,6 +60,62 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
             << s.tractor_reversals << " tractor reversals\n";
 }
 
+// Set by SIGINT/SIGTERM: the sweep stops taking new runs, keeps the finished ones.
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+// A one-line progress bar on stderr: [=====>    ] 4123/10000  41%  12 s, 17 s left
+void draw_progress(long done, long total, double elapsed) {
+  constexpr int kWidth = 30;
+  const double f = total > 0 ? double(done) / double(total) : 1.0;
+  const int fill = int(f * kWidth);
+  std::string bar(std::size_t(fill), '=');
+  if (fill < kWidth) bar += '>' + std::string(std::size_t(kWidth - fill - 1), ' ');
+  const double left = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
+  std::fprintf(stderr, "\r[%s] %ld/%ld %3d%%  %.0f s, %.0f s left ", bar.c_str(), done, total,
+               int(100 * f), elapsed, left);
+  std::fflush(stderr);
+}
+
+int run_sweep_command(const std::string& file, const std::string& dir, int jobs, bool force,
+                      bool resume, bool quiet, double checkpoint) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ntrailer::SweepError(file + ": cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  const ntrailer::SweepPlan plan = ntrailer::load_sweep_file(file);
+  ntrailer::SweepOptions opt;
+  opt.jobs = jobs;
+  opt.force = force;
+  opt.resume = resume;
+  opt.checkpoint_seconds = checkpoint;
+  opt.stop = &g_stop;
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  if (tty) opt.progress = draw_progress;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const ntrailer::SweepReport r = ntrailer::run_sweep(plan, text.str(), dir, opt);
+  if (tty) std::fprintf(stderr, "\n");
+  if (!r.complete) {
+    std::cerr << "ntrailer: sweep stopped: " << r.finished << " of " << r.total
+              << " runs kept in " << dir << "; continue with --resume\n";
+    return 128 + (g_signal ? int(g_signal) : SIGINT);
+  }
+  if (!quiet)
+    std::cout << plan.name << ": " << r.total << " runs (" << r.resumed << " resumed) on "
+              << r.jobs << (r.jobs == 1 ? " thread" : " threads") << " in " << fixed(r.seconds, 1)
+              << " s (" << fixed(r.seconds > 0 ? double(r.ran) / r.seconds : 0.0, 1)
+              << " runs/s)\n  wrote " << dir << "/runs.csv, " << dir << "/aggregate.json\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +142,22 @@ int main(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario without running it");
   validate->add_option("scenario", validate_arg, "Built-in scenario name or file")->required();
 
+  std::string sweep_file, sweep_dir;
+  int jobs = 0;
+  bool sweep_force = false, resume = false, sweep_quiet = false;
+  double checkpoint = 10;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a base scenario over a grid and random draws");
+  sweep->add_option("sweep_file", sweep_file, "Sweep file (see the README's Testbed section)")
+      ->required();
+  sweep->add_option("-o,--output", sweep_dir, "Directory for runs.csv and aggregate.json")
+      ->required();
+  sweep->add_option("-j,--jobs", jobs, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_flag("-f,--force", sweep_force, "Replace the results of an earlier sweep");
+  sweep->add_flag("-r,--resume", resume, "Continue an interrupted sweep in the same directory");
+  sweep->add_flag("-q,--quiet", sweep_quiet, "No progress bar, nothing printed on success");
+  sweep->add_option("--checkpoint", checkpoint, "Seconds between writes of the finished runs")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,6 +182,9 @@ int main(int argc, char** argv) {
       std::cout << b->yaml;
       return 0;
     }
+    if (*sweep)
+      return run_sweep_command(sweep_file, sweep_dir, jobs, sweep_force, resume, sweep_quiet,
+                               checkpoint);
     if (*validate) {
       const ntrailer::Scenario sc = ntrailer::load_scenario(validate_arg);
       std::cout << sc.name << ": valid (" << sc.trailer_count() << " trailers)\n";
@@ -122,6 +203,9 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   } catch (const ntrailer::InvalidParameter& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ntrailer::SweepError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   } catch (const ntrailer::OutputError& e) {

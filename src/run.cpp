@@ -41,7 +41,9 @@ std::vector<std::string> trajectory_columns(int n) {
 void append_testbed_columns(std::vector<std::string>& c, int n) {
   for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
   for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
-  for (const char* s : {"omega_R_actual", "omega_L_actual", "vision"}) c.emplace_back(s);
+  for (const char* s : {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true",
+                        "e_y_true"})
+    c.emplace_back(s);
 }
 
 }  // namespace
@@ -88,7 +90,9 @@ RunResult run_scenario(const Scenario& sc) {
   double last_omega_0 = 0, variation = 0;
   double sum_est2 = 0, sum_est_theta2 = 0, max_est = 0;
 
-  auto record = [&](const SimulationSample<double, kDynamic>& x) {
+  // `e` is the error the summary judges: the controller's own with perfect sensing, the true one
+  // (reference - true posture) on the testbed, where the controller sees an estimate.
+  auto record = [&](const SimulationSample<double, kDynamic>& x, const Vec3<double>& e) {
     const ControlOutput<double>& c = x.control;
     const ReferenceSample<double>& r = x.reference;
     segment_poses(plant, x.q, poses);
@@ -121,25 +125,29 @@ RunResult run_scenario(const Scenario& sc) {
       if (last_sign != 0 && sign != last_sign) ++s.tractor_reversals;
       last_sign = sign;
     }
-    const double pos = std::hypot(c.error[1], c.error[2]);
-    norms.push_back(tracking ? pos : c.weighted_error_norm);
+    const double pos = std::hypot(e[1], e[2]);
+    norms.push_back(tracking ? pos : weighted_error_norm(e, sc.controller.w));
     if (tracking && x.t >= *s.settling_time - 1e-9 * sc.simulation.control_period) {
       ++settled;
       sum_pos2 += pos * pos;
-      sum_theta2 += c.error[0] * c.error[0];
+      sum_theta2 += e[0] * e[0];
       max_pos = std::max(max_pos, pos);
     }
-    s.final_error = c.error;
-    s.final_error_norm = weighted_error_norm(c.error, w);
+    s.final_error = e;
+    s.final_error_norm = weighted_error_norm(e, w);
     if (x.k > 0) variation += std::abs(c.command[0] - last_omega_0);
     last_omega_0 = c.command[0];
   };
   if (!testbed) {
-    simulate_closed_loop(plant, controller, reference, sc.simulation, q, record);
+    simulate_closed_loop(
+        plant, controller, reference, sc.simulation, q,
+        [&](const SimulationSample<double, kDynamic>& x) { record(x, x.control.error); });
   } else {
     simulate_testbed(plant, controller, reference, sc.simulation, sc.testbed, q,
                      [&](const TestbedSample<double, kDynamic>& x) {
-                       record(x.base);
+                       const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
+                       const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
+                       record(x.base, e_true);
                        auto& v = tab.values;
                        for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y})
                          v.push_back(d);
@@ -147,6 +155,7 @@ RunResult run_scenario(const Scenario& sc) {
                        v.push_back(x.wheels_actual.right);
                        v.push_back(x.wheels_actual.left);
                        v.push_back(x.vision_delivered ? 1.0 : 0.0);
+                       for (int i = 0; i < 3; ++i) v.push_back(e_true[i]);
                        // estimate error: feedback vs the true last-trailer posture
                        const double ex = x.feedback.x - x.base.q[n + 1];
                        const double ey = x.feedback.y - x.base.q[n + 2];

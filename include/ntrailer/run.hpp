@@ -77,7 +77,9 @@ inline constexpr double kReversalSpeedThreshold = 1e-4;
 
 /// Runs a scenario in closed loop: perfect sensing and ideal actuators unless the scenario turns
 /// testbed models on (then simulate_testbed, testbed.hpp, and the trajectory gains the columns
-/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision).
+/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision,
+/// e_theta_true, e_x_true, e_y_true). e_* and We_norm are then what the controller saw; the
+/// summary's convergence and final errors use the true error.
 RunResult run_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

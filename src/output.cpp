@@ -105,6 +105,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     j["rms_estimation_position_error"] = *s.rms_estimation_position_error;
     j["rms_estimation_orientation_error"] = optional_json(s.rms_estimation_orientation_error);
     j["max_estimation_position_error"] = optional_json(s.max_estimation_position_error);
+    j["rms_omega_0_feedback_error"] = optional_json(s.rms_omega_0_feedback_error);
+    j["rms_omega_0c_feedback_error"] = optional_json(s.rms_omega_0c_feedback_error);
     j["seed"] = sc.testbed.seed;
   }
   if (tracking) {

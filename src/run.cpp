@@ -41,8 +41,8 @@ std::vector<std::string> trajectory_columns(int n) {
 void append_testbed_columns(std::vector<std::string>& c, int n) {
   for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
   for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
-  for (const char* s : {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true",
-                        "e_y_true"})
+  for (const char* s :
+       {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true", "e_y_true"})
     c.emplace_back(s);
 }
 
@@ -143,6 +143,11 @@ RunResult run_scenario(const Scenario& sc) {
         plant, controller, reference, sc.simulation, q,
         [&](const SimulationSample<double, kDynamic>& x) { record(x, x.control.error); });
   } else {
+    // The twin: the same controller fed the true posture (and the same measured joints) at the
+    // same state, so that omega_0 - omega_0(twin) is the part of the command caused by the
+    // feedback error (estimation, camera noise).
+    CascadedVfoController<double> twin(sc.controller_model(), sc.controller);
+    double sum_dw2 = 0, sum_dwc2 = 0;
     simulate_testbed(plant, controller, reference, sc.simulation, sc.testbed, q,
                      [&](const TestbedSample<double, kDynamic>& x) {
                        const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
@@ -164,7 +169,16 @@ RunResult run_scenario(const Scenario& sc) {
                        sum_est2 += ep * ep;
                        sum_est_theta2 += et * et;
                        max_est = std::max(max_est, ep);
+                       const ControlOutput<double> t =
+                           twin.step(x.base.reference, truth, x.beta_measured);
+                       const double dw = x.base.control.command[0] - t.command[0];
+                       const double dwc = x.base.control.nominal[0] - t.nominal[0];
+                       sum_dw2 += dw * dw;
+                       sum_dwc2 += dwc * dwc;
                      });
+    const double samples = double(std::max<std::size_t>(1, tab.rows()));
+    s.rms_omega_0_feedback_error = std::sqrt(sum_dw2 / samples);
+    s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2 / samples);
   }
 
   s.samples = tab.rows();

@@ -5,8 +5,8 @@
 #include <ntrailer/run.hpp>
 #include <ntrailer/version.hpp>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -80,7 +80,8 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& whe
     p.key = seg.substr(0, br);
     if (p.key.empty()) bad(where, "must be a key path such as initial.beta[0]", "'" + path + "'");
     if (br != std::string::npos) {
-      if (seg.back() != ']') bad(where, "must be a key path such as initial.beta[0]", "'" + path + "'");
+      if (seg.back() != ']')
+        bad(where, "must be a key path such as initial.beta[0]", "'" + path + "'");
       const std::string inside = seg.substr(br + 1, seg.size() - br - 2);
       if (inside == "*") {
         p.sub = PathPart::all;
@@ -123,8 +124,9 @@ void set_at(YAML::Node node, const std::vector<PathPart>& parts, std::size_t i,
   std::size_t lo = 0, hi = seq.size();
   if (p.sub == PathPart::index) {
     if (p.index_value >= seq.size())
-      throw ScenarioError(path + ": index " + std::to_string(p.index_value) + " is past the end of '" +
-                          p.key + "' (" + std::to_string(seq.size()) + " entries)");
+      throw ScenarioError(path + ": index " + std::to_string(p.index_value) +
+                          " is past the end of '" + p.key + "' (" + std::to_string(seq.size()) +
+                          " entries)");
     lo = p.index_value;
     hi = lo + 1;
   }
@@ -141,7 +143,8 @@ std::size_t list_size_at(const YAML::Node& root, const std::vector<PathPart>& pa
                          std::size_t star, const std::string& path) {
   YAML::Node n = YAML::Clone(root);
   for (std::size_t i = 0; i <= star; ++i) {
-    if (!n.IsMap() || !n[parts[i].key]) bad(path, "must name a list of the base scenario", "'" + path + "'");
+    if (!n.IsMap() || !n[parts[i].key])
+      bad(path, "must name a list of the base scenario", "'" + path + "'");
     n = n[parts[i].key];
     if (i < star && parts[i].sub == PathPart::index) n = n[parts[i].index_value];
   }
@@ -163,9 +166,12 @@ std::vector<std::string> csv_split(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cur += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cur += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cur += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -179,16 +185,33 @@ std::vector<std::string> csv_split(const std::string& line) {
   return out;
 }
 
-std::string num(double v) { return format_number(v); }
-std::string opt(const std::optional<double>& v) { return v ? format_number(*v) : std::string(); }
+std::string num(double v) {
+  return format_number(v);
+}
+std::string opt(const std::optional<double>& v) {
+  return v ? format_number(*v) : std::string();
+}
 
-const char* const kMetricColumns[] = {
-    "success",           "converged",         "convergence_time",
-    "final_error_norm",  "final_e_theta",     "final_e_x",
-    "final_e_y",         "max_abs_beta",      "folded",
-    "saturation_fraction", "max_abs_omega_0", "omega_0_variation",
-    "tractor_reversals", "failed_steps",      "rms_position_error",
-    "rms_estimation_position_error", "rms_estimation_orientation_error", "error"};
+const char* const kMetricColumns[] = {"success",
+                                      "converged",
+                                      "convergence_time",
+                                      "final_error_norm",
+                                      "final_e_theta",
+                                      "final_e_x",
+                                      "final_e_y",
+                                      "max_abs_beta",
+                                      "folded",
+                                      "saturation_fraction",
+                                      "max_abs_omega_0",
+                                      "omega_0_variation",
+                                      "tractor_reversals",
+                                      "failed_steps",
+                                      "rms_position_error",
+                                      "rms_estimation_position_error",
+                                      "rms_estimation_orientation_error",
+                                      "rms_omega_0_feedback_error",
+                                      "rms_omega_0c_feedback_error",
+                                      "error"};
 
 }  // namespace
 
@@ -217,11 +240,13 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
   } catch (const YAML::Exception& e) {
     throw SweepError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw SweepError(source + ": must be a mapping (base, draws, seed, grid, random)");
+  if (!root.IsMap())
+    throw SweepError(source + ": must be a mapping (base, draws, seed, grid, random)");
   for (const auto& kv : root) {
     const std::string k = kv.first.Scalar();
     if (k != "name" && k != "base" && k != "draws" && k != "seed" && k != "grid" && k != "random")
-      bad(k, "is not a known key; known keys: name, base, draws, seed, grid, random", "'" + k + "'");
+      bad(k, "is not a known key; known keys: name, base, draws, seed, grid, random",
+          "'" + k + "'");
   }
   SweepPlan plan;
   plan.source = source;
@@ -249,7 +274,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
   }
   if (root["draws"]) {
     const double d = number_at(root["draws"], "draws");
-    if (d != std::floor(d) || d < 1 || d > 1e9) bad("draws", "must be an integer in [1, 1e9]", num(d));
+    if (d != std::floor(d) || d < 1 || d > 1e9)
+      bad("draws", "must be an integer in [1, 1e9]", num(d));
     plan.draws_per_point = long(d);
   }
   if (root["seed"]) {
@@ -268,13 +294,15 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
       const YAML::Node a = g[i];
       if (!a.IsMap()) bad(where, "must be a mapping {path, values}", node_text(a));
       for (const auto& kv : a)
-        if (kv.first.Scalar() != "path" && kv.first.Scalar() != "paths" && kv.first.Scalar() != "values")
-          bad(where + "." + kv.first.Scalar(), "is not a known key; known keys: path, paths, values",
-              "'" + kv.first.Scalar() + "'");
+        if (kv.first.Scalar() != "path" && kv.first.Scalar() != "paths" &&
+            kv.first.Scalar() != "values")
+          bad(where + "." + kv.first.Scalar(),
+              "is not a known key; known keys: path, paths, values", "'" + kv.first.Scalar() + "'");
       SweepAxis axis;
       if (a["path"]) axis.paths.push_back(a["path"].as<std::string>());
       if (a["paths"]) {
-        if (!a["paths"].IsSequence()) bad(where + ".paths", "must be a list of key paths", node_text(a["paths"]));
+        if (!a["paths"].IsSequence())
+          bad(where + ".paths", "must be a list of key paths", node_text(a["paths"]));
         for (const auto& p : a["paths"]) axis.paths.push_back(p.as<std::string>());
       }
       if (axis.paths.empty()) bad(where + ".path", "is required", "nothing");
@@ -290,7 +318,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
     }
   }
   if (const YAML::Node r = root["random"]) {
-    if (!r.IsSequence()) bad("random", "must be a list of {path, uniform|normal|integer}", node_text(r));
+    if (!r.IsSequence())
+      bad("random", "must be a list of {path, uniform|normal|integer}", node_text(r));
     for (std::size_t i = 0; i < r.size(); ++i) {
       const std::string where = "random[" + std::to_string(i) + "]";
       const YAML::Node a = r[i];
@@ -305,17 +334,20 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
           bad(where + "." + k, "is not a known key; known keys: path, uniform, normal, integer",
               "'" + k + "'");
         ++kinds;
-        d.kind = k == "uniform" ? SweepDraw::Kind::uniform
+        d.kind = k == "uniform"  ? SweepDraw::Kind::uniform
                  : k == "normal" ? SweepDraw::Kind::normal
                                  : SweepDraw::Kind::integer;
         const YAML::Node ab = kv.second;
-        if (!ab.IsSequence() || ab.size() != 2) bad(where + "." + k, "must be a list [a, b]", node_text(ab));
+        if (!ab.IsSequence() || ab.size() != 2)
+          bad(where + "." + k, "must be a list [a, b]", node_text(ab));
         d.a = number_at(ab[0], where + "." + k + "[0]");
         d.b = number_at(ab[1], where + "." + k + "[1]");
         if (d.kind == SweepDraw::Kind::normal ? !(d.b >= 0) : !(d.b >= d.a))
-          bad(where + "." + k, d.kind == SweepDraw::Kind::normal ? "needs a std. dev. >= 0" : "needs a <= b",
+          bad(where + "." + k,
+              d.kind == SweepDraw::Kind::normal ? "needs a std. dev. >= 0" : "needs a <= b",
               node_text(ab));
-        if (d.kind == SweepDraw::Kind::integer && (d.a != std::floor(d.a) || d.b != std::floor(d.b)))
+        if (d.kind == SweepDraw::Kind::integer &&
+            (d.a != std::floor(d.a) || d.b != std::floor(d.b)))
           bad(where + "." + k, "needs integer bounds", node_text(ab));
       }
       if (kinds != 1) bad(where, "needs exactly one of uniform, normal, integer", node_text(a));
@@ -338,7 +370,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
       }
     }
   }
-  if (plan.total_runs() > 100'000'000) bad("draws", "the sweep must not exceed 1e8 runs", std::to_string(plan.total_runs()));
+  if (plan.total_runs() > 100'000'000)
+    bad("draws", "the sweep must not exceed 1e8 runs", std::to_string(plan.total_runs()));
   plan.fingerprint = fnv1a_hex(text, plan.base_text);
   // Run 0 must be a valid scenario: catches wrong paths before any work.
   try {
@@ -381,8 +414,12 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
   for (const SweepDraw& d : plan.draws) {
     double x = 0;
     switch (d.kind) {
-      case SweepDraw::Kind::uniform: x = rng.uniform(d.a, d.b); break;
-      case SweepDraw::Kind::normal: x = rng.normal(d.a, d.b); break;
+      case SweepDraw::Kind::uniform:
+        x = rng.uniform(d.a, d.b);
+        break;
+      case SweepDraw::Kind::normal:
+        x = rng.normal(d.a, d.b);
+        break;
       case SweepDraw::Kind::integer:
         x = d.a + double(rng.next() % std::uint64_t(d.b - d.a + 1));
         break;
@@ -396,7 +433,8 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
   if (values) *values = vals;
   YAML::Emitter out;
   out << root;
-  const std::string base_name = root["name"] && root["name"].IsScalar() ? root["name"].Scalar() : plan.base;
+  const std::string base_name =
+      root["name"] && root["name"].IsScalar() ? root["name"].Scalar() : plan.base;
   root["name"] = base_name + "#" + std::to_string(run);
   YAML::Emitter named;
   named << root;
@@ -430,6 +468,8 @@ SweepRow run_sweep_run(const SweepPlan& plan, long run) {
     row.rms_position_error = s.rms_position_error;
     row.rms_estimation_position_error = s.rms_estimation_position_error;
     row.rms_estimation_orientation_error = s.rms_estimation_orientation_error;
+    row.rms_omega_0_feedback_error = s.rms_omega_0_feedback_error;
+    row.rms_omega_0c_feedback_error = s.rms_omega_0c_feedback_error;
     row.success = row.converged && !row.folded && row.failed_steps == 0;
   } catch (const std::exception& e) {
     row.error = e.what();
@@ -474,6 +514,8 @@ std::string sweep_csv_row(const SweepRow& r) {
   m(opt(r.rms_position_error));
   m(opt(r.rms_estimation_position_error));
   m(opt(r.rms_estimation_orientation_error));
+  m(opt(r.rms_omega_0_feedback_error));
+  m(opt(r.rms_omega_0c_feedback_error));
   s += "," + csv_field(r.error);
   return s + "\n";
 }
@@ -488,7 +530,9 @@ SweepRow parse_csv_row(const SweepPlan& plan, const std::vector<std::string>& f,
     throw SweepError(where + ": has " + std::to_string(f.size()) + " fields, expected " +
                      std::to_string(expected));
   auto d = [&](std::size_t i) { return std::stod(f[i]); };
-  auto o = [&](std::size_t i) { return f[i].empty() ? std::optional<double>() : std::optional<double>(std::stod(f[i])); };
+  auto o = [&](std::size_t i) {
+    return f[i].empty() ? std::optional<double>() : std::optional<double>(std::stod(f[i]));
+  };
   SweepRow r;
   r.run = std::stol(f[0]);
   r.group = std::stol(f[1]);
@@ -515,6 +559,8 @@ SweepRow parse_csv_row(const SweepPlan& plan, const std::vector<std::string>& f,
   r.rms_position_error = o(i + 14);
   r.rms_estimation_position_error = o(i + 15);
   r.rms_estimation_orientation_error = o(i + 16);
+  r.rms_omega_0_feedback_error = o(i + 17);
+  r.rms_omega_0c_feedback_error = o(i + 18);
   return r;
 }
 
@@ -526,7 +572,7 @@ nlohmann::json stats_json(const std::vector<const SweepRow*>& rows) {
   using nlohmann::json;
   long success = 0, converged = 0, folded = 0, invalid = 0;
   double worst_beta = 0, sat = 0, max_omega = 0;
-  std::vector<double> tconv, ferr, var, est;
+  std::vector<double> tconv, ferr, var, est, dw, dwc;
   for (const SweepRow* r : rows) {
     if (!r->error.empty()) {
       ++invalid;
@@ -542,32 +588,41 @@ nlohmann::json stats_json(const std::vector<const SweepRow*>& rows) {
     ferr.push_back(r->final_error_norm);
     var.push_back(r->omega_0_variation);
     if (r->rms_estimation_position_error) est.push_back(*r->rms_estimation_position_error);
+    if (r->rms_omega_0_feedback_error) dw.push_back(*r->rms_omega_0_feedback_error);
+    if (r->rms_omega_0c_feedback_error) dwc.push_back(*r->rms_omega_0c_feedback_error);
   }
   const long valid = long(rows.size()) - invalid;
   auto pct = [](const std::vector<double>& v) {
-    return json{{"p5", finite_or_null(percentile(v, 5))},   {"p50", finite_or_null(percentile(v, 50))},
-                {"p95", finite_or_null(percentile(v, 95))}, {"max", finite_or_null(percentile(v, 100))}};
+    return json{{"p5", finite_or_null(percentile(v, 5))},
+                {"p50", finite_or_null(percentile(v, 50))},
+                {"p95", finite_or_null(percentile(v, 95))},
+                {"max", finite_or_null(percentile(v, 100))}};
   };
   double var_mean = 0;
   for (double v : var) var_mean += v;
-  json j = {{"runs", rows.size()},
-            {"invalid_runs", invalid},
-            {"success_count", success},
-            {"success_rate", rows.empty() ? json(nullptr) : json(double(success) / double(rows.size()))},
-            {"converged_count", converged},
-            {"folding_count", folded},
-            {"convergence_time", pct(tconv)},
-            {"final_error_norm", pct(ferr)},
-            {"worst_abs_beta", worst_beta},
-            {"max_abs_omega_0", max_omega},
-            {"mean_saturation_fraction", valid ? json(sat / double(valid)) : json(nullptr)},
-            {"omega_0_variation", pct(var)},
-            {"mean_omega_0_variation", var.empty() ? json(nullptr) : json(var_mean / double(var.size()))}};
-  if (!est.empty()) {
+  json j = {
+      {"runs", rows.size()},
+      {"invalid_runs", invalid},
+      {"success_count", success},
+      {"success_rate", rows.empty() ? json(nullptr) : json(double(success) / double(rows.size()))},
+      {"converged_count", converged},
+      {"folding_count", folded},
+      {"convergence_time", pct(tconv)},
+      {"final_error_norm", pct(ferr)},
+      {"worst_abs_beta", worst_beta},
+      {"max_abs_omega_0", max_omega},
+      {"mean_saturation_fraction", valid ? json(sat / double(valid)) : json(nullptr)},
+      {"omega_0_variation", pct(var)},
+      {"mean_omega_0_variation",
+       var.empty() ? json(nullptr) : json(var_mean / double(var.size()))}};
+  auto mean_of = [](const std::vector<double>& v) {
     double m = 0;
-    for (double e : est) m += e;
-    j["mean_rms_estimation_position_error"] = m / double(est.size());
-  }
+    for (double e : v) m += e;
+    return m / double(v.size());
+  };
+  if (!est.empty()) j["mean_rms_estimation_position_error"] = mean_of(est);
+  if (!dw.empty()) j["mean_rms_omega_0_feedback_error"] = mean_of(dw);
+  if (!dwc.empty()) j["mean_rms_omega_0c_feedback_error"] = mean_of(dwc);
   return j;
 }
 
@@ -628,9 +683,10 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   std::error_code ec;
   const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec);
   if (earlier && !options.force && !options.resume)
-    throw OutputError(dir + ": holds the results of an earlier sweep; pass --resume to continue it or --force to replace it");
-  if (options.force && options.resume)
-    throw OutputError("--force and --resume exclude each other");
+    throw OutputError(dir +
+                      ": holds the results of an earlier sweep; pass --resume to continue it or "
+                      "--force to replace it");
+  if (options.force && options.resume) throw OutputError("--force and --resume exclude each other");
   const long total = plan.total_runs();
   std::vector<std::optional<SweepRow>> slots(static_cast<std::size_t>(total));
   SweepReport report;
@@ -644,7 +700,9 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       throw SweepError(agg.string() + ": cannot be read; pass --force to start over");
     }
     if (j.value("fingerprint", std::string()) != plan.fingerprint)
-      throw SweepError(dir + ": holds a different sweep (its file or base scenario changed); pass --force to start over");
+      throw SweepError(dir +
+                       ": holds a different sweep (its file or base scenario changed); pass "
+                       "--force to start over");
     std::ifstream in(csv);
     std::string line;
     std::getline(in, line);
@@ -680,7 +738,8 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   std::vector<long> todo;
   for (long i = 0; i < total; ++i)
     if (!slots[std::size_t(i)]) todo.push_back(i);
-  int jobs = options.jobs > 0 ? options.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs =
+      options.jobs > 0 ? options.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   jobs = int(std::max<long>(1, std::min<long>(jobs, long(todo.size()))));
   report.jobs = jobs;
 
@@ -736,22 +795,25 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
     const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
     if (options.progress) options.progress(done_now, total, elapsed);
     if (finished) break;
-    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= options.checkpoint_seconds) {
+    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+        options.checkpoint_seconds) {
       write_outputs(false);
       last_checkpoint = clock::now();
     }
   }
   for (std::thread& t : workers) t.join();
-  report.finished = long(std::count_if(slots.begin(), slots.end(), [](const auto& s) { return bool(s); }));
+  report.finished =
+      long(std::count_if(slots.begin(), slots.end(), [](const auto& s) { return bool(s); }));
   report.complete = report.finished == total;
   report.ran = report.finished - report.resumed;
   write_outputs(report.complete);
   report.seconds = std::chrono::duration<double>(clock::now() - start).count();
-  nlohmann::json t = {{"jobs", jobs},
-                      {"hardware_threads", std::thread::hardware_concurrency()},
-                      {"runs_computed", report.ran},
-                      {"seconds", report.seconds},
-                      {"runs_per_second", report.seconds > 0 ? double(report.ran) / report.seconds : 0.0}};
+  nlohmann::json t = {
+      {"jobs", jobs},
+      {"hardware_threads", std::thread::hardware_concurrency()},
+      {"runs_computed", report.ran},
+      {"seconds", report.seconds},
+      {"runs_per_second", report.seconds > 0 ? double(report.ran) / report.seconds : 0.0}};
   write_file_atomically(timing.string(), t.dump(2) + "\n");
   return report;
 }

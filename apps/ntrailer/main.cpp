@@ -9,13 +9,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
-#include <unistd.h>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -104,15 +104,15 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
   const ntrailer::SweepReport r = ntrailer::run_sweep(plan, text.str(), dir, opt);
   if (tty) std::fprintf(stderr, "\n");
   if (!r.complete) {
-    std::cerr << "ntrailer: sweep stopped: " << r.finished << " of " << r.total
-              << " runs kept in " << dir << "; continue with --resume\n";
+    std::cerr << "ntrailer: sweep stopped: " << r.finished << " of " << r.total << " runs kept in "
+              << dir << "; continue with --resume\n";
     return 128 + (g_signal ? int(g_signal) : SIGINT);
   }
   if (!quiet)
-    std::cout << plan.name << ": " << r.total << " runs (" << r.resumed << " resumed) on "
-              << r.jobs << (r.jobs == 1 ? " thread" : " threads") << " in " << fixed(r.seconds, 1)
-              << " s (" << fixed(r.seconds > 0 ? double(r.ran) / r.seconds : 0.0, 1)
-              << " runs/s)\n  wrote " << dir << "/runs.csv, " << dir << "/aggregate.json\n";
+    std::cout << plan.name << ": " << r.total << " runs (" << r.resumed << " resumed) on " << r.jobs
+              << (r.jobs == 1 ? " thread" : " threads") << " in " << fixed(r.seconds, 1) << " s ("
+              << fixed(r.seconds > 0 ? double(r.ran) / r.seconds : 0.0, 1) << " runs/s)\n  wrote "
+              << dir << "/runs.csv, " << dir << "/aggregate.json\n";
   return 0;
 }
 
@@ -151,7 +151,8 @@ int main(int argc, char** argv) {
       ->required();
   sweep->add_option("-o,--output", sweep_dir, "Directory for runs.csv and aggregate.json")
       ->required();
-  sweep->add_option("-j,--jobs", jobs, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("-j,--jobs", jobs, "Threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   sweep->add_flag("-f,--force", sweep_force, "Replace the results of an earlier sweep");
   sweep->add_flag("-r,--resume", resume, "Continue an interrupted sweep in the same directory");
   sweep->add_flag("-q,--quiet", sweep_quiet, "No progress bar, nothing printed on success");

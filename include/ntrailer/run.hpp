@@ -58,6 +58,11 @@ struct RunSummary {
   /// instants: position [m], orientation [rad].
   std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error,
       max_estimation_position_error;
+  /// Testbed only: RMS over all instants of omega_0 - omega_0', where omega_0' is what the same
+  /// controller (own theta_a memory) commands at the same state from the true posture: the part
+  /// of the turning command caused by the feedback error [rad/s]; after scaling (what reaches
+  /// the wheels) and before it (u_0c, Eq. 20: shows the amplification of Eq. 9 unclipped).
+  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
   // tracking only
   std::optional<double> settling_time;
   std::optional<double> rms_position_error, rms_orientation_error, max_position_error;

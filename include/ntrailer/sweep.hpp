@@ -43,15 +43,15 @@ struct SweepDraw {
 /// A parsed sweep file.
 struct SweepPlan {
   std::string name;
-  std::string source;       ///< the sweep file
-  std::string base;         ///< the base scenario as named in the file
-  std::string base_text;    ///< its YAML text
+  std::string source;     ///< the sweep file
+  std::string base;       ///< the base scenario as named in the file
+  std::string base_text;  ///< its YAML text
   std::vector<SweepAxis> grid;
   std::vector<SweepDraw> draws;  ///< "[*]" expanded to one draw per element
   long draws_per_point{1};       ///< runs per grid point
   std::uint64_t seed{0};
-  bool seed_swept{false};        ///< the file sets "seed" itself (else one per draw index)
-  std::string fingerprint;       ///< hash of the sweep and base texts (resume checks it)
+  bool seed_swept{false};   ///< the file sets "seed" itself (else one per draw index)
+  std::string fingerprint;  ///< hash of the sweep and base texts (resume checks it)
 
   long grid_points() const noexcept;
   long total_runs() const noexcept { return grid_points() * draws_per_point; }
@@ -67,7 +67,8 @@ SweepPlan load_sweep_file(const std::string& path);
 
 /// Run `run` of the plan: the scenario and the varied values (parameter_columns() order).
 /// Throws ScenarioError when the values make the scenario invalid.
-Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string>* values = nullptr);
+Scenario sweep_scenario(const SweepPlan& plan, long run,
+                        std::vector<std::string>* values = nullptr);
 
 /// One CSV row: the run's identity, its varied values and its summary metrics.
 struct SweepRow {
@@ -83,6 +84,7 @@ struct SweepRow {
   long failed_steps{0};  ///< instants with status invalid_input or numerical_failure
   std::optional<double> rms_position_error;  ///< tracking
   std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error;
+  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
 };
 
 /// Runs run `run` of the plan (never throws for an invalid drawn scenario: see SweepRow::error).
@@ -97,10 +99,10 @@ std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepR
                                  bool complete);
 
 struct SweepOptions {
-  int jobs{0};          ///< threads; 0: all cores
-  bool force{false};    ///< replace an earlier sweep's results
-  bool resume{false};   ///< continue an incomplete sweep in the same directory
-  double checkpoint_seconds{10};  ///< finished runs are written at least this often
+  int jobs{0};                             ///< threads; 0: all cores
+  bool force{false};                       ///< replace an earlier sweep's results
+  bool resume{false};                      ///< continue an incomplete sweep in the same directory
+  double checkpoint_seconds{10};           ///< finished runs are written at least this often
   const std::atomic<bool>* stop{nullptr};  ///< set (e.g. by a signal handler) to stop early
   /// Called from the calling thread about 5 times a second: runs done (this sweep, resumed
   /// included), total, seconds since start.

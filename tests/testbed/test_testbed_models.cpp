@@ -22,8 +22,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 using namespace ntrailer;
@@ -194,7 +198,8 @@ TYPED_TEST(TestbedKernels, WheelOdometryKnownAnswer) {
 TYPED_TEST(TestbedKernels, EulerPredictionKnownAnswer) {
   using S = TypeParam;
   // theta 0.5, u = [1 rad/s, 2 m/s], T = 0.1 s: theta 0.6, x = 0.2 cos 0.5, y = 0.2 sin 0.5.
-  const Posture<S> p = euler_predict(Posture<S>{S(0.5), S(0), S(1)}, Velocity<S>{S(1), S(2)}, S(0.1));
+  const Posture<S> p =
+      euler_predict(Posture<S>{S(0.5), S(0), S(1)}, Velocity<S>{S(1), S(2)}, S(0.1));
   EXPECT_NEAR(p.theta, S(0.6), this->tol());
   EXPECT_NEAR(p.x, S(0.2 * std::cos(0.5)), this->tol());
   EXPECT_NEAR(p.y, S(1 + 0.2 * std::sin(0.5)), this->tol());
@@ -280,7 +285,7 @@ TYPED_TEST(TestbedKernels, SpeedFactorThenSaturation) {
   a.left_speed_factor = S(0.9);
   WheelDrives<S> d(a);
   const WheelSpeeds<S> w = d.advance({S(10), S(4)}, S(0.001));
-  EXPECT_EQ(w.right, S(5));                     // 11 saturated at 5
+  EXPECT_EQ(w.right, S(5));                      // 11 saturated at 5
   EXPECT_NEAR(w.left, S(3.6), this->tol(S(4)));  // 0.9 * 4
   ActuatorParams<S> bad = a;
   bad.left_speed_factor = 0;
@@ -292,7 +297,8 @@ TYPED_TEST(TestbedKernels, SpeedFactorThenSaturation) {
 
 template <typename Scalar>
 void run_fixed_n_loop(long* allocations, Scalar* final_error) {
-  std::vector<TrailerParams<Scalar>> trailers(3, TrailerParams<Scalar>{Scalar(0.229), Scalar(0.048)});
+  std::vector<TrailerParams<Scalar>> trailers(3,
+                                              TrailerParams<Scalar>{Scalar(0.229), Scalar(0.048)});
   TractorParams<Scalar> tractor;
   tractor.max_wheel_speed = Scalar(6);
   const Vehicle<Scalar, 3> plant(tractor, trailers);
@@ -314,8 +320,9 @@ void run_fixed_n_loop(long* allocations, Scalar* final_error) {
   Scalar last = 0;
   g_allocations = 0;
   g_count_allocations = true;
-  simulate_testbed(plant, controller, ref, sim, tb, q,
-                   [&](const TestbedSample<Scalar, 3>& x) { last = x.base.control.weighted_error_norm; });
+  simulate_testbed(plant, controller, ref, sim, tb, q, [&](const TestbedSample<Scalar, 3>& x) {
+    last = x.base.control.weighted_error_norm;
+  });
   g_count_allocations = false;
   *allocations = g_allocations;
   *final_error = last;

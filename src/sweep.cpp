@@ -140,15 +140,15 @@ void set_at(YAML::Node node, const std::vector<PathPart>& parts, std::size_t i,
 }
 
 std::size_t list_size_at(const YAML::Node& root, const std::vector<PathPart>& parts,
-                         std::size_t star, const std::string& path) {
+                         std::size_t star, const std::string& where, const std::string& path) {
   YAML::Node n = YAML::Clone(root);
   for (std::size_t i = 0; i <= star; ++i) {
     if (!n.IsMap() || !n[parts[i].key])
-      bad(path, "must name a list of the base scenario", "'" + path + "'");
+      bad(where, "must name a list of the base scenario", "'" + path + "'");
     n = n[parts[i].key];
     if (i < star && parts[i].sub == PathPart::index) n = n[parts[i].index_value];
   }
-  if (!n.IsSequence()) bad(path, "must name a list of the base scenario", "'" + path + "'");
+  if (!n.IsSequence()) bad(where, "must name a list of the base scenario", "'" + path + "'");
   return n.size();
 }
 
@@ -361,7 +361,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
         plan.draws.push_back(d);
         continue;
       }
-      const std::size_t count = list_size_at(base_root, parts, star, where + ".path");
+      const std::size_t count = list_size_at(base_root, parts, star, where + ".path", d.path);
       for (std::size_t e = 0; e < count; ++e) {
         SweepDraw one = d;
         const std::size_t at = d.path.find("[*]");

@@ -17,3 +17,4 @@ ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 # Testbed: sensors, estimator, actuators, model errors, seeds, sweeps and the paper's findings.
 ntrailer_add_gtest(test_testbed_models testbed/test_testbed_models.cpp)
 ntrailer_add_gtest(test_testbed_runs testbed/test_testbed_runs.cpp)
+ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)

@@ -18,3 +18,5 @@ ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 ntrailer_add_gtest(test_testbed_models testbed/test_testbed_models.cpp)
 ntrailer_add_gtest(test_testbed_runs testbed/test_testbed_runs.cpp)
 ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_test.sh
+         $<TARGET_FILE:ntrailer_cli>)

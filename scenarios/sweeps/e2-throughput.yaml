@@ -9,3 +9,6 @@ random:
   - {path: initial.x, uniform: [0.2, 0.5]}
   - {path: initial.y, uniform: [0.2, 0.6]}
   - {path: "initial.beta[*]", uniform: [-0.1, 0.1]}
+grid:
+  - paths: [summary.folding_angle]
+    values: [2.6]   # as in folding.yaml: E2's joints reach ~1.6 rad in a successful manoeuvre

@@ -20,3 +20,4 @@ ntrailer_add_gtest(test_testbed_runs testbed/test_testbed_runs.cpp)
 ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_test.sh
          $<TARGET_FILE:ntrailer_cli>)
+ntrailer_add_gtest(test_findings testbed/test_findings.cpp)

@@ -68,6 +68,7 @@ add_library(ntrailer
   src/run.cpp
   src/scenario.cpp
   src/sweep.cpp
+  src/testbed_instantiations.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)

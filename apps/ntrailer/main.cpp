@@ -98,6 +98,7 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
   if (tty) opt.progress = draw_progress;
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
+  sa.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process at once
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

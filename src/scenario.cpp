@@ -237,11 +237,15 @@ std::uint64_t parse_seed(const Section& top) {
 
 void parse_vision(const Section& s, const SimulationParams<double>& sim, VisionParams<double>& v) {
   v.enabled = flag_or(s, "enabled", true);
-  const double period = positive_or(s, "period", 4 * sim.control_period);
+  if (s.has("period") && s.has("rate"))
+    fail(s.child_path("rate"), "excludes period (give one of them)", shown(s.node("rate")));
+  const double period = s.has("rate") ? 1.0 / positive_or(s, "rate", 25)
+                                      : positive_or(s, "period", 4 * sim.control_period);
   const double m = period / sim.control_period;
   if (std::fabs(m - std::round(m)) > 1e-6 || std::round(m) < 1 || m > 1e6)
-    fail(s.child_path("period"), "must be a positive integer multiple of simulation.control_period",
-         got_number(period));
+    fail(s.child_path(s.has("rate") ? "rate" : "period"),
+         "must give a period that is a positive integer multiple of simulation.control_period",
+         got_number(s.has("rate") ? s.number("rate") : period));
   v.period_steps = int(std::round(m));
   v.latency = nonnegative_or(s, "latency", v.latency);
   v.position_resolution = nonnegative_or(s, "position_resolution", v.position_resolution);
@@ -262,9 +266,9 @@ void parse_testbed(const Section& top, Scenario& sc) {
   if (top.has("sensors")) {
     const Section sen = top.section("sensors", {"vision", "joint_encoders", "wheel_encoders"});
     if (sen.has("vision"))
-      parse_vision(sen.section("vision", {"enabled", "period", "latency", "position_resolution",
-                                          "orientation_resolution", "position_noise",
-                                          "orientation_noise", "dropout"}),
+      parse_vision(sen.section("vision", {"enabled", "period", "rate", "latency",
+                                          "position_resolution", "orientation_resolution",
+                                          "position_noise", "orientation_noise", "dropout"}),
                    sc.simulation, tb.vision);
     if (sen.has("joint_encoders")) {
       const Section j =

@@ -232,8 +232,23 @@ std::vector<std::string> SweepPlan::parameter_columns() const {
   return c;
 }
 
+namespace {
+SweepPlan parse_sweep_checked(const std::string& text, const std::string& source,
+                              const std::string& directory);
+}  // namespace
+
 SweepPlan parse_sweep(const std::string& text, const std::string& source,
                       const std::string& directory) {
+  try {
+    return parse_sweep_checked(text, source, directory);
+  } catch (const YAML::Exception& e) {
+    throw SweepError(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+namespace {
+SweepPlan parse_sweep_checked(const std::string& text, const std::string& source,
+                              const std::string& directory) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -381,6 +396,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
   }
   return plan;
 }
+}  // namespace
 
 SweepPlan load_sweep_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -431,8 +447,6 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
   if (!plan.seed_swept)
     root["seed"] = std::to_string(derive_seed(plan.seed ^ kNoiseSeedStream, std::uint64_t(draw)));
   if (values) *values = vals;
-  YAML::Emitter out;
-  out << root;
   const std::string base_name =
       root["name"] && root["name"].IsScalar() ? root["name"].Scalar() : plan.base;
   root["name"] = base_name + "#" + std::to_string(run);
@@ -473,13 +487,6 @@ SweepRow run_sweep_run(const SweepPlan& plan, long run) {
     row.success = row.converged && !row.folded && row.failed_steps == 0;
   } catch (const std::exception& e) {
     row.error = e.what();
-    if (row.values.empty()) {
-      try {
-        std::vector<std::string> v;
-        sweep_scenario(plan, run, &v);
-      } catch (...) {
-      }
-    }
   }
   return row;
 }

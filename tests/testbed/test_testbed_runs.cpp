@@ -112,7 +112,7 @@ TEST(Seeds, SameSeedSameBytesOtherSeedOtherRun) {
 TEST(Vision, FramesEveryFourthPeriodDeliveredOnePeriodLater) {
   // T_d = 0.04 s = 4 T_p, latency 8 ms -> delivered at k = 1, 5, 9, ... (Section 4.2, note 5).
   const RunResult r = run_scenario(with(builtin_text("e2a"), R"(
-sensors: {vision: {period: 0.04, latency: 0.008}}
+sensors: {vision: {rate: 25, latency: 0.008}}
 estimation: {vision_weight: 0.02})"));
   const std::vector<double> v = column(r, "vision");
   ASSERT_GT(v.size(), 100u);
@@ -254,15 +254,20 @@ INSTANTIATE_TEST_SUITE_P(
     Messages, BadTestbed,
     ::testing::Values(
         BadCase{"sensors: {vision: {period: 0.035}}",
-                "sensors.vision.period: must be a positive integer multiple of "
-                "simulation.control_period (got 0.035)"},
+                "sensors.vision.period: must give a period that is a positive integer multiple "
+                "of simulation.control_period (got 0.035)"},
+        BadCase{"sensors: {vision: {rate: 30}}",
+                "sensors.vision.rate: must give a period that is a positive integer multiple "
+                "of simulation.control_period (got 30)"},
+        BadCase{"sensors: {vision: {rate: 25, period: 0.04}}",
+                "sensors.vision.rate: excludes period (give one of them) (got 25)"},
         BadCase{"sensors: {vision: {latency: 0.04}}",
                 "sensors.vision.latency: must be less than the vision period (got 0.04)"},
         BadCase{"sensors: {vision: {dropout: 1}}",
                 "sensors.vision.dropout: must lie in [0, 1) (got 1)"},
         BadCase{"sensors: {vision: {noise: 1}}",
                 "sensors.vision.noise: is not a known key here; known keys: enabled, period, "
-                "latency, position_resolution, orientation_resolution, position_noise, "
+                "rate, latency, position_resolution, orientation_resolution, position_noise, "
                 "orientation_noise, dropout (got 'noise')"},
         BadCase{"sensors: {joint_encoders: {bits: 40}}",
                 "sensors.joint_encoders.bits: must be an integer in [0, 32] (got 40)"},

@@ -54,12 +54,12 @@ TEST(Random, SameSeedSameSequenceOtherStreamOtherSequence) {
 }
 
 TEST(Random, FirstValuesArePinned) {
-  // xoshiro256** seeded by splitmix64(0): pins the generator so that a change to it (which
-  // would change every noisy run) cannot go unnoticed.
+  // xoshiro256** seeded by splitmix64(0), and the first normal of seed 1: pinned so that a
+  // change to the generator (which would change every noisy run and sweep) cannot go unnoticed.
   Random r(0);
-  const std::uint64_t first = r.next();
-  Random again(0);
-  EXPECT_EQ(first, again.next());
+  EXPECT_EQ(r.next(), 0x99ec5f36cb75f2b4ULL);
+  EXPECT_EQ(r.next(), 0xbf6e1f784956452aULL);
+  EXPECT_DOUBLE_EQ(Random(1).normal(), -1.5452228371402943);
   std::uint64_t sm = 0;
   EXPECT_EQ(splitmix64(sm), 0xe220a8397b1dcdafULL);  // splitmix64's published first output
 }

@@ -114,6 +114,15 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["max_wheel_speed"] = number_or_null(s.max_wheel_speed);
   j["saturation_fraction"] = s.saturation_fraction;
   j["tractor_reversals"] = s.tractor_reversals;
+  j["omega_0_variation"] = s.omega_0_variation;
+  if (s.rms_estimation_position_error) {
+    j["rms_estimation_position_error"] = *s.rms_estimation_position_error;
+    j["rms_estimation_orientation_error"] = optional_json(s.rms_estimation_orientation_error);
+    j["max_estimation_position_error"] = optional_json(s.max_estimation_position_error);
+    j["rms_omega_0_feedback_error"] = optional_json(s.rms_omega_0_feedback_error);
+    j["rms_omega_0c_feedback_error"] = optional_json(s.rms_omega_0c_feedback_error);
+    j["seed"] = sc.testbed.seed;
+  }
   if (tracking) {
     j["settling_time"] = optional_json(s.settling_time);
     j["rms_position_error"] = optional_json(s.rms_position_error);

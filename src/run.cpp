@@ -2,6 +2,7 @@
 
 #include <ntrailer/kinematics.hpp>
 #include <ntrailer/simulation.hpp>
+#include <ntrailer/testbed.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -27,14 +28,22 @@ namespace {
 std::vector<std::string> trajectory_columns(int n) {
   std::vector<std::string> c{"t"};
   for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
-  for (const char* s :
-       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
-        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
-        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
+  for (const char* s : {"theta_N", "x_N", "y_N", "omega_0", "v_0", "e_theta", "e_x", "e_y",
+                        "theta_r", "x_r", "y_r", "omega_Nr", "v_Nr", "omega_N", "v_N", "omega_0c",
+                        "v_0c", "omega_R", "omega_L", "k_s", "We_norm", "theta_a"})
     c.emplace_back(s);
   for (int i = 0; i < n; ++i)
     for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
   return c;
+}
+
+// Columns the testbed adds after the core's, when any of its models is on.
+void append_testbed_columns(std::vector<std::string>& c, int n) {
+  for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
+  for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
+  for (const char* s :
+       {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true", "e_y_true"})
+    c.emplace_back(s);
 }
 
 }  // namespace
@@ -42,16 +51,18 @@ std::vector<std::string> trajectory_columns(int n) {
 RunResult run_scenario(const Scenario& sc) {
   const int n = sc.trailer_count();
   const Vehicle<double> plant = sc.vehicle();
-  const Vehicle<double> model = sc.controller_model();
+  CascadedVfoController<double> controller(sc.controller_model(), sc.controller);
   ReferenceSampler<double> reference(sc.reference, sc.controller.vfo.sigma);
   StateVector<double, kDynamic> q = sc.initial_state();
   const bool tracking = sc.controller.vfo.task == Task::tracking;
-  const bool limited = sc.has_joint_limits();
   const double w = tracking ? sc.summary.w : sc.controller.w;
+  const bool limited = sc.has_joint_limits();  // never with the testbed (scenario check)
 
   RunResult result;
   TrajectoryTable& tab = result.trajectory;
   tab.columns = trajectory_columns(n);
+  const bool testbed = sc.testbed.any_enabled();
+  if (testbed) append_testbed_columns(tab.columns, n);
   if (limited) tab.columns.emplace_back("k_g");
   const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
   tab.values.reserve(rows * tab.columns.size());
@@ -70,32 +81,36 @@ RunResult run_scenario(const Scenario& sc) {
   s.v_0_max = plant.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
   s.joint_limited = limited;
-  s.settling_time =
-      tracking
-          ? std::optional<double>(sc.summary.settling_time.value_or(sc.simulation.duration / 2))
-          : std::nullopt;
+  s.settling_time = tracking ? std::optional<double>(sc.summary.settling_time.value_or(
+                                   sc.simulation.duration / 2))
+                             : std::nullopt;
 
   std::vector<SegmentPose<double>> poses(n + 1);
   std::vector<double> norms;  // ||We|| (set-point) or ||e*|| (tracking) per instant
   norms.reserve(rows);
-  std::size_t saturated = 0, settled = 0, guarded = 0;
+  std::size_t saturated = 0, settled = 0;
   double sum_pos2 = 0, sum_theta2 = 0, max_pos = 0;
   int last_sign = 0;
+  double last_omega_0 = 0, variation = 0;
+  double sum_est2 = 0, sum_est_theta2 = 0, max_est = 0;
+  std::size_t guarded = 0;
   bool has_prev = false;
   double prev_x = 0, prev_y = 0;
 
-  auto record = [&](const SimulationSample<double, kDynamic>& x) {
+  // `e` is the error the summary judges: the controller's own with perfect sensing, the true one
+  // (reference - true posture) on the testbed, where the controller sees an estimate.
+  auto record = [&](const SimulationSample<double, kDynamic>& x, const Vec3<double>& e) {
     const ControlOutput<double>& c = x.control;
     const ReferenceSample<double>& r = x.reference;
     segment_poses(plant, x.q, poses);
     auto& v = tab.values;
     v.push_back(x.t);
     for (int i = 0; i < n + 3; ++i) v.push_back(x.q[i]);
-    for (double d :
-         {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2], r.posture.theta,
-          r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1], x.last_trailer_velocity[0],
-          x.last_trailer_velocity[1], c.nominal[0], c.nominal[1], c.wheels.right, c.wheels.left,
-          c.scale, c.weighted_error_norm, c.theta_a})
+    for (double d : {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2],
+                     r.posture.theta, r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1],
+                     x.last_trailer_velocity[0], x.last_trailer_velocity[1], c.nominal[0],
+                     c.nominal[1], c.wheels.right, c.wheels.left, c.scale, c.weighted_error_norm,
+                     c.theta_a})
       v.push_back(d);
     for (int i = 0; i < n; ++i) {
       v.push_back(poses[i].posture.theta);
@@ -108,8 +123,9 @@ RunResult run_scenario(const Scenario& sc) {
     for (int i = 0; i < n; ++i) {
       const double b = std::abs(x.q[i]);
       s.max_abs_beta[i] = std::max(s.max_abs_beta[i], b);
-      if (limited)
+      if (limited) {
         s.max_joint_limit_ratio = std::max(s.max_joint_limit_ratio, b / sc.trailers[i].joint_limit);
+      }
     }
     if (limited) {
       bool violated = false;
@@ -130,36 +146,82 @@ RunResult run_scenario(const Scenario& sc) {
       if (last_sign != 0 && sign != last_sign) ++s.tractor_reversals;
       last_sign = sign;
     }
-    const double pos = std::hypot(c.error[1], c.error[2]);
-    norms.push_back(tracking ? pos : c.weighted_error_norm);
+    const double pos = std::hypot(e[1], e[2]);
+    norms.push_back(tracking ? pos : weighted_error_norm(e, sc.controller.w));
     if (tracking && x.t >= *s.settling_time - 1e-9 * sc.simulation.control_period) {
       ++settled;
       sum_pos2 += pos * pos;
-      sum_theta2 += c.error[0] * c.error[0];
+      sum_theta2 += e[0] * e[0];
       max_pos = std::max(max_pos, pos);
     }
-    s.final_error = c.error;
-    s.final_error_norm = weighted_error_norm(c.error, w);
+    s.final_error = e;
+    s.final_error_norm = weighted_error_norm(e, w);
+    if (x.k > 0) variation += std::abs(c.command[0] - last_omega_0);
+    last_omega_0 = c.command[0];
   };
-
   if (limited) {
-    JointLimitedController<double> controller(model, sc.controller, sc.joint_guard);
-    simulate_closed_loop(plant, controller, reference, sc.simulation, q,
+    JointLimitedController<double> guarded_controller(sc.controller_model(), sc.controller,
+                                                      sc.joint_guard);
+    simulate_closed_loop(plant, guarded_controller, reference, sc.simulation, q,
                          [&](const SimulationSample<double, kDynamic>& x) {
-                           record(x);
-                           const GuardReport<double>& g = controller.report();
+                           record(x, x.control.error);
+                           const GuardReport<double>& g = guarded_controller.report();
                            tab.values.push_back(g.factor);
                            tab.mode.push_back(g.mode);
                            if (g.factor < 1) ++guarded;
                          });
-    s.pull_ups = controller.report().pull_ups;
-    s.pull_up_timeouts = controller.report().timeouts;
+    s.pull_ups = guarded_controller.report().pull_ups;
+    s.pull_up_timeouts = guarded_controller.report().timeouts;
+  } else if (!testbed) {
+    simulate_closed_loop(
+        plant, controller, reference, sc.simulation, q,
+        [&](const SimulationSample<double, kDynamic>& x) { record(x, x.control.error); });
   } else {
-    CascadedVfoController<double> controller(model, sc.controller);
-    simulate_closed_loop(plant, controller, reference, sc.simulation, q, record);
+    // The twin: the same controller fed the true posture (and the same measured joints) at the
+    // same state, so that omega_0 - omega_0(twin) is the part of the command caused by the
+    // feedback error (estimation, camera noise).
+    CascadedVfoController<double> twin(sc.controller_model(), sc.controller);
+    double sum_dw2 = 0, sum_dwc2 = 0;
+    simulate_testbed(plant, controller, reference, sc.simulation, sc.testbed, q,
+                     [&](const TestbedSample<double, kDynamic>& x) {
+                       const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
+                       const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
+                       record(x.base, e_true);
+                       auto& v = tab.values;
+                       for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y})
+                         v.push_back(d);
+                       for (int i = 0; i < n; ++i) v.push_back(x.beta_measured[i]);
+                       v.push_back(x.wheels_actual.right);
+                       v.push_back(x.wheels_actual.left);
+                       v.push_back(x.vision_delivered ? 1.0 : 0.0);
+                       for (int i = 0; i < 3; ++i) v.push_back(e_true[i]);
+                       // estimate error: feedback vs the true last-trailer posture
+                       const double ex = x.feedback.x - x.base.q[n + 1];
+                       const double ey = x.feedback.y - x.base.q[n + 2];
+                       const double et = wrap_to_pi(x.feedback.theta - x.base.q[n]);
+                       const double ep = std::hypot(ex, ey);
+                       sum_est2 += ep * ep;
+                       sum_est_theta2 += et * et;
+                       max_est = std::max(max_est, ep);
+                       const ControlOutput<double> t =
+                           twin.step(x.base.reference, truth, x.beta_measured);
+                       const double dw = x.base.control.command[0] - t.command[0];
+                       const double dwc = x.base.control.nominal[0] - t.nominal[0];
+                       sum_dw2 += dw * dw;
+                       sum_dwc2 += dwc * dwc;
+                     });
+    const double samples = double(std::max<std::size_t>(1, tab.rows()));
+    s.rms_omega_0_feedback_error = std::sqrt(sum_dw2 / samples);
+    s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2 / samples);
   }
 
   s.samples = tab.rows();
+  s.omega_0_variation = s.duration > 0 ? variation / s.duration : 0.0;
+  if (testbed && s.samples > 0) {
+    s.rms_estimation_position_error = std::sqrt(sum_est2 / double(s.samples));
+    s.rms_estimation_orientation_error = std::sqrt(sum_est_theta2 / double(s.samples));
+    s.max_estimation_position_error = max_est;
+  }
   s.saturation_fraction = s.samples ? double(saturated) / double(s.samples) : 0.0;
   s.guard_active_fraction = s.samples ? double(guarded) / double(s.samples) : 0.0;
   for (int i = 0; i < n; ++i)

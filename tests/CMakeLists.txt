@@ -162,3 +162,11 @@ if(NTRAILER_VALGRIND AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set_tests_properties(valgrind_cli_simulate_e1a valgrind_cli_rejected_scenario PROPERTIES
                        LABELS "release-only;memcheck" TIMEOUT 300)
 endif()
+
+# Testbed: sensors, estimator, actuators, model errors, seeds, sweeps and the paper's findings.
+ntrailer_add_gtest(test_testbed_models testbed/test_testbed_models.cpp)
+ntrailer_add_gtest(test_testbed_runs testbed/test_testbed_runs.cpp)
+ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_test.sh
+         $<TARGET_FILE:ntrailer_cli>)
+ntrailer_add_gtest(test_findings testbed/test_findings.cpp)

@@ -55,6 +55,18 @@ struct RunSummary {
   double omega_0_max{0}, v_0_max{0}, max_wheel_speed{0};  ///< Eq. 41 (+inf without a limit)
   double saturation_fraction{0};
   int tractor_reversals{0};
+  /// Total variation of omega_0 per second, sum_k |omega_0(t_k) - omega_0(t_(k-1))| / duration
+  /// [rad/s^2]: how much the tractor's turning command oscillates.
+  double omega_0_variation{0};
+  /// Testbed only: RMS and max of the outer loop's feedback error (estimate - truth) over all
+  /// instants: position [m], orientation [rad].
+  std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error,
+      max_estimation_position_error;
+  /// Testbed only: RMS over all instants of omega_0 - omega_0', where omega_0' is what the same
+  /// controller (own theta_a memory) commands at the same state from the true posture: the part
+  /// of the turning command caused by the feedback error [rad/s]; after scaling (what reaches
+  /// the wheels) and before it (u_0c, Eq. 20: shows the amplification of Eq. 9 unclipped).
+  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
   // tracking only
   std::optional<double> settling_time;
   std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
@@ -79,7 +91,11 @@ struct RunResult {
 /// Minimum |v_0| [m/s] for an instant to count in tractor_reversals.
 inline constexpr double kReversalSpeedThreshold = 1e-4;
 
-/// Runs a scenario in closed loop (perfect sensing, ideal actuators).
+/// Runs a scenario in closed loop: perfect sensing and ideal actuators unless the scenario turns
+/// testbed models on (then simulate_testbed, testbed.hpp, and the trajectory gains the columns
+/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision,
+/// e_theta_true, e_x_true, e_y_true). e_* and We_norm are then what the controller saw; the
+/// summary's convergence and final errors use the true error.
 RunResult run_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

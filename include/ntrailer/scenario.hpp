@@ -7,6 +7,7 @@
 #include <ntrailer/joint_guard.hpp>
 #include <ntrailer/reference.hpp>
 #include <ntrailer/simulation.hpp>
+#include <ntrailer/testbed.hpp>
 #include <ntrailer/vehicle.hpp>
 
 #include <optional>
@@ -54,6 +55,9 @@ struct Scenario {
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;
   std::vector<double> model_hitch_offsets;
+  /// The controller's r and b (keys controller.wheel_radius, controller.wheel_base) [m]; empty
+  /// means the true value.
+  std::optional<double> model_wheel_radius, model_wheel_base;
   Reference<double> reference;
   std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
@@ -66,13 +70,16 @@ struct Scenario {
   /// Remark 2, sigma != -sgn(L_hi) (Eq. 36), heterogeneous hitching (Remark 3), epsilon not
   /// below the reference speed (Eq. 34). Each is "<key path>: <what it means>", one line.
   std::vector<std::string> warnings;
+  /// Sensors, estimator, actuators and the noise seed (sections sensors:, estimation:,
+  /// actuators:, key seed:); all off by default.
+  TestbedParams<double> testbed;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// Whether any trailer has a joint limit (the run then uses the guarded controller).
   bool has_joint_limits() const noexcept;
   /// The true vehicle.
   Vehicle<double> vehicle() const;
-  /// The controller's model: the true vehicle with the model's lengths and offsets.
+  /// The controller's model: the true vehicle with the model's lengths, offsets, r and b.
   Vehicle<double> controller_model() const;
   /// The initial configuration q(0) = [beta, theta_N, x_N, y_N].
   StateVector<double, kDynamic> initial_state() const;

@@ -376,6 +376,8 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
     }
   }
   return w;
+}
+
 // --- testbed sections: sensors:, estimation:, actuators:, seed:, controller.wheel_radius/base --
 
 bool flag_or(const Section& s, const std::string& key, bool fallback) {

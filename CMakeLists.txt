@@ -65,7 +65,9 @@ add_custom_command(
 add_library(ntrailer
   src/instantiations.cpp
   src/output.cpp
+  src/path_follower.cpp
   src/run.cpp
+  src/run_path.cpp
   src/scenario.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)

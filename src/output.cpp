@@ -44,8 +44,71 @@ nlohmann::json reference_json(const Reference<double>& ref) {
     j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
                        {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
                        {"cy", l->cy}};
+  } else if (const auto* ln = std::get_if<LineTrajectory<double>>(&ref)) {
+    j["trajectory"] = {{"type", "line"},
+                       {"x0", ln->x0},
+                       {"y0", ln->y0},
+                       {"heading", ln->heading},
+                       {"speed", ln->speed}};
+  } else if (const auto* c = std::get_if<CircleTrajectory<double>>(&ref)) {
+    j["trajectory"] = {{"type", "circle"},    {"cx", c->cx},       {"cy", c->cy},
+                       {"radius", c->radius}, {"omega", c->omega}, {"phase", c->phase}};
+  } else if (const auto* u = std::get_if<UnicycleTrajectory<double>>(&ref)) {
+    nlohmann::json inputs = nlohmann::json::array();
+    for (std::size_t i = 0; i < u->omega().knot_count(); ++i)
+      inputs.push_back({u->omega().knots()[i], u->omega().values()[i], u->v().values()[i]});
+    j["trajectory"] = {
+        {"type", "unicycle"},
+        {"start", {{"theta", u->start().theta}, {"x", u->start().x}, {"y", u->start().y}}},
+        {"inputs", inputs}};
+  } else if (const auto* m = std::get_if<SampledTrajectory<double>>(&ref)) {
+    j["trajectory"] = {{"type", "samples"},
+                       {"samples", m->sample_count()},
+                       {"start_time", m->start_time()},
+                       {"end_time", m->end_time()},
+                       {"smoothing", m->smoothing()}};
+  } else if (const auto* p = std::get_if<PathTrajectory<double>>(&ref)) {
+    j["trajectory"] = {
+        {"type", "path_segment"}, {"length", p->length()}, {"duration", p->duration()}};
   }
   return j;
+}
+
+nlohmann::json path_json(const PathScenario& path) {
+  using nlohmann::json;
+  json wps = json::array();
+  for (const Waypoint<double>& w : path.plan.waypoints) {
+    json x = {{"x", w.x}, {"y", w.y}};
+    if (w.theta) x["theta"] = *w.theta;
+    if (w.time) x["time"] = *w.time;
+    wps.push_back(x);
+  }
+  const PathLimits<double>& l = path.follower.limits;
+  json segs = json::array();
+  for (const PathSegment<double>& s : path.plan.segments)
+    segs.push_back({{"sigma", s.sigma},
+                    {"first_waypoint", s.first_waypoint},
+                    {"last_waypoint", s.last_waypoint},
+                    {"length", s.trajectory.length()},
+                    {"duration", s.trajectory.duration()},
+                    {"max_speed", s.max_speed},
+                    {"max_curvature", s.max_curvature},
+                    {"end", {{"theta", s.end.theta}, {"x", s.end.x}, {"y", s.end.y}}}});
+  return {{"waypoints", wps},
+          {"timed", path.plan.timed},
+          {"limits",
+           {{"max_speed", l.max_speed},
+            {"min_speed", l.min_speed},
+            {"max_acceleration", l.max_acceleration},
+            {"max_lateral_acceleration", number_or_null(l.max_lateral_acceleration)},
+            {"max_curvature", number_or_null(l.max_curvature)},
+            {"wheel_speed_fraction", l.wheel_speed_fraction},
+            {"max_joint_angle", l.max_joint_angle},
+            {"cusp_angle", l.cusp_angle},
+            {"resolution", l.resolution},
+            {"min_spacing", l.min_spacing}}},
+          {"settle_timeout", path.follower.settle_timeout},
+          {"segments", segs}};
 }
 
 }  // namespace
@@ -136,6 +199,30 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
   j["controller"] = ctl;
   j["reference"] = reference_json(sc.reference);
+  if (sc.path && s.path) {
+    const PathRunSummary& p = *s.path;
+    j["task"] = "path";
+    ctl["task"] = "path";
+    ctl["eta"] = c.vfo.eta;
+    ctl["w"] = c.w;
+    ctl["delta"] = c.delta;
+    j["controller"] = ctl;
+    j["reference"] = {{"path", path_json(*sc.path)}};
+    j["path"] = {{"segments", p.segments},
+                 {"cusps_passed", p.cusps_passed},
+                 {"cusp_timeouts", p.cusp_timeouts},
+                 {"goal_reached", p.goal_reached},
+                 {"goal_time", optional_json(p.goal_time)},
+                 {"length", p.length},
+                 {"planned_duration", p.planned_duration},
+                 {"max_reference_speed", p.max_reference_speed},
+                 {"max_abs_v_N", p.max_abs_v_N},
+                 {"tracking_samples", p.tracking_samples},
+                 {"rms_tracking_error", p.rms_tracking_error},
+                 {"max_tracking_error", p.max_tracking_error},
+                 {"rms_tracking_orientation_error", p.rms_tracking_orientation_error},
+                 {"end_errors", p.end_errors}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -39,6 +39,7 @@ std::vector<std::string> trajectory_columns(int n) {
 }  // namespace
 
 RunResult run_scenario(const Scenario& sc) {
+  if (sc.path) return run_path_scenario(sc);
   const int n = sc.trailer_count();
   const Vehicle<double> plant = sc.vehicle();
   CascadedVfoController<double> controller(sc.controller_model(), sc.controller);

@@ -26,7 +26,7 @@ std::string fixed(double v, int digits) {
 void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) {
   using ntrailer::Task;
   const bool tracking = s.task == Task::tracking;
-  std::cout << s.name << ": " << (tracking ? "tracking" : "set-point") << ", " << s.trailers
+  std::cout << s.name << ": " << (s.path ? "path" : tracking ? "tracking" : "set-point") << ", " << s.trailers
             << (s.trailers == 1 ? " trailer" : " trailers") << ", "
             << (s.sigma < 0 ? "backward" : "forward") << ", " << fixed(s.duration, 1) << " s at "
             << fixed(1.0 / sc.simulation.control_period, 0) << " Hz (" << s.samples
@@ -35,15 +35,27 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
     std::cout << "  converged at t = " << fixed(*s.convergence_time, 2) << " s";
   else
     std::cout << "  NOT converged";
-  if (tracking)
+  if (s.path)
+    std::cout << " (goal's ||We|| <= delta = " << sc.controller.delta << ")";
+  else if (tracking)
     std::cout << " (position error <= " << sc.summary.tracking_tolerance << " m)";
   else
     std::cout << " (||We|| <= delta = " << sc.controller.delta << ")";
   std::cout << "; final ||We|| = " << fixed(s.final_error_norm, 4) << "\n";
-  if (tracking && s.rms_position_error)
+  if (tracking && s.rms_position_error && !s.path)
     std::cout << "  after " << fixed(*s.settling_time, 1)
               << " s: RMS position error " << fixed(*s.rms_position_error * 1000, 2)
               << " mm, RMS orientation error " << fixed(*s.rms_orientation_error, 4) << " rad\n";
+  if (s.path) {
+    const ntrailer::PathRunSummary& p = *s.path;
+    std::cout << "  path: " << p.segments << (p.segments == 1 ? " segment" : " segments") << ", "
+              << fixed(p.length, 2) << " m, " << p.cusps_passed << " cusps passed ("
+              << p.cusp_timeouts << " on timeout), goal "
+              << (p.goal_reached ? "reached at t = " + fixed(*p.goal_time, 2) + " s" : "NOT reached")
+              << "\n  tracking: RMS position error " << fixed(p.rms_tracking_error * 1000, 2)
+              << " mm, max " << fixed(p.max_tracking_error * 1000, 2) << " mm; max |v_Nr| "
+              << fixed(p.max_reference_speed, 3) << " m/s\n";
+  }
   std::size_t worst = 0;
   for (std::size_t i = 1; i < s.max_abs_beta.size(); ++i)
     if (s.max_abs_beta[i] > s.max_abs_beta[worst]) worst = i;

@@ -4,20 +4,16 @@
 // structs with an evaluate(t) and an entry in the Reference variant; the controller is untouched.
 #pragma once
 
+#include <ntrailer/curve.hpp>
+#include <ntrailer/path_trajectory.hpp>
+#include <ntrailer/sampled_trajectory.hpp>
 #include <ntrailer/types.hpp>
+#include <ntrailer/unicycle_trajectory.hpp>
 
 #include <cmath>
 #include <variant>
 
 namespace ntrailer {
-
-/// A point of a planar reference curve at time t: p_r, p_r', p_r'' [m, m/s, m/s^2].
-template <typename Scalar>
-struct CurvePoint {
-  Vec2<Scalar> position{Vec2<Scalar>::Zero()};
-  Vec2<Scalar> velocity{Vec2<Scalar>::Zero()};
-  Vec2<Scalar> acceleration{Vec2<Scalar>::Zero()};
-};
 
 /// What the controller needs of the reference at one instant.
 template <typename Scalar>
@@ -81,6 +77,49 @@ struct LissajousTrajectory {
   }
 };
 
+/// A straight line at constant speed: p = p_0 + speed t [cos heading, sin heading].
+/// The heading is the direction the curve runs in; the vehicle's theta_Nr follows from sigma
+/// (heading for sigma = +1, heading + pi for sigma = -1).
+template <typename Scalar>
+struct LineTrajectory {
+  Scalar x0{0};                ///< p(0) [m]
+  Scalar y0{0};                ///< p(0) [m]
+  Scalar heading{0};           ///< direction of p' [rad]
+  Scalar speed{Scalar(0.05)};  ///< ||p'|| [m/s], > 0 (A2)
+
+  CurvePoint<Scalar> evaluate(Scalar t) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Vec2<Scalar> d{cos(heading), sin(heading)};
+    CurvePoint<Scalar> p;
+    p.position = Vec2<Scalar>{x0, y0} + speed * t * d;
+    p.velocity = speed * d;
+    return p;
+  }
+};
+
+/// A circle run at a constant rate: p = c + radius [cos(omega t + phase), sin(omega t + phase)];
+/// omega > 0 runs it counter-clockwise, omega < 0 clockwise.
+template <typename Scalar>
+struct CircleTrajectory {
+  Scalar cx{0};                ///< centre [m]
+  Scalar cy{0};                ///< centre [m]
+  Scalar radius{Scalar(0.5)};  ///< [m], > 0
+  Scalar omega{Scalar(0.1)};   ///< [rad/s], != 0 (A2)
+  Scalar phase{0};             ///< [rad]
+
+  CurvePoint<Scalar> evaluate(Scalar t) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Scalar a = omega * t + phase, c = cos(a), s = sin(a);
+    CurvePoint<Scalar> p;
+    p.position = {cx + radius * c, cy + radius * s};
+    p.velocity = {-radius * omega * s, radius * omega * c};
+    p.acceleration = {-radius * omega * omega * c, -radius * omega * omega * s};
+    return p;
+  }
+};
+
 /// A constant posture q_Nr (Eq. 13).
 template <typename Scalar>
 struct SetPoint {
@@ -88,9 +127,13 @@ struct SetPoint {
 };
 
 /// Every reference kind the library knows. Dispatch is static (std::visit), no allocation.
+/// The spline-based kinds (unicycle-driven, sampled, path) own their coefficient storage: copying
+/// a Reference of those kinds allocates, sampling it does not.
 template <typename Scalar>
 using Reference =
-    std::variant<SetPoint<Scalar>, EllipseTrajectory<Scalar>, LissajousTrajectory<Scalar>>;
+    std::variant<SetPoint<Scalar>, EllipseTrajectory<Scalar>, LissajousTrajectory<Scalar>,
+                 LineTrajectory<Scalar>, CircleTrajectory<Scalar>, UnicycleTrajectory<Scalar>,
+                 SampledTrajectory<Scalar>, PathTrajectory<Scalar>>;
 
 /// Eq. 15 inverted: the unicycle input u_Nr = [omega_Nr, v_Nr] that follows the curve with
 /// motion strategy sigma: v_Nr = sigma ||p'||, omega_Nr = (x' y'' - y' x'') / ||p'||^2

@@ -31,6 +31,24 @@ struct TrajectoryTable {
   std::vector<double> column_values(const std::string& name) const;
 };
 
+/// What a path run adds to its summary (controller.task: path).
+struct PathRunSummary {
+  int segments{0};
+  int cusps_passed{0};
+  int cusp_timeouts{0};             ///< cusps left after settle_timeout without reaching delta
+  bool goal_reached{false};
+  std::optional<double> goal_time;  ///< [s]
+  double length{0};                 ///< of the path [m]
+  double planned_duration{0};       ///< sum of the segments' durations, no settling [s]
+  double max_reference_speed{0};    ///< max |v_Nr| [m/s]
+  double max_abs_v_N{0};            ///< max |v_N| of the last trailer [m/s]
+  std::size_t tracking_samples{0};  ///< instants in the tracking mode
+  double rms_tracking_error{0};     ///< RMS ||e*|| over the tracking instants [m]
+  double max_tracking_error{0};     ///< max ||e*|| over the tracking instants [m]
+  double rms_tracking_orientation_error{0};  ///< RMS e_theta over the tracking instants [rad]
+  std::vector<double> end_errors;  ///< ||e*|| when each segment's set-point was left [m]
+};
+
 /// What a user asks first about a run (summary.json). Definitions in the README.
 struct RunSummary {
   std::string name;
@@ -57,6 +75,7 @@ struct RunSummary {
   // instants per status
   std::size_t status_counts[4]{0, 0, 0, 0};
   std::vector<double> final_state;  ///< q at the end
+  std::optional<PathRunSummary> path;  ///< path runs only
 };
 
 /// A whole run.
@@ -70,5 +89,11 @@ inline constexpr double kReversalSpeedThreshold = 1e-4;
 
 /// Runs a scenario in closed loop (perfect sensing, ideal actuators).
 RunResult run_scenario(const Scenario& scenario);
+
+/// Runs a path scenario (scenario.path set) with a PathFollower; run_scenario calls it. Its table
+/// has the columns of any run plus, before status: segment (0-based), settling (1 while holding
+/// a cusp's or the goal's set-point, else 0), sigma (the strategy in use), s_r (reference arc
+/// length behind [m]).
+RunResult run_path_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ntrailer/cascade.hpp>
+#include <ntrailer/path_follower.hpp>
 #include <ntrailer/reference.hpp>
 #include <ntrailer/simulation.hpp>
 #include <ntrailer/vehicle.hpp>
@@ -34,6 +35,13 @@ struct SummaryOptions {
   double w{0.0316227766016838};
 };
 
+/// A waypoint path to follow (controller.task: path, reference.path): the follower's parameters
+/// and the plan, built and checked at load time with the controller's model.
+struct PathScenario {
+  PathFollowerParams follower;
+  PathPlan<double> plan;
+};
+
 /// A complete, validated scenario (double precision, N given at run time).
 struct Scenario {
   std::string name;
@@ -45,6 +53,8 @@ struct Scenario {
   std::vector<double> model_lengths;
   std::vector<double> model_hitch_offsets;
   Reference<double> reference;
+  /// Set for controller.task: path; then `reference` holds the goal as a set-point.
+  std::optional<PathScenario> path;
   std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
   SimulationParams<double> simulation;

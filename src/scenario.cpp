@@ -534,8 +534,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   VfoParams<double>& vfo = sc.controller.vfo;
   const bool is_path = task == "path";
   if (task == "set_point") vfo.task = Task::set_point;
-  else if (task == "tracking" || is_path) vfo.task = Task::tracking;
-  else fail("controller.task", "must be set_point, tracking or path", "'" + task + "'");
+  else if (task == "tracking" || is_path)
+    vfo.task = Task::tracking;
+  else
+    fail("controller.task", "must be set_point, tracking or path", "'" + task + "'");
   const bool set_point = vfo.task == Task::set_point;
   vfo.k_a = ctl.number("k_a");
   vfo.k_p = ctl.number("k_p");

@@ -26,8 +26,11 @@ std::string fixed(double v, int digits) {
 void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) {
   using ntrailer::Task;
   const bool tracking = s.task == Task::tracking;
-  std::cout << s.name << ": " << (s.path ? "path" : tracking ? "tracking" : "set-point") << ", " << s.trailers
-            << (s.trailers == 1 ? " trailer" : " trailers") << ", "
+  std::cout << s.name << ": "
+            << (s.path     ? "path"
+                : tracking ? "tracking"
+                           : "set-point")
+            << ", " << s.trailers << (s.trailers == 1 ? " trailer" : " trailers") << ", "
             << (s.sigma < 0 ? "backward" : "forward") << ", " << fixed(s.duration, 1) << " s at "
             << fixed(1.0 / sc.simulation.control_period, 0) << " Hz (" << s.samples
             << " instants)\n";
@@ -51,7 +54,8 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
     std::cout << "  path: " << p.segments << (p.segments == 1 ? " segment" : " segments") << ", "
               << fixed(p.length, 2) << " m, " << p.cusps_passed << " cusps passed ("
               << p.cusp_timeouts << " on timeout), goal "
-              << (p.goal_reached ? "reached at t = " + fixed(*p.goal_time, 2) + " s" : "NOT reached")
+              << (p.goal_reached ? "reached at t = " + fixed(*p.goal_time, 2) + " s"
+                                 : "NOT reached")
               << "\n  tracking: RMS position error " << fixed(p.rms_tracking_error * 1000, 2)
               << " mm, max " << fixed(p.max_tracking_error * 1000, 2) << " mm; max |v_Nr| "
               << fixed(p.max_reference_speed, 3) << " m/s\n";

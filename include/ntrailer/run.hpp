@@ -35,18 +35,18 @@ struct TrajectoryTable {
 struct PathRunSummary {
   int segments{0};
   int cusps_passed{0};
-  int cusp_timeouts{0};             ///< cusps left after settle_timeout without reaching delta
+  int cusp_timeouts{0};  ///< cusps left after settle_timeout without reaching delta
   bool goal_reached{false};
-  std::optional<double> goal_time;  ///< [s]
-  double length{0};                 ///< of the path [m]
-  double planned_duration{0};       ///< sum of the segments' durations, no settling [s]
-  double max_reference_speed{0};    ///< max |v_Nr| [m/s]
-  double max_abs_v_N{0};            ///< max |v_N| of the last trailer [m/s]
-  std::size_t tracking_samples{0};  ///< instants in the tracking mode
-  double rms_tracking_error{0};     ///< RMS ||e*|| over the tracking instants [m]
-  double max_tracking_error{0};     ///< max ||e*|| over the tracking instants [m]
+  std::optional<double> goal_time;           ///< [s]
+  double length{0};                          ///< of the path [m]
+  double planned_duration{0};                ///< sum of the segments' durations, no settling [s]
+  double max_reference_speed{0};             ///< max |v_Nr| [m/s]
+  double max_abs_v_N{0};                     ///< max |v_N| of the last trailer [m/s]
+  std::size_t tracking_samples{0};           ///< instants in the tracking mode
+  double rms_tracking_error{0};              ///< RMS ||e*|| over the tracking instants [m]
+  double max_tracking_error{0};              ///< max ||e*|| over the tracking instants [m]
   double rms_tracking_orientation_error{0};  ///< RMS e_theta over the tracking instants [rad]
-  std::vector<double> end_errors;  ///< ||e*|| when each segment's set-point was left [m]
+  std::vector<double> end_errors;            ///< ||e*|| when each segment's set-point was left [m]
 };
 
 /// What a user asks first about a run (summary.json). Definitions in the README.

@@ -31,5 +31,5 @@ reference:
       - [0.3, -0.9, 1.5707963267948966]  # in the bay, heading north (entered backward)
     limits: {max_speed: 0.06, min_speed: 0.01, max_acceleration: 0.02}
     settle_timeout: 20
-initial: {beta: [0.0, 0.0, 0.0], theta: 0.0, x: -0.8, y: 0.0}
+initial: {beta: [0.0, 0.0, 0.0], theta: -0.1, x: -0.85, y: 0.04}   # a little off the path
 simulation: {duration: 120.0, control_period: 0.01, substeps: 10}

@@ -59,7 +59,6 @@ RunResult run_path_scenario(const Scenario& sc) {
   double sum_pos2 = 0, sum_theta2 = 0;
   int last_sign = 0;
   int last_segment = 0;
-  bool was_settling = false;
   double last_error = 0;
   for (long k = 0; k <= periods; ++k) {
     const double t = double(k) * T_p;
@@ -104,8 +103,8 @@ RunResult run_path_scenario(const Scenario& sc) {
     }
     const double pos = std::hypot(c.error[1], c.error[2]);
     // A segment's set-point was left (next segment) or reached (the goal): its end error.
-    if (was_settling && (step.segment != last_segment || step.mode == FollowerMode::goal_reached))
-      ps.end_errors.push_back(step.mode == FollowerMode::goal_reached ? pos : last_error);
+    if (step.segment != last_segment) ps.end_errors.push_back(last_error);
+    if (step.mode == FollowerMode::goal_reached && !ps.goal_time) ps.end_errors.push_back(pos);
     if (step.mode == FollowerMode::tracking) {
       ++ps.tracking_samples;
       sum_pos2 += pos * pos;
@@ -115,7 +114,6 @@ RunResult run_path_scenario(const Scenario& sc) {
     }
     ps.max_abs_v_N = std::max(ps.max_abs_v_N, std::abs(u_N[1]));
     if (step.mode == FollowerMode::goal_reached && !ps.goal_time) ps.goal_time = t;
-    was_settling = settling;
     last_segment = step.segment;
     last_error = pos;
     s.final_error = c.error;

@@ -305,7 +305,9 @@ void PathFollower::configure(const Parameters& parameters) {
   l.cusp_angle = r.number_or("cusp_angle", l.cusp_angle);
   l.resolution = r.number_or("resolution", l.resolution);
   l.min_spacing = r.number_or("min_spacing", l.min_spacing);
-  if (const CheckResult c = check_path_follower(p); !c) throw ConfigurationError(check_message(c));
+  if (const CheckResult c = check_path_follower(p); !c)  // named as the parameter, no group
+    throw ConfigurationError(std::string(c.member) + ": " + c.rule + " (got " +
+                             format_number(c.value) + ")");
   install(*model, p);
 }
 

@@ -13,3 +13,7 @@ function(ntrailer_add_gtest name)
 endfunction()
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
+ntrailer_add_gtest(test_path unit/test_path.cpp)
+ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
+                   unit/allocation_counter.cpp)

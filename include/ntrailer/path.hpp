@@ -372,15 +372,25 @@ PathPlan<Scalar> build_path(const std::vector<Waypoint<Scalar>>& waypoints, Scal
                           "u = " + format_number(ug[j]));
       // Curvature in the direction of travel (sigma = -1 runs the same geometry, the heading is
       // reversed but the turning sense along the path is unchanged).
-      const Scalar kappa = (px.d1 * py.d2 - py.d1 * px.d2) / (sp * sp * sp);
+      Scalar kappa = (px.d1 * py.d2 - py.d1 * px.d2) / (sp * sp * sp);
       kap[j] = kappa;
       seg_max_kappa = std::max(seg_max_kappa, abs(kappa));
       const SteadyTurn<Scalar, N> turn = steady_turn(model, kappa, sigma, limits.max_joint_angle);
       if (!(abs(kappa) <= kappa_limit) || !turn.feasible) {
-        // Name the waypoint nearest to the offending point.
+        // Report the peak of this stretch of excess curvature, at the waypoint nearest to it.
+        int peak = j;
+        Scalar peak_kappa = abs(kappa);
+        for (int jj = j + 1; jj <= cells; ++jj) {
+          const SplinePoint<Scalar> qx = gx.evaluate(ug[jj]), qy = gy.evaluate(ug[jj]);
+          const Scalar q_sp = std::hypot(qx.d1, qy.d1);
+          const Scalar k2 = abs(qx.d1 * qy.d2 - qy.d1 * qx.d2) / (q_sp * q_sp * q_sp);
+          if (!(k2 > kappa_limit)) break;
+          if (k2 > peak_kappa) peak_kappa = k2, peak = jj;
+        }
+        kappa = peak_kappa;
         int near = first;
         for (int i = first; i <= last; ++i)
-          if (abs(u[i - first] - ug[j]) < abs(u[near - first] - ug[j])) near = i;
+          if (abs(u[i - first] - ug[peak]) < abs(u[near - first] - ug[peak])) near = i;
         const bool vehicle_bound = kappa_limit < limits.max_curvature;
         path_fail<Scalar>(waypoint_path(near),
                           "the path's curvature near here must not exceed " +

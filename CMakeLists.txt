@@ -113,4 +113,4 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         ${PROJECT_BINARY_DIR}/ntrailerConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
-        FILES_MATCHING PATTERN "*.yaml")
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")

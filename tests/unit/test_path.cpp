@@ -8,9 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace ntrailer {
 namespace {
@@ -398,6 +403,60 @@ TEST(PathScenario, NewTrajectoryKindsParse) {
   EXPECT_EQ(scenario_error(std::string(kHead) + ctl + "reference: {trajectory: {type: spiral}}"),
             "reference.trajectory.type: must be one of: ellipse, lissajous, line, circle, "
             "unicycle, samples (got 'spiral')");
+}
+
+// A CSV file named relative to the scenario file, read at load time.
+TEST(PathScenario, SampledTrajectoryFromACsvFileNextToTheScenario) {
+  const Scenario sc = example("recorded-trajectory");
+  const auto* m = std::get_if<SampledTrajectory<double>>(&sc.reference);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->sample_count(), 301u);
+  EXPECT_EQ(m->end_time(), 60.0);
+  // The smoothing spline removes the recording's 2 mm noise: the fit stays within 2 mm of the
+  // noise-free curve x = 0.05 t, y = 0.3 sin(2 pi t / 60) away from the ends.
+  for (double t = 5; t <= 55; t += 0.7) {
+    const CurvePoint<double> p = m->evaluate(t);
+    EXPECT_NEAR(p.position.x(), 0.05 * t, 2e-3);
+    EXPECT_NEAR(p.position.y(), 0.3 * std::sin(2 * kPi * t / 60), 2e-3);
+  }
+  const RunResult r = run_scenario(sc);
+  EXPECT_TRUE(r.summary.converged);
+  EXPECT_LT(*r.summary.rms_position_error, 1e-3);
+}
+
+TEST(PathScenario, CsvFilesAreCheckedAtLoadTime) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ntrailer-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+  };
+  const std::string ctl = "controller: {task: tracking, k_a: 2, k_p: 1, sigma: -1}\n";
+  const auto load_error = [&](const std::string& yaml) -> std::string {
+    write("s.yaml", std::string(kHead) + ctl + yaml);
+    try {
+      load_scenario_file((dir / "s.yaml").string());
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  write("inputs.csv", "t,omega,v\n0,0,-0.05\n5,0.1,-0.05\n10,0,-0.05\n");
+  EXPECT_EQ(load_error("reference: {trajectory: {type: unicycle, start: {theta: 0, x: 0, y: 0}, "
+                       "file: inputs.csv}}"),
+            "no error");
+  write("short.csv", "t,x\n0,0\n1,1\n");
+  EXPECT_EQ(load_error("reference: {trajectory: {type: samples, file: short.csv}}"),
+            "reference.trajectory.file: names a CSV file whose header must have the columns t, x, "
+            "y (got '" +
+                (dir / "short.csv").string() + "' without 'y')");
+  write("bad.csv", "t,x,y\n0,0,0\n1,oops,0\n");
+  EXPECT_EQ(load_error("reference: {trajectory: {type: samples, file: bad.csv}}"),
+            (dir / "bad.csv").string() + ":3.x: must be a finite number (got 'oops')");
+  write("back.csv", "t,x,y\n0,0,0\n2,0.1,0\n1,0.2,0\n");
+  EXPECT_EQ(load_error("reference: {trajectory: {type: samples, file: back.csv}}"),
+            "reference.trajectory.file[2].t: must be later than the sample before (2) (got 1)");
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -492,4 +492,16 @@ PathPlan<Scalar> build_path(const std::vector<Waypoint<Scalar>>& waypoints, Scal
   return plan;
 }
 
+/// Non-throwing check of a path: the message build_path would throw, or empty when it is valid.
+template <typename Scalar, int N>
+std::string validate_path(const std::vector<Waypoint<Scalar>>& waypoints, Scalar first_sigma,
+                          const PathLimits<Scalar>& limits, const Vehicle<Scalar, N>& model) {
+  try {
+    build_path(waypoints, first_sigma, limits, model);
+  } catch (const PathError& e) {
+    return e.what();
+  }
+  return {};
+}
+
 }  // namespace ntrailer

@@ -44,6 +44,9 @@ std::string build_error(const std::vector<W>& w, double sigma = -1.0,
 
 TEST(PathErrors, TooFewWaypoints) {
   EXPECT_EQ(build_error({wp(0, 0)}), "waypoints: must list at least 2 waypoints (got 1)");
+  EXPECT_EQ((validate_path<double, kDynamic>({wp(0, 0)}, -1.0, {}, ns3t(0.048))),
+            "waypoints: must list at least 2 waypoints (got 1)");
+  EXPECT_EQ((validate_path<double, kDynamic>({wp(0, 0), wp(1, 0)}, -1.0, {}, ns3t(0.048))), "");
   EXPECT_EQ(build_error({}), "waypoints: must list at least 2 waypoints (got 0)");
 }
 

@@ -293,16 +293,19 @@ Reference<double> parse_trajectory(const Section& ref, const std::string& base_d
     return c;
   }
   if (type == "unicycle") {
-    const Section s(n, path, {"type", "start", "inputs", "file"});
+    const Section s(n, path, {"type", "start", "inputs", "file", "segments", "blend"});
     const Section st = s.section("start", {"theta", "x", "y"});
     const Posture<double> start{st.number("theta"), st.number("x"), st.number("y")};
     std::vector<UnicycleInputSample<double>> samples;
     std::string where = s.child_path("inputs");
-    if (s.has("inputs") == s.has("file"))
+    const int forms = int(s.has("inputs")) + int(s.has("file")) + int(s.has("segments"));
+    if (forms != 1)
       fail(path,
-           "needs exactly one of inputs (a list of [t, omega, v]) or file (a CSV with "
-           "columns t, omega, v)",
-           s.has("file") ? "both" : "neither");
+           "needs exactly one of inputs (a list of [t, omega, v]), file (a CSV with columns t, "
+           "omega, v) or segments (a list of [duration, omega, v])",
+           forms == 0 ? "none" : std::to_string(forms) + " of them");
+    if (s.has("blend") && !s.has("segments"))
+      fail(s.child_path("blend"), "applies to segments only", shown(s.node("blend")));
     if (s.has("inputs")) {
       const YAML::Node list = s.node("inputs");
       if (!list.IsSequence()) fail(where, "must be a list of [t, omega, v]", shown(list));
@@ -314,6 +317,31 @@ Reference<double> parse_trajectory(const Section& ref, const std::string& base_d
                            Section::as_number(list[i][1], item + ".omega"),
                            Section::as_number(list[i][2], item + ".v")});
       }
+    } else if (s.has("segments")) {
+      where = s.child_path("segments");
+      const YAML::Node list = s.node("segments");
+      if (!list.IsSequence() || list.size() == 0)
+        fail(where, "must be a list of [duration, omega, v]", shown(list));
+      const double blend = s.number_or("blend", 1.0);
+      if (!(blend > 0)) fail(s.child_path("blend"), "must be > 0", got_number(blend));
+      std::vector<UnicycleInputSegment<double>> segments;
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string item = where + "[" + std::to_string(i) + "]";
+        if (!list[i].IsSequence() || list[i].size() != 3)
+          fail(item, "must be [duration, omega, v]", shown(list[i]));
+        segments.push_back({Section::as_number(list[i][0], item + ".duration"),
+                            Section::as_number(list[i][1], item + ".omega"),
+                            Section::as_number(list[i][2], item + ".v")});
+        if (!(segments.back().duration > blend))
+          fail(item + ".duration", "must be longer than blend (" + format_number(blend) + " s)",
+               got_number(segments.back().duration));
+        if (!(segments.back().v * sigma > 0))
+          fail(item + ".v",
+               "must be non-zero with the sign of controller.sigma (" + format_number(sigma) +
+                   ") for a persistently exciting reference (A2, Eq. 35)",
+               got_number(segments.back().v));
+      }
+      samples = blend_input_segments(segments, blend);
     } else {
       where = s.child_path("file");
       const std::string file = resolve(base_dir, s.text("file"));

@@ -9,8 +9,11 @@
 #include <ntrailer/spline.hpp>
 #include <ntrailer/types.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace ntrailer {
@@ -22,6 +25,56 @@ struct UnicycleInputSample {
   Scalar omega{0};  ///< omega_r [rad/s]
   Scalar v{0};      ///< v_r [m/s], != 0, its sign is the motion strategy sigma
 };
+
+/// One piece of piecewise-constant reference inputs.
+template <typename Scalar>
+struct UnicycleInputSegment {
+  Scalar duration{1};  ///< [s], > blend
+  Scalar omega{0};     ///< omega_r [rad/s]
+  Scalar v{0};         ///< v_r [m/s]
+};
+
+/// Samples of piecewise-smooth inputs: constant on each segment, joined at every boundary by a
+/// quintic smoothstep over `blend` seconds centred on it (C2 in time), sampled every blend / 8
+/// (at most 0.1 s) for the cubic splines of UnicycleTrajectory. Starts at t = 0. Throws
+/// std::invalid_argument on an empty list, blend <= 0 or a segment not longer than blend.
+template <typename Scalar>
+std::vector<UnicycleInputSample<Scalar>> blend_input_segments(
+    const std::vector<UnicycleInputSegment<Scalar>>& segments, Scalar blend) {
+  if (segments.empty()) throw std::invalid_argument("at least 1 segment is needed");
+  if (!(blend > 0)) throw std::invalid_argument("blend must be > 0");
+  std::vector<Scalar> ends;
+  Scalar total = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (!(segments[i].duration > blend))
+      throw std::invalid_argument("segment " + std::to_string(i) + " must last longer than blend");
+    total += segments[i].duration;
+    ends.push_back(total);
+  }
+  auto value = [&](Scalar t, bool v) {
+    std::size_t j = 0;
+    while (j + 1 < segments.size() && t >= ends[j]) ++j;
+    Scalar out = v ? segments[j].v : segments[j].omega;
+    // The boundaries within blend/2 of t: ramp from the earlier to the later value.
+    for (std::size_t b = 0; b + 1 < segments.size(); ++b) {
+      const Scalar x = (t - (ends[b] - blend / 2)) / blend;
+      if (x <= 0 || x >= 1) continue;
+      const Scalar step = x * x * x * (Scalar(10) - Scalar(15) * x + Scalar(6) * x * x);
+      const Scalar a = v ? segments[b].v : segments[b].omega;
+      const Scalar c = v ? segments[b + 1].v : segments[b + 1].omega;
+      out = a + step * (c - a);
+    }
+    return out;
+  };
+  const Scalar dt = std::min(blend / Scalar(8), Scalar(0.1));
+  const long count = long(std::ceil(double(total / dt)));
+  std::vector<UnicycleInputSample<Scalar>> samples;
+  for (long k = 0; k <= count; ++k) {
+    const Scalar t = std::min(total, Scalar(k) * dt);
+    samples.push_back({t, value(t, false), value(t, true)});
+  }
+  return samples;
+}
 
 template <typename Scalar>
 class UnicycleTrajectory {

@@ -77,6 +77,23 @@ TEST(ReferenceDerivatives, UnicycleDrivenIsAdmissible) {
   }
 }
 
+TEST(ReferenceDerivatives, PiecewiseInputsBlendSmoothly) {
+  // Straight, a left arc, straight again: the inputs hold their values inside each segment and
+  // the curve (integrated from them) matches its derivatives across the blends.
+  const std::vector<UnicycleInputSegment<double>> segs{
+      {10, 0.0, 0.05}, {8, 0.2, 0.05}, {10, 0.0, 0.04}};
+  const UnicycleTrajectory<double> u(blend_input_segments(segs, 2.0), {0.0, 0.0, 0.0});
+  EXPECT_NEAR(u.omega().evaluate(5.0).value, 0.0, 1e-12);
+  EXPECT_NEAR(u.omega().evaluate(14.0).value, 0.2, 1e-12);
+  EXPECT_NEAR(u.v().evaluate(24.0).value, 0.04, 1e-12);
+  EXPECT_NEAR(u.end_time(), 28.0, 1e-12);
+  // Halfway through a blend the input is halfway between its neighbours.
+  EXPECT_NEAR(u.omega().evaluate(10.0).value, 0.1, 1e-9);
+  expect_derivatives_match(u, 0.0, 28.0, "piecewise unicycle");
+  // The heading turns by the arc's integral, 0.2 rad/s over 8 s (blends are symmetric).
+  EXPECT_NEAR(u.theta(28.0), 1.6, 1e-6);
+}
+
 TEST(ReferenceDerivatives, SampledMatchesFiniteDifferences) {
   std::vector<double> t, x, y;
   for (int k = 0; k <= 30; ++k) {

@@ -74,7 +74,7 @@ nlohmann::json reference_json(const Reference<double>& ref) {
   return j;
 }
 
-nlohmann::json path_json(const PathScenario& path) {
+nlohmann::json path_json(const PathScenario& path, const Vehicle<double>& model) {
   using nlohmann::json;
   json wps = json::array();
   for (const Waypoint<double>& w : path.plan.waypoints) {
@@ -85,8 +85,14 @@ nlohmann::json path_json(const PathScenario& path) {
   }
   const PathLimits<double>& l = path.follower.limits;
   json segs = json::array();
-  for (const PathSegment<double>& s : path.plan.segments)
+  for (const PathSegment<double>& s : path.plan.segments) {
+    // The same rule as PathFollower: pulling segments (sigma = sgn(L_hi) for all i) guide the
+    // tractor.
+    bool pulling = path.follower.tractor_guidance;
+    for (int i = 0; i < model.trailer_count(); ++i)
+      pulling = pulling && s.sigma * model.hitch_offsets()[i] > 0;
     segs.push_back({{"sigma", s.sigma},
+                    {"guidance", pulling ? "tractor" : "last_trailer"},
                     {"first_waypoint", s.first_waypoint},
                     {"last_waypoint", s.last_waypoint},
                     {"length", s.trajectory.length()},
@@ -94,6 +100,7 @@ nlohmann::json path_json(const PathScenario& path) {
                     {"max_speed", s.max_speed},
                     {"max_curvature", s.max_curvature},
                     {"end", {{"theta", s.end.theta}, {"x", s.end.x}, {"y", s.end.y}}}});
+  }
   return {{"waypoints", wps},
           {"timed", path.plan.timed},
           {"limits",
@@ -207,7 +214,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     ctl["w"] = c.w;
     ctl["delta"] = c.delta;
     j["controller"] = ctl;
-    j["reference"] = {{"path", path_json(*sc.path)}};
+    j["reference"] = {{"path", path_json(*sc.path, sc.controller_model())}};
     j["path"] = {{"segments", p.segments},
                  {"cusps_passed", p.cusps_passed},
                  {"cusp_timeouts", p.cusp_timeouts},

@@ -30,7 +30,8 @@ RunResult run_path_scenario(const Scenario& sc) {
     tab.columns.emplace_back(c);
   for (int i = 0; i < n; ++i)
     for (const char* c : {"theta_", "x_", "y_"}) tab.columns.push_back(c + std::to_string(i));
-  for (const char* c : {"segment", "settling", "sigma", "s_r"}) tab.columns.emplace_back(c);
+  for (const char* c : {"segment", "settling", "sigma", "s_r", "tractor_guided"})
+    tab.columns.emplace_back(c);
   const long periods = sc.simulation.periods();
   tab.values.reserve(std::size_t(periods + 1) * tab.columns.size());
   tab.status.reserve(std::size_t(periods + 1));
@@ -87,6 +88,7 @@ RunResult run_path_scenario(const Scenario& sc) {
     v.push_back(settling ? 1.0 : 0.0);
     v.push_back(step.sigma);
     v.push_back(step.distance);
+    v.push_back(step.guidance == Guidance::tractor ? 1.0 : 0.0);
     tab.status.push_back(c.status);
 
     for (int i = 0; i < n; ++i) s.max_abs_beta[i] = std::max(s.max_abs_beta[i], std::abs(q[i]));

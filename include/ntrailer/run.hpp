@@ -93,7 +93,7 @@ RunResult run_scenario(const Scenario& scenario);
 /// Runs a path scenario (scenario.path set) with a PathFollower; run_scenario calls it. Its table
 /// has the columns of any run plus, before status: segment (0-based), settling (1 while holding
 /// a cusp's or the goal's set-point, else 0), sigma (the strategy in use), s_r (reference arc
-/// length behind [m]).
+/// length behind [m]), tractor_guided (1 on pulling segments, where the tractor is guided).
 RunResult run_path_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

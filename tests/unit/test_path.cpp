@@ -243,10 +243,13 @@ TEST(SpeedProfile, LimitsHoldInClosedLoopOnTheBayParkingExample) {
   const int t = tab.column("t"), seg = tab.column("segment"), sig = tab.column("sigma"),
             xN = tab.column("x_N"), yN = tab.column("y_N"), vN = tab.column("v_N");
   ASSERT_GE(tab.column("settling"), 0);
-  ASSERT_EQ(tab.columns.back(), "s_r");
+  ASSERT_EQ(tab.columns.back(), "tractor_guided");
+  const int guided = tab.column("tractor_guided");
   int changes = 0;
   for (std::size_t i = 0; i < tab.rows(); ++i) {
     EXPECT_EQ(tab.at(i, sig), tab.at(i, seg) == 0 ? 1.0 : -1.0);
+    // Forward with positive offsets pulls (against Eq. 36): the tractor is guided there.
+    EXPECT_EQ(tab.at(i, guided), tab.at(i, seg) == 0 ? 1.0 : 0.0);
     if (i > 0 && tab.at(i, seg) != tab.at(i - 1, seg)) {
       ++changes;
       EXPECT_LT(std::hypot(tab.at(i, xN) - 0.9, tab.at(i, yN) - 0.35), sc.controller.delta);

@@ -108,6 +108,29 @@ TEST(PathErrors, BadLimitsAndSigma) {
             "sigma: must be -1 (backward) or +1 (forward) (got 0.5)");
 }
 
+// A timed plan: the time law goes through the waypoints' own times, per segment from 0.
+TEST(PathTiming, TimedWaypointsAreReachedAtTheirTimes) {
+  const std::vector<W> w{wp(0, 0, kPi, 0.0), wp(0.5, 0.05, {}, 10.0), wp(1.0, 0.0, kPi, 20.0),
+                         wp(0.5, -0.1, {}, 32.0), wp(0.0, -0.1, {}, 44.0)};
+  const PathPlan<double> plan = build_path(w, -1.0, PathLimits<double>{}, ns3t(0.048));
+  ASSERT_TRUE(plan.timed);
+  ASSERT_EQ(plan.segments.size(), 2u);  // the cusp at waypoints[2]
+  EXPECT_NEAR(plan.segments[0].trajectory.duration(), 20.0, 1e-12);
+  EXPECT_NEAR(plan.segments[1].trajectory.duration(), 24.0, 1e-12);
+  const PathTrajectory<double>& a = plan.segments[0].trajectory;
+  EXPECT_LT((a.evaluate(10.0).position - Vec2<double>(0.5, 0.05)).norm(), 1e-12);
+  EXPECT_LT((plan.segments[1].trajectory.evaluate(12.0).position - Vec2<double>(0.5, -0.1)).norm(),
+            1e-12);
+  // The planner's timing asks for 0.05 m/s: within the default limits, and never stopping.
+  for (double t = 0; t <= 20.0; t += 0.1) EXPECT_GT(a.evaluate(t).velocity.norm(), 0.01);
+  // Too fast for max_speed: refused.
+  PathLimits<double> slow;
+  slow.max_speed = 0.02;
+  slow.min_speed = 0.01;
+  EXPECT_EQ(build_error(w, -1.0, slow).rfind("waypoints[0].time: the timing asks for more than", 0),
+            0u);
+}
+
 TEST(PathErrors, TimingThatStopsTheVehicle) {
   // 1 m in 1 s, then 1 m in 100 s: the interpolated time law overshoots and runs backward.
   EXPECT_EQ(build_error({wp(0, 0, {}, 0.0), wp(0.05, 0, {}, 1.0), wp(0.1, 0, {}, 100.0)})

@@ -1,10 +1,10 @@
 # A long warehouse route: out of a loading bay, along three aisles with four 90-degree corners
-# (radius about 0.6 m) to a drop-off point, about 16 m in all, forward. The hitches sit in front of
+# (radius about 0.6 m) to a drop-off point, about 15 m in all, forward. The hitches sit in front of
 # the axles (L_h = -0.05 m), so forward motion satisfies Eq. 36 and the cascade guides the last
 # trailer all the way. The speed profile slows down in the corners (wheel limit through the
 # chain) and accelerates on the straights.
 name: warehouse-route
-description: 16 m forward route through three aisles with four corners (L_h = -0.05 m)
+description: 15 m forward route through three aisles with four corners (L_h = -0.05 m)
 vehicle:
   tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 10.0}
   trailers:

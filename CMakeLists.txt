@@ -82,7 +82,9 @@ add_library(ntrailer
   src/instantiations.cpp
   src/output.cpp
   src/plotting.cpp
+  src/path_follower.cpp
   src/run.cpp
+  src/run_path.cpp
   src/scenario.cpp
   src/sweep.cpp
   src/testbed_instantiations.cpp
@@ -174,7 +176,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         ${PROJECT_BINARY_DIR}/ntrailerConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
-        FILES_MATCHING PATTERN "*.yaml")
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
 
 if(NTRAILER_BUILD_APPS)
   add_executable(ntrailer_joint_limit_study tools/joint_limit_study.cpp)

@@ -170,3 +170,7 @@ ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_test.sh
          $<TARGET_FILE:ntrailer_cli>)
 ntrailer_add_gtest(test_findings testbed/test_findings.cpp)
+ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
+ntrailer_add_gtest(test_path unit/test_path.cpp)
+ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
+                   unit/allocation_counter.cpp)

@@ -5,6 +5,7 @@
 
 #include <ntrailer/cascade.hpp>
 #include <ntrailer/joint_guard.hpp>
+#include <ntrailer/path_follower.hpp>
 #include <ntrailer/reference.hpp>
 #include <ntrailer/simulation.hpp>
 #include <ntrailer/testbed.hpp>
@@ -44,6 +45,12 @@ inline constexpr int kMaxScenarioTrailers = 1000;           ///< N
 inline constexpr double kMaxTrajectoryValues = 5e7;
 /// RK4 steps of a run (control periods x substeps).
 inline constexpr double kMaxIntegrationSteps = 1e9;
+/// A waypoint path to follow (controller.task: path, reference.path): the follower's parameters
+/// and the plan, built and checked at load time with the controller's model.
+struct PathScenario {
+  PathFollowerParams follower;
+  PathPlan<double> plan;
+};
 
 /// A complete, validated scenario (double precision, N given at run time).
 struct Scenario {
@@ -59,6 +66,8 @@ struct Scenario {
   /// means the true value.
   std::optional<double> model_wheel_radius, model_wheel_base;
   Reference<double> reference;
+  /// Set for controller.task: path; then `reference` holds the goal as a set-point.
+  std::optional<PathScenario> path;
   std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
   Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
   SimulationParams<double> simulation;

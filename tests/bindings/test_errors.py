@@ -25,7 +25,7 @@ BAD_EDITS = [
     (lambda d: d["simulation"].update(duration=1.005),
      "simulation.duration: must be an integer multiple of control_period (got 1.005)"),
     (lambda d: d["controller"].update(task="parking"),
-     "controller.task: must be set_point or tracking (got 'parking')"),
+     "controller.task: must be set_point, tracking or path (got 'parking')"),
     (lambda d: d.pop("reference"), "reference: is required (got nothing)"),
 ]
 

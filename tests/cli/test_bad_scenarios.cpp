@@ -138,7 +138,7 @@ std::vector<BadCase> bad_cases() {
        "vehicle.tractor.wheel_radius: is required (got nothing)"},
       {"missing_task", sp("  task: set_point\n", ""), "controller.task: is required (got nothing)"},
       {"unknown_task", sp("task: set_point", "task: parking"),
-       "controller.task: must be set_point or tracking (got 'parking')"},
+       "controller.task: must be set_point, tracking or path (got 'parking')"},
       {"eta_in_tracking", tt("  sigma: -1\n", "  sigma: -1\n  eta: 0.5\n"),
        "controller.eta: applies to the set_point task only (got 0.5)"},
       {"delta_in_tracking", tt("  sigma: -1\n", "  sigma: -1\n  delta: 0.02\n"),

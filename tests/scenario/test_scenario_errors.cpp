@@ -74,7 +74,7 @@ std::vector<BadCase> cases() {
       {"sigma of 0.5", replace(kValid, "sigma: -1", "sigma: 0.5"),
        "controller.sigma: must be -1 (backward) or +1 (forward) (got 0.5)"},
       {"unknown task", replace(kValid, "task: set_point", "task: parking"),
-       "controller.task: must be set_point or tracking (got 'parking')"},
+       "controller.task: must be set_point, tracking or path (got 'parking')"},
       {"misspelt key", replace(kValid, "k_p: 1.0", "kp: 1.0"),
        "controller.kp: is not a known key; did you mean 'k_p'? (got 'kp')"},
       {"missing key", replace(kValid, "  k_p: 1.0\n", ""),

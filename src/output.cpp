@@ -41,9 +41,9 @@ nlohmann::json reference_json(const Reference<double>& ref) {
     j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
                        {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
   } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay}, {"wx", l->wx},
-                       {"wy", l->wy},         {"px", l->px}, {"py", l->py}, {"cx", l->cx},
-                       {"cy", l->cy}};
+    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
+                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
+                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
   } else if (const auto* ln = std::get_if<LineTrajectory<double>>(&ref)) {
     j["trajectory"] = {{"type", "line"},
                        {"x0", ln->x0},

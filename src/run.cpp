@@ -28,9 +28,10 @@ namespace {
 std::vector<std::string> trajectory_columns(int n) {
   std::vector<std::string> c{"t"};
   for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
-  for (const char* s : {"theta_N", "x_N", "y_N", "omega_0", "v_0", "e_theta", "e_x", "e_y",
-                        "theta_r", "x_r", "y_r", "omega_Nr", "v_Nr", "omega_N", "v_N", "omega_0c",
-                        "v_0c", "omega_R", "omega_L", "k_s", "We_norm", "theta_a"})
+  for (const char* s :
+       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
+        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
+        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
     c.emplace_back(s);
   for (int i = 0; i < n; ++i)
     for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
@@ -82,9 +83,10 @@ RunResult run_scenario(const Scenario& sc) {
   s.v_0_max = plant.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
   s.joint_limited = limited;
-  s.settling_time = tracking ? std::optional<double>(sc.summary.settling_time.value_or(
-                                   sc.simulation.duration / 2))
-                             : std::nullopt;
+  s.settling_time =
+      tracking
+          ? std::optional<double>(sc.summary.settling_time.value_or(sc.simulation.duration / 2))
+          : std::nullopt;
 
   std::vector<SegmentPose<double>> poses(n + 1);
   std::vector<double> norms;  // ||We|| (set-point) or ||e*|| (tracking) per instant
@@ -107,11 +109,11 @@ RunResult run_scenario(const Scenario& sc) {
     auto& v = tab.values;
     v.push_back(x.t);
     for (int i = 0; i < n + 3; ++i) v.push_back(x.q[i]);
-    for (double d : {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2],
-                     r.posture.theta, r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1],
-                     x.last_trailer_velocity[0], x.last_trailer_velocity[1], c.nominal[0],
-                     c.nominal[1], c.wheels.right, c.wheels.left, c.scale, c.weighted_error_norm,
-                     c.theta_a})
+    for (double d :
+         {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2], r.posture.theta,
+          r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1], x.last_trailer_velocity[0],
+          x.last_trailer_velocity[1], c.nominal[0], c.nominal[1], c.wheels.right, c.wheels.left,
+          c.scale, c.weighted_error_norm, c.theta_a})
       v.push_back(d);
     for (int i = 0; i < n; ++i) {
       v.push_back(poses[i].posture.theta);

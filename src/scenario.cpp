@@ -4,12 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cerrno>
-#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -932,14 +931,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   const int n = sc.trailer_count();
 
   // controller
-  const Section ctl =
-      top.section("controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta",
-                                 "lengths", "hitch_offsets", "wheel_radius", "wheel_base",
-                                 "joint_guard"});
+  const Section ctl = top.section(
+      "controller", {"task", "k_a", "k_p", "eta", "sigma", "epsilon", "w", "delta", "lengths",
+                     "hitch_offsets", "wheel_radius", "wheel_base", "joint_guard"});
   const std::string task = ctl.text("task");
   VfoParams<double>& vfo = sc.controller.vfo;
   const bool is_path = task == "path";
-  if (task == "set_point") vfo.task = Task::set_point;
+  if (task == "set_point")
+    vfo.task = Task::set_point;
   else if (task == "tracking" || is_path)
     vfo.task = Task::tracking;
   else
@@ -1098,8 +1097,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
   parse_testbed(top, sc);
   if (sc.has_joint_limits() && sc.testbed.any_enabled())
-    fail("vehicle.trailers", "joint_limit (the joint guard) runs with perfect sensing only; "
-                             "switch the sensors, estimation and actuators off to use it",
+    fail("vehicle.trailers",
+         "joint_limit (the joint guard) runs with perfect sensing only; "
+         "switch the sensors, estimation and actuators off to use it",
          "joint limits with testbed models");
   sc.warnings = scenario_warnings(sc);
   return sc;

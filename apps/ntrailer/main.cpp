@@ -55,9 +55,9 @@ void print_summary(const ntrailer::Scenario& sc, const ntrailer::RunSummary& s) 
     std::cout << " (||We|| <= delta = " << sc.controller.delta << ")";
   std::cout << "; final ||We|| = " << fixed(s.final_error_norm, 4) << "\n";
   if (tracking && s.rms_position_error && !s.path)
-    std::cout << "  after " << fixed(*s.settling_time, 1)
-              << " s: RMS position error " << fixed(*s.rms_position_error * 1000, 2)
-              << " mm, RMS orientation error " << fixed(*s.rms_orientation_error, 4) << " rad\n";
+    std::cout << "  after " << fixed(*s.settling_time, 1) << " s: RMS position error "
+              << fixed(*s.rms_position_error * 1000, 2) << " mm, RMS orientation error "
+              << fixed(*s.rms_orientation_error, 4) << " rad\n";
   if (s.path) {
     const ntrailer::PathRunSummary& p = *s.path;
     std::cout << "  path: " << p.segments << (p.segments == 1 ? " segment" : " segments") << ", "

@@ -201,8 +201,8 @@ class CascadedVfoController {
   Vehicle<Scalar, N> model_;
   ControllerParams<Scalar> params_;
   VfoMemory<Scalar> memory_;
-  Joints chain_a_;                 ///< -L_i / L_hi (dim N)
-  Joints chain_b_;                 ///< 1 / L_hi [1/m] (dim N)
+  Joints chain_a_;  ///< -L_i / L_hi (dim N)
+  Joints chain_b_;  ///< 1 / L_hi [1/m] (dim N)
 };
 
 }  // namespace ntrailer

@@ -97,7 +97,7 @@ struct RunSummary {
   int pull_ups{0}, pull_up_timeouts{0};
   // instants per status
   std::size_t status_counts[4]{0, 0, 0, 0};
-  std::vector<double> final_state;  ///< q at the end
+  std::vector<double> final_state;     ///< q at the end
   std::optional<PathRunSummary> path;  ///< path runs only
 };
 

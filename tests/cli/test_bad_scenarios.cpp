@@ -123,7 +123,8 @@ std::vector<BadCase> bad_cases() {
        "vehicel: is not a known key; did you mean 'vehicle'? (got 'vehicel')"},
       {"unknown_section", sp("name: sp\n", "name: sp\nplots: true\n"),
        "plots: is not a known key here; known keys: name, description, vehicle, controller, "
-       "reference, initial, simulation, summary, seed, sensors, estimation, actuators (got 'plots')"},
+       "reference, initial, simulation, summary, seed, sensors, estimation, actuators (got "
+       "'plots')"},
       {"misspelt_trailer_key",
        sp("- {length: 0.229, hitch_offset: 0.048}\n    - {length",
           "- {lenght: 0.229, hitch_offset: 0.048}\n    - {length"),
@@ -227,7 +228,8 @@ std::vector<BadCase> bad_cases() {
       {"beta_count", sp("beta: [0.0, 0.0]", "beta: [0.0]"),
        "initial.beta: must list one joint angle per trailer (2) (got 1 values)"},
       {"trajectory_type_unknown", tt("type: lissajous", "type: spiral"),
-       "reference.trajectory.type: must be one of: ellipse, lissajous, line, circle, unicycle, samples (got 'spiral')"},
+       "reference.trajectory.type: must be one of: ellipse, lissajous, line, circle, unicycle, "
+       "samples (got 'spiral')"},
       {"trajectory_key_of_other_type", tt("wx: 0.2", "omega: 0.2"),
        "reference.trajectory.omega: is not a known key here; known keys: type, ax, ay, wx, wy, px, "
        "py, cx, cy (got 'omega')"},

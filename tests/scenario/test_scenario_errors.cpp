@@ -99,7 +99,8 @@ std::vector<BadCase> cases() {
       {"unknown trajectory type",
        replace(replace(kValid, sp_ctl, tracking_ctl), "set_point: {theta: 0.0, x: -0.7, y: 0.0}",
                "trajectory: {type: spiral, ax: 0.6}"),
-       "reference.trajectory.type: must be one of: ellipse, lissajous, line, circle, unicycle, samples (got 'spiral')"},
+       "reference.trajectory.type: must be one of: ellipse, lissajous, line, circle, unicycle, "
+       "samples (got 'spiral')"},
       {"standing ellipse",
        replace(replace(kValid, sp_ctl, tracking_ctl), "set_point: {theta: 0.0, x: -0.7, y: 0.0}",
                "trajectory: {type: ellipse, ax: 0.6, ay: 0.4, omega: 0}"),

@@ -6,6 +6,7 @@
 // errors become ntrailer.ScenarioError / ParameterError (ValueError) and OutputError (OSError)
 // with the C++ message unchanged.
 #include <ntrailer/cascade.hpp>
+#include <ntrailer/estimation.hpp>
 #include <ntrailer/kinematics.hpp>
 #include <ntrailer/output.hpp>
 #include <ntrailer/reference.hpp>
@@ -679,6 +680,54 @@ PYBIND11_MODULE(_ntrailer, m) {
       .def("reset", &Sampler::reset)
       .def_property_readonly("reference", &Sampler::reference)
       .def_property_readonly("sigma", &Sampler::sigma);
+
+  // ---- estimator (Section 4.2, Eq. 42) --------------------------------------------------------
+  using EstParams = nt::EstimatorParams<double>;
+  py::class_<EstParams>(m, "EstimatorParams",
+                        "Posture estimator of the last trailer: odometry prediction fused with "
+                        "vision (Eq. 42).")
+      .def(py::init([](double vision_weight, bool mbe) {
+             EstParams p;
+             p.enabled = true;
+             p.vision_weight = vision_weight;
+             p.source = mbe ? nt::OdometrySource::measurement : nt::OdometrySource::prediction;
+             if (const nt::CheckResult c = nt::check_estimator(p); !c)
+               throw py::value_error(nt::check_message(c));
+             return p;
+           }),
+           "vision_weight"_a = 0.02, "mbe"_a = false,
+           "vision_weight is w_2 of Eq. 42 in [0, 1] (w_1 = 1 - w_2); mbe selects the wheel-"
+           "encoder input (MbE) instead of the predicted one (PbE).")
+      .def_readonly("vision_weight", &EstParams::vision_weight, "w_2 of Eq. 42")
+      .def_property_readonly(
+          "mbe", [](const EstParams& p) { return p.source == nt::OdometrySource::measurement; });
+  using Estimator = nt::PostureEstimator<double>;
+  py::class_<Estimator>(m, "PostureEstimator",
+                        "The estimate q^_N: Euler prediction every T_p, Eq. 42 fusion with each "
+                        "camera estimate; theta continuous.")
+      .def(py::init([](const EstParams& p, py::handle initial) {
+             Estimator e(p);
+             e.reset(posture_from(initial));
+             return e;
+           }),
+           "params"_a, "initial"_a)
+      .def("reset", [](Estimator& e, py::handle q) { e.reset(posture_from(q)); }, "initial"_a)
+      .def("predict", &Estimator::predict, "u_N"_a, "control_period"_a,
+           "Euler step with the last trailer's velocity u~_N = [omega_N, v_N] over T_p [s]; "
+           "False (estimate unchanged) for a non-finite input.")
+      .def(
+          "fuse", [](Estimator& e, py::handle q) { return e.fuse(posture_from(q)); }, "vision"_a,
+          "Eq. 42 with a camera posture (any angle branch); False for a non-finite one.")
+      .def_property_readonly("estimate", &Estimator::estimate, "q^_N [rad, m, m]");
+  m.def(
+      "predicted_last_trailer_velocity",
+      [](const nt::Vehicle<double>& model, const Eigen::VectorXd& beta,
+         const nt::Velocity<double>& u0s) {
+        if (beta.size() != model.trailer_count())
+          throw py::value_error("beta: must have one entry per trailer");
+        return nt::predicted_last_trailer_velocity(model, beta, u0s);
+      },
+      "model"_a, "beta"_a, "u0s"_a, "PbE input: u~_N = J_N ... J_1 u_0s (Eq. 11).");
 
   // ---- controller --------------------------------------------------------------------------
   using Vfo = nt::VfoParams<double>;

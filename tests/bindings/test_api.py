@@ -182,3 +182,19 @@ def test_parameters_pickle_and_copy(vehicle):
         assert repr(copy.deepcopy(obj)) == repr(obj)
     assert pickle.loads(pickle.dumps(params)).task is nt.Task.tracking
     assert np.array_equal(pickle.loads(pickle.dumps(vehicle)).hitch_offsets, vehicle.hitch_offsets)
+
+
+def test_estimator_fuses_across_the_pi_cut():
+    # Eq. 42 with w_2 = 0.5: the prediction at theta = pi - 0.1 and a camera reading of
+    # -pi + 0.1 (the same heading 0.2 rad further, on the other branch) meet halfway:
+    # theta = (pi - 0.1) + 0.5 F(0.2) = pi, not 0.
+    est = nt.PostureEstimator(nt.EstimatorParams(vision_weight=0.5), [math.pi - 0.1, 1.0, 2.0])
+    assert est.fuse([-math.pi + 0.1, 3.0, 2.0])
+    assert est.estimate.theta == pytest.approx(math.pi, abs=1e-12)
+    assert est.estimate.x == pytest.approx(2.0)
+    # Euler prediction (Eq. 4, i = N): 0.1 s at v = 1 m/s along theta = pi.
+    assert est.predict([0.0, 1.0], 0.1)
+    assert est.estimate.x == pytest.approx(1.9)
+    assert not est.predict([float("nan"), 1.0], 0.1)
+    with pytest.raises(ValueError, match="vision_weight"):
+        nt.EstimatorParams(vision_weight=1.5)

@@ -81,6 +81,16 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
   ScaledCommand<Scalar> out;
   const Scalar limit = t.max_wheel_speed;
   Velocity<Scalar> cmd = u;
+  if (exponent == 0) {
+    // The common case, a command already within the limit: s = 1 and u_0s = u_0c exactly, the
+    // wheel speeds are the ones just computed (|.| <= limit also rejects NaN).
+    const WheelSpeeds<Scalar> w = wheel_speeds(t, u);
+    if (t.has_wheel_limit() && detail::within_wheel_limit(w, limit) && u.allFinite()) {
+      out.command = u;
+      out.wheels = w;
+      return out;
+    }
+  }
   if (!t.has_wheel_limit()) {
     if (exponent != 0) cmd = {ldexp(u[0], exponent), ldexp(u[1], exponent)};
   } else {

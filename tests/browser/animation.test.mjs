@@ -140,7 +140,11 @@ for (const file of pages) {
       await page.mouse.click(box.x + box.width * 0.5, box.y + box.height / 2);
       const t = await page.evaluate(() => window.ntrailerPlayer.time);
       assert.ok(Math.abs(t - info.duration / 2) < 0.04 * info.duration, `slider at half gave t = ${t}`);
-      assert.match(await page.textContent("#time"), new RegExp(`t = ${t.toFixed(2)} s`));
+      // The label follows on the next drawn frame; a loaded machine may take a while to draw it.
+      const label = `t = ${t.toFixed(2)} s`;
+      await page.waitForFunction((l) => document.querySelector("#time").textContent.includes(l),
+                                 label, { timeout: 10000 });
+      assert.match(await page.textContent("#time"), new RegExp(label));
       // the tractor is drawn where the data has it at that instant, and not where it started
       const f = frameAt(t);
       const [, x0, y0] = pose(f, 0);

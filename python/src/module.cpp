@@ -555,8 +555,8 @@ PYBIND11_MODULE(_ntrailer, m) {
         return nt::scale_command(t, u0c);
       },
       "tractor"_a, "u0c"_a,
-        "Eq. 38-40: scales u_0c so that both wheels stay within max_wheel_speed, keeping its "
-        "curvature.");
+      "Eq. 38-40: scales u_0c so that both wheels stay within max_wheel_speed, keeping its "
+      "curvature.");
 
   // ---- references --------------------------------------------------------------------------
   using Curve = nt::CurvePoint<double>;
@@ -711,7 +711,8 @@ PYBIND11_MODULE(_ntrailer, m) {
              return e;
            }),
            "params"_a, "initial"_a)
-      .def("reset", [](Estimator& e, py::handle q) { e.reset(posture_from(q)); }, "initial"_a)
+      .def(
+          "reset", [](Estimator& e, py::handle q) { e.reset(posture_from(q)); }, "initial"_a)
       .def("predict", &Estimator::predict, "u_N"_a, "control_period"_a,
            "Euler step with the last trailer's velocity u~_N = [omega_N, v_N] over T_p [s]; "
            "False (estimate unchanged) for a non-finite input.")

@@ -18,13 +18,6 @@
 namespace ntrailer {
 namespace {
 
-// Keys, values and YAML messages are shown on one line: control characters become '?'.
-std::string printable(std::string s) {
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return s;
-}
-
 // Refuses, before parsing, what is not a scenario text: binary data, bytes that are not UTF-8,
 // and flow collections nested beyond kMaxScenarioDepth (which would only cost stack and time).
 void check_text(const std::string& text, const std::string& source) {
@@ -105,7 +98,7 @@ int edit_distance(const std::string& a, const std::string& b) {
 std::string shown(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Scalar: {
-      std::string s = printable(n.Scalar());
+      std::string s = one_line(n.Scalar());
       if (s.size() > 40) s = s.substr(0, 37) + "...";
       return s.empty() ? "an empty string" : s;
     }
@@ -136,8 +129,8 @@ class Section {
         fail(path_.empty() ? "scenario" : path_, "keys must be plain names", shown(kv.first));
       const std::string key = kv.first.Scalar();
       if (std::find(seen.begin(), seen.end(), key) != seen.end())
-        fail(child_path(printable(key)), "is given twice; each key may appear once",
-             "a second '" + printable(key) + "'");
+        fail(child_path(one_line(key)), "is given twice; each key may appear once",
+             "a second '" + one_line(key) + "'");
       seen.push_back(key);
       if (std::find(allowed_.begin(), allowed_.end(), key) != allowed_.end()) continue;
       std::string rule = "is not a known key";
@@ -151,7 +144,7 @@ class Section {
         rule += "; did you mean '" + *best + "'?";
       else
         rule += " here; known keys: " + join(allowed_);
-      fail(child_path(printable(key)), rule, "'" + printable(key) + "'");
+      fail(child_path(one_line(key)), rule, "'" + one_line(key) + "'");
     }
   }
 
@@ -203,11 +196,11 @@ class Section {
   static double as_number(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) fail(path, "must be a number", shown(n));
     const std::string& s = n.Scalar();
-    const std::string got = s.empty() ? "an empty string" : "'" + printable(s) + "'";
+    const std::string got = s.empty() ? "an empty string" : "'" + one_line(s) + "'";
     // YAML's own spellings of the special values.
     for (const char* inf : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf",
                             "-.INF", ".nan", ".NaN", ".NAN"})
-      if (s == inf) fail(path, "must be a finite number", printable(s));
+      if (s == inf) fail(path, "must be a finite number", one_line(s));
     // A plain decimal number, as YAML's core schema writes it: optional sign, digits, point,
     // exponent. No hex, no "inf"/"nan" words, no thousands separators.
     const char* first = s.data();
@@ -889,7 +882,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         // yaml-cpp reports its nesting limit (about 500 levels) as "bad file".
                         (e.msg == YAML::ErrorMsg::BAD_FILE
                              ? std::string("nested too deeply; a scenario needs 4 levels")
-                             : printable(e.msg)));
+                             : one_line(e.msg)));
   }
   if (!root || root.IsNull())
     throw ScenarioError(source + ": is empty; expected a scenario mapping");

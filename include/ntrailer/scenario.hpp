@@ -18,11 +18,20 @@
 
 namespace ntrailer {
 
+/// `s` with every control character (newlines, tabs, ESC, DEL) replaced by '?', so that a
+/// message quoting keys, values, file names or parser text stays one printable line.
+inline std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
 /// A scenario that cannot be used. what() = "<key path>: <rule> (got <value>)", or
-/// "<file>: <reason>" for a file that cannot be read or parsed.
+/// "<file>: <reason>" for a file that cannot be read or parsed; always one line, whatever the
+/// scenario quotes (the constructor passes the message through one_line).
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 /// Options of the run's summary (section `summary:`, all optional).

@@ -20,10 +20,10 @@
 
 namespace ntrailer {
 
-/// A sweep file that cannot be used: "<key path>: <rule> (got <value>)".
+/// A sweep file that cannot be used: "<key path>: <rule> (got <value>)", always one line.
 class SweepError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SweepError(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 /// One grid axis: every value (YAML text: a number, a list...) set at every path.

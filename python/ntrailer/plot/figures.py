@@ -258,6 +258,16 @@ def _beta_colors(n: int) -> list:
     return [cmap(i if n <= 10 else i / max(1, n - 1)) for i in range(n)]
 
 
+def _pull_up_intervals(run: Run) -> list[tuple[float, float]]:
+    """[t_start, t_end] of each pull-up of the joint-limit guard (none without joint limits)."""
+    if not run.mode:
+        return []
+    on = np.array([m == "pull_up" for m in run.mode])
+    t = run.t
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], on.astype(int), [0]))))
+    return [(float(t[a]), float(t[min(b, len(t) - 1)])) for a, b in zip(edges[::2], edges[1::2])]
+
+
 def time_plots_figure(run: Run) -> Figure:
     """Time plots in a two-column grid sharing the time axis (Figs. 9, 11, 12-13)."""
     t = run.t
@@ -289,6 +299,13 @@ def time_plots_figure(run: Run) -> Figure:
                 for v in (fold, -fold):
                     ax.axhline(v, color="0.5", ls=":", lw=0.9)
                 ax.plot([], [], color="0.5", ls=":", label="folding angle")
+            limits = [v for v in run.summary.get("joint_limits", {}).get("limits", [])
+                      if v is not None and math.isfinite(v)]
+            if limits:
+                for v in sorted(set(limits)):
+                    for sign in (1, -1):
+                        ax.axhline(sign * v, color="C3", ls="--", lw=0.9)
+                ax.plot([], [], color="C3", ls="--", label=r"$\pm\beta_{i\max}$")
             if n > 6:
                 ax.plot([], [], color=_beta_colors(n)[0], label=r"$\beta_1$")
                 ax.plot([], [], color=_beta_colors(n)[-1], label=rf"$\beta_{{{n}}}$")
@@ -328,6 +345,9 @@ def time_plots_figure(run: Run) -> Figure:
             ax.plot(t, run.col("v_N"), color="C1", label=rf"$v_{n}$")
             ax.plot(t, run.col("v_Nr"), "k--", lw=1.0, label=rf"$v_{{{n}r}}$")
             ax.set_ylabel(rf"$v_{n}$ [m/s]")
+        for k, (t0, t1) in enumerate(_pull_up_intervals(run)):
+            ax.axvspan(t0, t1, color="0.85", lw=0, zorder=0,
+                       label="pull-up" if k == 0 and p == "joints" else None)
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.legend(fontsize=7, loc="upper right", ncol=3 if p == "errors" else 2,
                   framealpha=0.8)

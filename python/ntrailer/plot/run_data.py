@@ -39,6 +39,8 @@ class Run:
     wheel_radius: float  #: r [m]
     wheel_base: float  #: b [m]
     trailers: list[Trailer] = field(default_factory=list)
+    #: the joint-limit guard's mode per row (task, guarded, pull_up, resumed); empty without limits
+    mode: list[str] = field(default_factory=list)
 
     # ---- shape -------------------------------------------------------------------------------
     @property
@@ -126,13 +128,17 @@ def load_run(directory: str) -> Run:
             lines = f.read().splitlines()
     except OSError as e:
         raise RunDirError(f"{csv_path}: cannot be read: {e}") from None
-    if not header or header[-1] != "status" or "t" not in header:
+    # The text columns come last: status, then mode when the vehicle has joint limits.
+    text = ["status", "mode"] if header[-2:] == ["status", "mode"] else ["status"]
+    if not header or header[-len(text):] != text or "t" not in header:
         raise RunDirError(f"{csv_path}: not an ntrailer trajectory (header lacks t or status)")
-    columns = header[:-1]
+    columns = header[:-len(text)]
     if not lines:
         raise RunDirError(f"{csv_path}: holds no rows")
     try:
-        status = [ln.rsplit(",", 1)[1] for ln in lines]
+        cells = [ln.rsplit(",", len(text))[1:] for ln in lines]
+        status = [c[0] for c in cells]
+        mode = [c[1] for c in cells] if len(text) == 2 else []
         data = np.loadtxt(lines, delimiter=",", usecols=range(len(columns)), ndmin=2)
     except (IndexError, ValueError) as e:
         raise RunDirError(f"{csv_path}: malformed row: {e}") from None
@@ -148,4 +154,5 @@ def load_run(directory: str) -> Run:
         wheel_base = float(tractor["wheel_base"])
     except (KeyError, TypeError, ValueError) as e:
         raise RunDirError(f"{json_path}: lacks the vehicle parameters ({e})") from None
-    return Run(directory, summary, columns, data, status, wheel_radius, wheel_base, trailers)
+    return Run(directory, summary, columns, data, status, wheel_radius, wheel_base, trailers,
+               mode)

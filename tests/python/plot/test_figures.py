@@ -288,3 +288,38 @@ def test_render_figures_writes_every_format(load, tmp_path):
         assert f.read(5) == b"%PDF-"
     with pytest.raises(ValueError, match="format 'gif'"):
         figures.render_figures(load("e1b"), str(tmp_path), formats=("gif",))
+
+
+def test_joint_limited_run_shades_the_pull_ups_and_draws_the_limits(tmp_path):
+    # A run with joint limits ends its CSV rows in "status,mode": the loader keeps the modes, and
+    # every time panel shades each pull-up once, from its first row to the release instant (the
+    # row after its last); the joints panel draws +-beta_max.
+    import subprocess
+
+    import matplotlib.pyplot as plt
+    from ntrailer.plot.figures import time_plots_figure
+    from ntrailer.plot.run_data import load_run
+    from plot_runs import HERE, ntrailer_bin
+    scenario = os.path.join(HERE, "..", "..", "..", "scenarios", "e2a-joint-limits.yaml")
+    subprocess.run([ntrailer_bin(), "simulate", scenario, "-o", str(tmp_path / "jl"), "-q"],
+                   check=True)
+    run = load_run(str(tmp_path / "jl"))
+    assert len(run.mode) == len(run) and run.columns[-1] == "k_g"
+    pull = np.array([m == "pull_up" for m in run.mode])
+    assert run.summary["joint_limits"]["pull_ups"] == 1 and pull.any()
+    first, last = np.flatnonzero(pull)[[0, -1]]
+    fig = time_plots_figure(run)
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        spans = [p for p in ax.patches if p.get_facecolor()[:3] == pytest.approx((0.85,) * 3)]
+        assert len(spans) == 1, ax.get_label()
+        xs = spans[0].get_xy()[:, 0]
+        assert xs.min() == pytest.approx(run.t[first])
+        assert xs.max() == pytest.approx(run.t[last + 1])
+    joints = next(ax for ax in fig.axes if ax.get_label() == "joints")
+    levels = {round(float(ln.get_ydata()[0]), 9) for ln in joints.lines
+              if ln.get_linestyle() == "--" and len(ln.get_ydata())}
+    assert {0.6, -0.6} <= levels
+    assert "pull-up" in [t.get_text() for t in joints.get_legend().get_texts()]
+    plt.close(fig)

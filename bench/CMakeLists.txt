@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 add_executable(ntrailer_bench
   bench_main.cpp
   bench_step.cpp
+  bench_guard.cpp
   bench_plant.cpp
   bench_sweep.cpp
   bench_cli.cpp)

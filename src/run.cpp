@@ -58,7 +58,7 @@ RunResult run_scenario(const Scenario& sc) {
   StateVector<double, kDynamic> q = sc.initial_state();
   const bool tracking = sc.controller.vfo.task == Task::tracking;
   const double w = tracking ? sc.summary.w : sc.controller.w;
-  const bool limited = sc.has_joint_limits();  // never with the testbed (scenario check)
+  const bool limited = sc.has_joint_limits();
 
   RunResult result;
   TrajectoryTable& tab = result.trajectory;
@@ -162,9 +162,10 @@ RunResult run_scenario(const Scenario& sc) {
     if (x.k > 0) variation += std::abs(c.command[0] - last_omega_0);
     last_omega_0 = c.command[0];
   };
-  if (limited) {
+  if (limited && !testbed) {
     JointLimitedController<double> guarded_controller(sc.controller_model(), sc.controller,
                                                       sc.joint_guard);
+    guarded_controller.set_reference_preview(reference);
     simulate_closed_loop(plant, guarded_controller, reference, sc.simulation, q,
                          [&](const SimulationSample<double, kDynamic>& x) {
                            record(x, x.control.error);
@@ -182,37 +183,57 @@ RunResult run_scenario(const Scenario& sc) {
   } else {
     // The twin: the same controller fed the true posture (and the same measured joints) at the
     // same state, so that omega_0 - omega_0(twin) is the part of the command caused by the
-    // feedback error (estimation, camera noise).
-    CascadedVfoController<double> twin(sc.controller_model(), sc.controller);
+    // feedback error (estimation, camera noise). With joint limits both are guarded.
     double sum_dw2 = 0, sum_dwc2 = 0;
-    simulate_testbed(plant, controller, reference, sc.simulation, sc.testbed, q,
-                     [&](const TestbedSample<double, kDynamic>& x) {
-                       const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
-                       const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
-                       record(x.base, e_true);
-                       auto& v = tab.values;
-                       for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y})
-                         v.push_back(d);
-                       for (int i = 0; i < n; ++i) v.push_back(x.beta_measured[i]);
-                       v.push_back(x.wheels_actual.right);
-                       v.push_back(x.wheels_actual.left);
-                       v.push_back(x.vision_delivered ? 1.0 : 0.0);
-                       for (int i = 0; i < 3; ++i) v.push_back(e_true[i]);
-                       // estimate error: feedback vs the true last-trailer posture
-                       const double ex = x.feedback.x - x.base.q[n + 1];
-                       const double ey = x.feedback.y - x.base.q[n + 2];
-                       const double et = wrap_to_pi(x.feedback.theta - x.base.q[n]);
-                       const double ep = std::hypot(ex, ey);
-                       sum_est2 += ep * ep;
-                       sum_est_theta2 += et * et;
-                       max_est = std::max(max_est, ep);
-                       const ControlOutput<double> t =
-                           twin.step(x.base.reference, truth, x.beta_measured);
-                       const double dw = x.base.control.command[0] - t.command[0];
-                       const double dwc = x.base.control.nominal[0] - t.nominal[0];
-                       sum_dw2 += dw * dw;
-                       sum_dwc2 += dwc * dwc;
-                     });
+    auto run_testbed = [&](auto& ctrl, auto& twin, auto&& after_row) {
+      simulate_testbed(plant, ctrl, reference, sc.simulation, sc.testbed, q,
+                       [&](const TestbedSample<double, kDynamic>& x) {
+                         const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
+                         const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
+                         record(x.base, e_true);
+                         auto& v = tab.values;
+                         for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y})
+                           v.push_back(d);
+                         for (int i = 0; i < n; ++i) v.push_back(x.beta_measured[i]);
+                         v.push_back(x.wheels_actual.right);
+                         v.push_back(x.wheels_actual.left);
+                         v.push_back(x.vision_delivered ? 1.0 : 0.0);
+                         for (int i = 0; i < 3; ++i) v.push_back(e_true[i]);
+                         // estimate error: feedback vs the true last-trailer posture
+                         const double ex = x.feedback.x - x.base.q[n + 1];
+                         const double ey = x.feedback.y - x.base.q[n + 2];
+                         const double et = wrap_to_pi(x.feedback.theta - x.base.q[n]);
+                         const double ep = std::hypot(ex, ey);
+                         sum_est2 += ep * ep;
+                         sum_est_theta2 += et * et;
+                         max_est = std::max(max_est, ep);
+                         const ControlOutput<double> t =
+                             twin.step(x.base.reference, truth, x.beta_measured);
+                         const double dw = x.base.control.command[0] - t.command[0];
+                         const double dwc = x.base.control.nominal[0] - t.nominal[0];
+                         sum_dw2 += dw * dw;
+                         sum_dwc2 += dwc * dwc;
+                         after_row();
+                       });
+    };
+    if (limited) {
+      JointLimitedController<double> guarded_controller(sc.controller_model(), sc.controller,
+                                                        sc.joint_guard);
+      JointLimitedController<double> twin(sc.controller_model(), sc.controller, sc.joint_guard);
+      guarded_controller.set_reference_preview(reference);
+      twin.set_reference_preview(reference);
+      run_testbed(guarded_controller, twin, [&] {
+        const GuardReport<double>& g = guarded_controller.report();
+        tab.values.push_back(g.factor);
+        tab.mode.push_back(g.mode);
+        if (g.factor < 1) ++guarded;
+      });
+      s.pull_ups = guarded_controller.report().pull_ups;
+      s.pull_up_timeouts = guarded_controller.report().timeouts;
+    } else {
+      CascadedVfoController<double> twin(sc.controller_model(), sc.controller);
+      run_testbed(controller, twin, [] {});
+    }
     const double samples = double(std::max<std::size_t>(1, tab.rows()));
     s.rms_omega_0_feedback_error = std::sqrt(sum_dw2 / samples);
     s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2 / samples);

@@ -672,6 +672,15 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
       break;
     }
   }
+
+  // The guard's bound (joint_guard.hpp) is for the controller's model fed the true joints.
+  if (sc.has_joint_limits() &&
+      (sc.testbed.any_enabled() || !sc.model_lengths.empty() || !sc.model_hitch_offsets.empty()))
+    w.push_back(
+        "vehicle.trailers: joint limits with testbed models or a model that differs from the "
+        "vehicle: the guard holds the limits for the model and the measured joints; estimation, "
+        "encoder and drive errors can carry the true joints past them (see summary.json "
+        "joint_limits.violations)");
   return w;
 }
 
@@ -967,9 +976,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
 
   if (ctl.has("joint_guard")) {
-    const Section g = ctl.section(
-        "joint_guard", {"guard", "recovery", "block_factor", "block_time", "release_fraction",
-                        "pull_up_speed", "max_pull_up_time", "pull_up_alignment", "pull_up_gain"});
+    const Section g =
+        ctl.section("joint_guard",
+                    {"guard", "recovery", "block_factor", "block_time", "release_fraction",
+                     "pull_up_speed", "max_pull_up_time", "pull_up_alignment", "pull_up_gain",
+                     "pull_up_turn_fraction", "approach_distance", "approach_offset",
+                     "predictive_release", "release_horizon", "release_check_interval", "reserve"});
     JointGuardParams<double>& jg = sc.joint_guard;
     jg.guard = g.flag_or("guard", jg.guard);
     jg.recovery = g.flag_or("recovery", jg.recovery);
@@ -980,6 +992,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     jg.max_pull_up_time = g.number_or("max_pull_up_time", jg.max_pull_up_time);
     jg.pull_up_alignment = g.number_or("pull_up_alignment", jg.pull_up_alignment);
     jg.pull_up_gain = g.number_or("pull_up_gain", jg.pull_up_gain);
+    jg.pull_up_turn_fraction = g.number_or("pull_up_turn_fraction", jg.pull_up_turn_fraction);
+    jg.approach_distance = g.number_or("approach_distance", jg.approach_distance);
+    jg.approach_offset = g.number_or("approach_offset", jg.approach_offset);
+    jg.predictive_release = g.flag_or("predictive_release", jg.predictive_release);
+    jg.reserve = g.number_or("reserve", jg.reserve);
+    jg.release_horizon = g.number_or("release_horizon", jg.release_horizon);
+    jg.release_check_interval = g.number_or("release_check_interval", jg.release_check_interval);
   }
   parse_controller_model_tractor(ctl, sc);
 
@@ -1033,6 +1052,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   require(check_simulation(sc.simulation));
   sc.joint_guard.control_period = sc.simulation.control_period;
   require(check_joint_guard(sc.joint_guard), "controller.");
+  for (std::size_t i = 0; i < sc.trailers.size(); ++i)
+    if (!(sc.joint_guard.reserve < sc.trailers[i].joint_limit))
+      fail("controller.joint_guard.reserve",
+           "must be below every joint limit (vehicle.trailers[" + std::to_string(i) +
+               "].joint_limit = " + got_number(sc.trailers[i].joint_limit) + ")",
+           got_number(sc.joint_guard.reserve));
   // Bounded memory and time: run_scenario logs every instant, and integrates every substep.
   const double instants = double(sc.simulation.periods()) + 1;
   const double columns = 24.0 + 4.0 * n;  // trajectory.csv: t, q, 22 signals, 3 N poses, status
@@ -1089,11 +1114,6 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     if (!(o.w > 0 && o.w <= 1)) fail("summary.w", "must lie in (0, 1]", got_number(o.w));
   }
   parse_testbed(top, sc);
-  if (sc.has_joint_limits() && sc.testbed.any_enabled())
-    fail("vehicle.trailers",
-         "joint_limit (the joint guard) runs with perfect sensing only; "
-         "switch the sensors, estimation and actuators off to use it",
-         "joint limits with testbed models");
   sc.warnings = scenario_warnings(sc);
   return sc;
 }

@@ -67,9 +67,11 @@ struct TestbedSample {
 
 /// Runs the testbed loop from q (in place) and calls observe(const TestbedSample&) at every
 /// control instant. `plant` is the true vehicle; the controller holds its own model (lengths,
-/// offsets, r, b), which PbE uses too.
-template <typename Scalar, int N, typename Observer>
-void simulate_testbed(const Vehicle<Scalar, N>& plant, CascadedVfoController<Scalar, N>& controller,
+/// offsets, r, b), which PbE uses too. `Controller` is a CascadedVfoController, a
+/// JointLimitedController (fed the estimate and the measured joints) or anything with the same
+/// step() and model().
+template <typename Scalar, int N, typename Controller, typename Observer>
+void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
                       ReferenceSampler<Scalar>& reference, const SimulationParams<Scalar>& sim,
                       const TestbedParams<Scalar, N>& tb, StateVector<Scalar, N>& q,
                       Observer&& observe) noexcept {

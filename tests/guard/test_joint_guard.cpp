@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace {
@@ -186,6 +189,117 @@ TEST(JointGuardRecovery, BlockedParkingPullsUpAndCompletes) {
   EXPECT_GT(plain.summary.joint_limit_violations, 0u);
 }
 
+TEST(JointGuardRecovery, PullUpCurvatureHoldsTheSteadyJointsAtTheFraction) {
+  // kappa_p is the tractor curvature of the steady forward turn whose largest |beta_i| is
+  // pull_up_turn_fraction * min beta_i,max. Forward, the chain's joint dynamics are stable, so
+  // holding u_0 = [kappa_p v, v] from a straight chain must settle there: the largest |beta_i|
+  // approaches the fraction from below (to the bisection's 1e-4) and never passes it by more.
+  for (const char* name : {"e2a", "e4"}) {
+    for (const double fraction : {0.3, 0.5, 0.8}) {
+      Scenario sc = limited(name, 0.6);
+      const Vehicle<double> v = sc.vehicle();
+      const double kappa = JointLimitedController<double>::pull_up_curvature(v, fraction);
+      ASSERT_TRUE(std::isfinite(kappa) && kappa > 0);
+      for (const double side : {1.0, -1.0}) {
+        StateVector<double, kDynamic> q = StateVector<double, kDynamic>::Zero(6);
+        Rk4Workspace<double, kDynamic> w(3);
+        const Velocity<double> u(side * kappa * 0.1, 0.1);
+        double peak = 0;
+        for (int k = 0; k < 60000; ++k) {  // 60 s at 1 ms: many time constants L_i / v
+          rk4_step(v, q, u, 0.001, w);
+          peak = std::max(peak, q.head(3).cwiseAbs().maxCoeff());
+        }
+        const double settled = q.head(3).cwiseAbs().maxCoeff();
+        EXPECT_NEAR(settled, fraction * 0.6, 2e-3 * fraction) << name << " " << side;
+        EXPECT_LE(peak, fraction * 0.6 * (1 + 2e-3)) << name << " " << side;
+      }
+    }
+  }
+}
+
+TEST(JointGuardRecovery, PredictiveReleaseParksFromRandomStarts) {
+  // Seeded E2-like starts at beta_max = 0.6 rad: the guard alone deadlocks on most of them; with
+  // the pull-up released by a rollout every one parks within precision, never beyond a limit.
+  const std::uint64_t s = seed();
+  SCOPED_TRACE("seed " + std::to_string(s));
+  std::mt19937_64 rng(s);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int guard_alone_parked = 0;
+  for (int k = 0; k < 6; ++k) {
+    Scenario sc = limited("e2a", 0.6);
+    sc.simulation.duration = 100;
+    sc.initial_posture = {3.14159 * U(rng), 0.3 + 0.6 * U(rng), 0.6 * U(rng)};
+    for (double& b : sc.initial_beta) b = 0.15 * U(rng);
+    const RunSummary r = run_scenario(sc).summary;
+    EXPECT_EQ(r.joint_limit_violations, 0u) << k;
+    EXPECT_TRUE(r.converged) << k;
+    sc.joint_guard.recovery = false;
+    guard_alone_parked += run_scenario(sc).summary.converged;
+  }
+  EXPECT_LE(guard_alone_parked, 2);
+}
+
+TEST(JointGuardRecovery, ResumedParkingFollowsTheRollout) {
+  // The rollout runs the resumed controller on the model; with the model equal to the plant the
+  // resumed parking does what the rollout found: it finishes without blocking again, so E2A
+  // needs exactly one pull-up, released by the rollout (no timeout), at both limits.
+  for (const double limit : {1.0, 0.6}) {
+    Scenario sc = limited("e2a", limit);
+    sc.simulation.duration = 100;
+    const RunSummary r = run_scenario(sc).summary;
+    EXPECT_TRUE(r.converged) << limit;
+    EXPECT_EQ(r.pull_ups, 1) << limit;
+    EXPECT_EQ(r.pull_up_timeouts, 0) << limit;
+    EXPECT_EQ(r.joint_limit_violations, 0u) << limit;
+    if (limit == 0.6) {
+      // The geometric rule alone (no rollout) releases where the VFO blocks again: it times
+      // out, pulls up a second time and does not park within the 100 s.
+      sc.joint_guard.predictive_release = false;
+      const RunSummary g = run_scenario(sc).summary;
+      EXPECT_GT(g.pull_ups, 1);
+      EXPECT_FALSE(g.converged);
+    }
+  }
+}
+
+TEST(JointGuardRecovery, TrackingWithAPreviewRejoinsTheTallEight) {
+  // E4's eight stretched to a_y = 2 m needs |beta_i| <= 0.49 rad in steady turns. From a start
+  // that blocks the guard at beta_max = 0.6 rad, the pull-up with a reference preview rejoins it
+  // and tracks a whole period (62.8 s) within 1 cm, with no violation.
+  Scenario sc = limited("e4", 0.6);
+  std::get<LissajousTrajectory<double>>(sc.reference).ay = 2.0;
+  sc.initial_posture = {2.6, 0.25, -0.2};
+  sc.simulation.duration = 163;
+  const RunSummary r = run_scenario(sc).summary;
+  EXPECT_EQ(r.joint_limit_violations, 0u);
+  EXPECT_GE(r.pull_ups, 1);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(*r.convergence_time, 163 - 62.9);
+  sc.joint_guard.recovery = false;
+  EXPECT_FALSE(run_scenario(sc).summary.converged);
+}
+
+TEST(JointGuardTestbed, ADriveLagNeedsTheReserveItDerives) {
+  // E2A on the testbed (camera + PbE estimate, 14-bit encoders, 20 ms wheel-speed loops) with
+  // |beta_i| <= 0.6 rad. The guard acts on the measured joints and assumes the command acts at
+  // once; the drives keep turning for about their time constant tau after it drops, so the true
+  // joints overshoot by up to about tau max|beta_i'| (docs/joint-guard.md: 0.065 rad bounds it
+  // at full speed for this vehicle). Without a reserve they do pass the limit; with reserve
+  // 0.06 rad they never do, and the parking still completes after one pull-up.
+  Scenario sc = load_scenario(std::string(NTRAILER_SCENARIO_DIR) + "/testbed/e2a-testbed.yaml");
+  for (auto& t : sc.trailers) t.joint_limit = 0.6;
+  sc.simulation.duration = 100;
+  ASSERT_TRUE(sc.testbed.any_enabled());
+  const RunSummary bare = run_scenario(sc).summary;
+  EXPECT_GT(bare.joint_limit_violations, 0u);
+  EXPECT_LT(bare.max_joint_limit_ratio, 1.0 + 0.065 / 0.6);
+  sc.joint_guard.reserve = 0.06;
+  const RunSummary r = run_scenario(sc).summary;
+  EXPECT_EQ(r.joint_limit_violations, 0u);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.pull_ups, 1);
+}
+
 TEST(JointGuardRecovery, GuardAloneDeadlocks) {
   const RunResult r = run_scenario(limited("e2a", 0.6, true, false));
   EXPECT_EQ(r.summary.joint_limit_violations, 0u);
@@ -278,6 +392,28 @@ TEST(JointGuardScenario, LimitsAndGuardKeysAreValidated) {
     ADD_FAILURE();
   } catch (const ScenarioError& e) {
     EXPECT_STREQ(e.what(), "controller.joint_guard.release_fraction: must lie in (0, 1) (got 1.5)");
+  }
+  for (const auto& [key, message] : std::vector<std::pair<std::string, std::string>>{
+           {"pull_up_turn_fraction: 1",
+            "controller.joint_guard.pull_up_turn_fraction: must lie in (0, 1) (got 1)"},
+           {"release_horizon: 0", "controller.joint_guard.release_horizon: must be > 0 (got 0)"},
+           {"approach_offset: -0.1",
+            "controller.joint_guard.approach_offset: must be > 0 (got -0.1)"},
+           {"predictive_release: maybe",
+            "controller.joint_guard.predictive_release: must be true or false (got maybe)"},
+           {"reserve: 1",
+            "controller.joint_guard.reserve: must be below every joint limit "
+            "(vehicle.trailers[0].joint_limit = 1) (got 1)"}}) {
+    std::string bad = text;  // every joint limited to 1 rad
+    for (std::size_t at; (at = bad.find(from)) != std::string::npos;)
+      bad.replace(at, from.size(), "- {length: 0.229, hitch_offset: 0.048, joint_limit: 1}");
+    bad.replace(bad.find("  delta: 0.02\n"), 14, "  delta: 0.02\n  joint_guard: {" + key + "}\n");
+    try {
+      parse_scenario(bad, "s.yaml");
+      ADD_FAILURE() << key;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.what(), message);
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 // with the C++ message unchanged.
 #include <ntrailer/cascade.hpp>
 #include <ntrailer/estimation.hpp>
+#include <ntrailer/joint_guard.hpp>
 #include <ntrailer/kinematics.hpp>
 #include <ntrailer/output.hpp>
 #include <ntrailer/reference.hpp>
@@ -26,6 +27,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -212,6 +214,18 @@ py::dict scenario_dict(const nt::Scenario& sc) {
   }
   if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
   if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
+  if (sc.has_joint_limits()) {
+    const auto& g = sc.joint_guard;
+    ctl["joint_guard"] = py::dict(
+        "guard"_a = g.guard, "recovery"_a = g.recovery, "block_factor"_a = g.block_factor,
+        "block_time"_a = g.block_time, "release_fraction"_a = g.release_fraction,
+        "pull_up_speed"_a = g.pull_up_speed, "max_pull_up_time"_a = g.max_pull_up_time,
+        "pull_up_alignment"_a = g.pull_up_alignment, "pull_up_gain"_a = g.pull_up_gain,
+        "pull_up_turn_fraction"_a = g.pull_up_turn_fraction, "reserve"_a = g.reserve,
+        "approach_distance"_a = g.approach_distance, "approach_offset"_a = g.approach_offset,
+        "predictive_release"_a = g.predictive_release, "release_horizon"_a = g.release_horizon,
+        "release_check_interval"_a = g.release_check_interval);
+  }
   // The tracking-only summary keys are refused for a set-point, as in a file.
   py::dict summary("folding_angle"_a = sc.summary.folding_angle);
   if (c.vfo.task == nt::Task::tracking) {
@@ -377,21 +391,30 @@ PYBIND11_MODULE(_ntrailer, m) {
 
   using Trailer = nt::TrailerParams<double>;
   py::class_<Trailer>(m, "TrailerParams", "Parameters of one trailer (checked by Vehicle).")
-      .def(py::init([](double l, double h) {
-             return Trailer{l, h};
+      .def(py::init([](double l, double h, double limit) {
+             return Trailer{l, h, limit};
            }),
-           "length"_a = 0.229, "hitch_offset"_a = 0.048)
+           "length"_a = 0.229, "hitch_offset"_a = 0.048,
+           "joint_limit"_a = std::numeric_limits<double>::infinity())
       .def_readwrite("length", &Trailer::length,
                      "L_i [m], > 0: hitch point to the trailer's axle midpoint")
       .def_readwrite("hitch_offset", &Trailer::hitch_offset,
                      "L_hi [m], != 0: hitch point to the preceding axle, > 0 behind it")
-      .def(py::pickle([](const Trailer& t) { return py::make_tuple(t.length, t.hitch_offset); },
-                      [](const py::tuple& t) {
-                        return Trailer{t[0].cast<double>(), t[1].cast<double>()};
-                      }))
+      .def_readwrite("joint_limit", &Trailer::joint_limit,
+                     "beta_i,max [rad], > 0; inf (the default) for none. Only "
+                     "JointLimitedController uses it.")
+      .def(py::pickle(
+          [](const Trailer& t) { return py::make_tuple(t.length, t.hitch_offset, t.joint_limit); },
+          [](const py::tuple& t) {
+            return Trailer{
+                t[0].cast<double>(), t[1].cast<double>(),
+                t.size() > 2 ? t[2].cast<double>() : std::numeric_limits<double>::infinity()};
+          }))
       .def("__repr__", [](const Trailer& t) {
         return "TrailerParams(length=" + repr_number(t.length) +
-               ", hitch_offset=" + repr_number(t.hitch_offset) + ")";
+               ", hitch_offset=" + repr_number(t.hitch_offset) +
+               (std::isfinite(t.joint_limit) ? ", joint_limit=" + repr_number(t.joint_limit) : "") +
+               ")";
       });
 
   // ---- vehicle -----------------------------------------------------------------------------
@@ -434,6 +457,9 @@ PYBIND11_MODULE(_ntrailer, m) {
       .def_property_readonly(
           "hitch_offsets", [](const Vehicle& v) { return VectorX(v.hitch_offsets()); },
           "L_h1..L_hN [m] (dim N)")
+      .def_property_readonly(
+          "joint_limits", [](const Vehicle& v) { return VectorX(v.joint_limits()); },
+          "beta_1,max..beta_N,max [rad] (dim N), inf where a joint has none")
       .def_property_readonly("max_angular_velocity", &Vehicle::max_angular_velocity,
                              "2 r / b omega_w,max [rad/s] (Eq. 41), inf without a limit")
       .def_property_readonly("max_linear_velocity", &Vehicle::max_linear_velocity,
@@ -863,6 +889,97 @@ PYBIND11_MODULE(_ntrailer, m) {
       .def_property_readonly("model", &Controller::model)
       .def_property_readonly("params", &Controller::params)
       .def_property_readonly("memory", &Controller::memory);
+
+  // ---- joint-limit guard (beyond the paper; docs/joint-guard.md) ------------------------------
+  using GuardParams = nt::JointGuardParams<double>;
+  py::class_<GuardParams>(m, "JointGuardParams",
+                          "Tuning of the joint-limit guard and its pull-up recovery (the keys of "
+                          "a scenario's controller.joint_guard).")
+      .def(py::init<>())
+      .def_readwrite("guard", &GuardParams::guard, "scale commands so no joint crosses its limit")
+      .def_readwrite("recovery", &GuardParams::recovery, "pull up when the guard blocks")
+      .def_readwrite("control_period", &GuardParams::control_period, "T [s], > 0")
+      .def_readwrite("block_factor", &GuardParams::block_factor, "k_g below this is blocked")
+      .def_readwrite("block_time", &GuardParams::block_time, "[s] blocked this long: pull-up")
+      .def_readwrite("release_fraction", &GuardParams::release_fraction,
+                     "geometric release: every |beta_i| <= this * beta_i,max")
+      .def_readwrite("pull_up_speed", &GuardParams::pull_up_speed, "v_0 of the pull-up [m/s]")
+      .def_readwrite("max_pull_up_time", &GuardParams::max_pull_up_time, "[s] then a timeout")
+      .def_readwrite("pull_up_alignment", &GuardParams::pull_up_alignment,
+                     "geometric release: heading within this [rad]")
+      .def_readwrite("pull_up_gain", &GuardParams::pull_up_gain, "relative to v_p / L_1")
+      .def_readwrite("pull_up_turn_fraction", &GuardParams::pull_up_turn_fraction,
+                     "share of the smallest limit a steady pull-up turn may need")
+      .def_readwrite("reserve", &GuardParams::reserve,
+                     "[rad] the guard holds |beta_i| <= beta_i,max - reserve")
+      .def_readwrite("approach_distance", &GuardParams::approach_distance,
+                     "[chain lengths] ahead of the goal (backward parking, geometric release)")
+      .def_readwrite("approach_offset", &GuardParams::approach_offset,
+                     "[chain lengths] off the approach axis (geometric release)")
+      .def_readwrite("predictive_release", &GuardParams::predictive_release,
+                     "release when a rollout of the resumed task finds no block")
+      .def_readwrite("release_horizon", &GuardParams::release_horizon, "rollout length [s]")
+      .def_readwrite("release_check_interval", &GuardParams::release_check_interval,
+                     "[s] between rollouts");
+
+  using Report = nt::GuardReport<double>;
+  py::class_<Report>(m, "GuardReport", "What the guarded controller did at its last step.")
+      .def_property_readonly(
+          "mode", [](const Report& r) { return std::string(nt::to_string(r.mode)); },
+          "'task', 'guarded', 'pull_up' or 'resumed' (as trajectory.csv's mode column)")
+      .def_readonly("factor", &Report::factor, "k_g applied to the command, in [0, 1]")
+      .def_readonly("limiting_joint", &Report::limiting_joint, "0-based joint that set k_g, or -1")
+      .def_readonly("pull_ups", &Report::pull_ups, "pull-ups started so far")
+      .def_readonly("timeouts", &Report::timeouts, "pull-ups that gave up");
+
+  using Limited = nt::JointLimitedController<double>;
+  py::class_<Limited>(m, "JointLimitedController",
+                      "The cascaded VFO controller inside the joint-limit guard with pull-up "
+                      "recovery. The limits are the model's trailers' joint_limit.")
+      .def(py::init<const Vehicle&, const Params&, const GuardParams&>(), "model"_a, "params"_a,
+           "guard"_a = GuardParams{}, "Raises ParameterError for a parameter that breaks its rule.")
+      .def(
+          "step",
+          [](Limited& c, const Sample& ref, py::handle q_N, const Eigen::Ref<const VectorX>& beta) {
+            require_size(beta, c.model().trailer_count(), "beta");
+            return c.step(ref, posture_from(q_N), beta);
+          },
+          "reference"_a, "q_N"_a, "beta"_a,
+          "One guarded step (see CascadedVfoController.step); report tells the mode.")
+      .def(
+          "set_reference_preview", [](Limited& c, const Sampler& r) { c.set_reference_preview(r); },
+          "reference"_a,
+          "A copy of the reference for tracking rollouts; then step k must get the sample at "
+          "t = k control_period.")
+      .def(
+          "rollout_feasible",
+          [](Limited& c, const Sample& ref, py::handle q_N, const Eigen::Ref<const VectorX>& beta) {
+            require_size(beta, c.model().trailer_count(), "beta");
+            return c.rollout_feasible(ref, posture_from(q_N), beta);
+          },
+          "reference"_a, "q_N"_a, "beta"_a,
+          "Would the task, resumed from here by a fresh VFO inside the guard, run on the model "
+          "for release_horizon without blocking?")
+      .def("reset", &Limited::reset, "A new manoeuvre: task mode, counters zeroed.")
+      .def_property_readonly("report", &Limited::report)
+      .def_property_readonly("pull_up_curvature",
+                             py::overload_cast<>(&Limited::pull_up_curvature, py::const_),
+                             "kappa_p [1/m]: the pull-up's tractor curvature cap")
+      .def_property_readonly("model", &Limited::model)
+      .def_property_readonly("guard_params", &Limited::guard_params);
+
+  m.def(
+      "joint_guard_factor",
+      [](const Vehicle& v, const Eigen::Ref<const VectorX>& beta, const Vec2& u, double period,
+         double reserve) {
+        require_size(beta, v.trailer_count(), "beta");
+        const nt::JointGuardFactor<double> g =
+            nt::joint_guard_factor(v, beta, nt::Velocity<double>(u), period, reserve);
+        return py::make_tuple(g.factor, g.limiting_joint);
+      },
+      "vehicle"_a, "beta"_a, "u0"_a, "period"_a, "reserve"_a = 0.0,
+      "The guard's (k_g, limiting joint) for command u0 held over period: no joint leaves "
+      "|beta_i| <= beta_i,max - reserve in the continuous motion (docs/joint-guard.md).");
 
   m.def("posture_error", &nt::posture_error<double>, "reference"_a, "q"_a,
         "Eq. 16: e = [F(theta_r - theta_N), x_r - x_N, y_r - y_N].");

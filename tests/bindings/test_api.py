@@ -198,3 +198,76 @@ def test_estimator_fuses_across_the_pi_cut():
     assert not est.predict([float("nan"), 1.0], 0.1)
     with pytest.raises(ValueError, match="vision_weight"):
         nt.EstimatorParams(vision_weight=1.5)
+
+
+def limited_e2a(limit):
+    sc = nt.load_scenario("e2a")
+    v = sc.vehicle()
+    trailers = [nt.TrailerParams(t.length, t.hitch_offset, limit) for t in v.trailers]
+    return nt.Vehicle(v.tractor, trailers), sc.controller
+
+
+def test_joint_guard_bound_and_curvature():
+    # The guard scales u0 by k_g in [0, 1]: the direction (the tractor's curvature) is kept, and
+    # one held period from a state at 0.59 rad moving towards 0.6 rad cannot cross the limit.
+    v, _ = limited_e2a(0.6)
+    assert np.array_equal(v.joint_limits, [0.6, 0.6, 0.6])
+    assert math.isinf(nt.Vehicle(v.tractor, [nt.TrailerParams()]).joint_limits[0])
+    beta = np.array([0.59, 0.0, 0.0])
+    # u0 = [2, -0.1]: beta_1' = omega_0 - omega_1 = 2 + 0.59 = 2.59 rad/s (Eq. 8, 10) towards the
+    # +0.6 limit, 0.01 rad away: about 0.38 of it fits in one 10 ms period.
+    k, joint = nt.joint_guard_factor(v, beta, [2.0, -0.1], 0.01)
+    assert 0.3 < k < 0.4 and joint == 0
+    q = np.concatenate([beta, [0.0, 0.0, 0.0]])
+    q = nt.rk4_step(v, q, [2.0 * k, -0.1 * k], 0.001, 10)
+    assert 0.59 < q[0] <= 0.6
+    # The reserve tightens the limit: less admissible motion.
+    assert nt.joint_guard_factor(v, beta, [2.0, -0.1], 0.01, 0.005)[0] < k
+    # Moving away from the limit is never scaled.
+    assert nt.joint_guard_factor(v, beta, [-2.0, 0.1], 0.01) == (1.0, -1)
+
+
+def test_joint_limited_controller_recovers_a_blocked_parking():
+    # E2A at 0.6 rad, stepped from Python: the guard blocks, a pull-up (forward, v_0 > 0) starts,
+    # a rollout releases it, and the parking finishes without any joint past its limit.
+    v, params = limited_e2a(0.6)
+    guard = nt.JointGuardParams()
+    assert guard.predictive_release and guard.reserve == 0.0
+    ctl = nt.JointLimitedController(v, params, guard)
+    assert ctl.pull_up_curvature > 0
+    goal = nt.ReferenceSample.set_point(0.0, -0.7, 0.0)
+    q = np.array([0.0, 0.0, 0.0, 0.5, 0.3, 0.4])
+    modes = set()
+    for _ in range(10000):
+        out = ctl.step(goal, q[3:], q[:3])
+        modes.add(ctl.report.mode)
+        if ctl.report.mode == "pull_up":
+            assert out.command[1] > 0
+        if out.status is nt.ControlStatus.goal_reached:
+            break
+        q = nt.rk4_step(v, q, out.command, 0.001, 10)
+        assert np.all(np.abs(q[:3]) <= 0.6)
+    assert out.status is nt.ControlStatus.goal_reached
+    assert {"guarded", "pull_up", "resumed"} <= modes
+    assert ctl.report.pull_ups == 1 and ctl.report.timeouts == 0
+    ctl.reset()
+    assert ctl.report.pull_ups == 0 and ctl.report.mode == "task"
+    # A straight chain far ahead on the goal's axis: resuming from there is feasible.
+    assert ctl.rollout_feasible(goal, [0.0, 0.8, 0.0], np.zeros(3))
+
+
+def test_joint_guard_errors_and_scenario_round_trip():
+    v, params = limited_e2a(0.6)
+    guard = nt.JointGuardParams()
+    guard.reserve = 0.7
+    with pytest.raises(nt.ParameterError, match="reserve: must be below every joint limit"):
+        nt.JointLimitedController(v, params, guard)
+    # to_dict keeps the guard's settings: simulate(dict) runs what the scenario runs.
+    d = nt.load_scenario("e2a").to_dict()
+    for t in d["vehicle"]["trailers"]:
+        t["joint_limit"] = 0.6
+    d["controller"]["joint_guard"] = {"reserve": 0.01, "release_horizon": 30.0}
+    back = nt.load_scenario(d).to_dict()
+    assert back["controller"]["joint_guard"]["reserve"] == 0.01
+    assert back["controller"]["joint_guard"]["release_horizon"] == 30.0
+    assert nt.simulate(back).summary["joint_limits"]["violations"] == 0

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Remakes the README's figures, docs/figures/<scenario>/{task_space,time_plots}.png, from the
-# paper's E2 (A, B, C) and E4 with the release build (cmake --preset release && cmake --build
-# --preset release first). Smaller than `ntrailer plot` makes them (80 dpi) to keep the
-# repository light.
+# paper's E2 (A, B, C) and E4, and E2A with joint limits, with the release build (cmake --preset
+# release && cmake --build --preset release first). Smaller than `ntrailer plot` makes them
+# (80 dpi) to keep the repository light.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/release/bin/ntrailer
 python=/usr/bin/python3
 runs=$(mktemp -d)
 trap 'rm -rf "$runs"' EXIT
-for s in e2a e2b e2c e4; do
-  "$bin" simulate "$s" -o "$runs/$s" -q
+for scenario in e2a e2b e2c e4 scenarios/e2a-joint-limits.yaml; do
+  s=$(basename "$scenario" .yaml)
+  "$bin" simulate "$scenario" -o "$runs/$s" -q
   PYTHONPATH=python MPLBACKEND=Agg "$python" -m ntrailer.plot "$runs/$s" -o "docs/figures/$s" \
     --format png --no-animation --dpi 80 -q
 done

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace ntrailer {
 
@@ -162,30 +163,37 @@ RunResult run_scenario(const Scenario& sc) {
     if (x.k > 0) variation += std::abs(c.command[0] - last_omega_0);
     last_omega_0 = c.command[0];
   };
-  if (limited && !testbed) {
-    JointLimitedController<double> guarded_controller(sc.controller_model(), sc.controller,
-                                                      sc.joint_guard);
-    guarded_controller.set_reference_preview(reference);
-    simulate_closed_loop(plant, guarded_controller, reference, sc.simulation, q,
+  // With joint limits the run uses the guarded controller, and logs its k_g and mode.
+  std::optional<JointLimitedController<double>> guarded_controller;
+  if (limited) {
+    guarded_controller.emplace(sc.controller_model(), sc.controller, sc.joint_guard);
+    guarded_controller->set_reference_preview(reference);
+  }
+  auto record_guard = [&] {
+    if (!guarded_controller) return;
+    const GuardReport<double>& g = guarded_controller->report();
+    tab.values.push_back(g.factor);
+    tab.mode.push_back(g.mode);
+    if (g.factor < 1) ++guarded;
+  };
+  auto run_closed_loop = [&](auto& ctrl) {
+    simulate_closed_loop(plant, ctrl, reference, sc.simulation, q,
                          [&](const SimulationSample<double, kDynamic>& x) {
                            record(x, x.control.error);
-                           const GuardReport<double>& g = guarded_controller.report();
-                           tab.values.push_back(g.factor);
-                           tab.mode.push_back(g.mode);
-                           if (g.factor < 1) ++guarded;
+                           record_guard();
                          });
-    s.pull_ups = guarded_controller.report().pull_ups;
-    s.pull_up_timeouts = guarded_controller.report().timeouts;
-  } else if (!testbed) {
-    simulate_closed_loop(
-        plant, controller, reference, sc.simulation, q,
-        [&](const SimulationSample<double, kDynamic>& x) { record(x, x.control.error); });
+  };
+  if (!testbed) {
+    if (guarded_controller)
+      run_closed_loop(*guarded_controller);
+    else
+      run_closed_loop(controller);
   } else {
     // The twin: the same controller fed the true posture (and the same measured joints) at the
     // same state, so that omega_0 - omega_0(twin) is the part of the command caused by the
     // feedback error (estimation, camera noise). With joint limits both are guarded.
     double sum_dw2 = 0, sum_dwc2 = 0;
-    auto run_testbed = [&](auto& ctrl, auto& twin, auto&& after_row) {
+    auto run_testbed = [&](auto& ctrl, auto& twin) {
       simulate_testbed(plant, ctrl, reference, sc.simulation, sc.testbed, q,
                        [&](const TestbedSample<double, kDynamic>& x) {
                          const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
@@ -213,32 +221,26 @@ RunResult run_scenario(const Scenario& sc) {
                          const double dwc = x.base.control.nominal[0] - t.nominal[0];
                          sum_dw2 += dw * dw;
                          sum_dwc2 += dwc * dwc;
-                         after_row();
+                         record_guard();
                        });
     };
-    if (limited) {
-      JointLimitedController<double> guarded_controller(sc.controller_model(), sc.controller,
-                                                        sc.joint_guard);
+    if (guarded_controller) {
       JointLimitedController<double> twin(sc.controller_model(), sc.controller, sc.joint_guard);
-      guarded_controller.set_reference_preview(reference);
       twin.set_reference_preview(reference);
-      run_testbed(guarded_controller, twin, [&] {
-        const GuardReport<double>& g = guarded_controller.report();
-        tab.values.push_back(g.factor);
-        tab.mode.push_back(g.mode);
-        if (g.factor < 1) ++guarded;
-      });
-      s.pull_ups = guarded_controller.report().pull_ups;
-      s.pull_up_timeouts = guarded_controller.report().timeouts;
+      run_testbed(*guarded_controller, twin);
     } else {
       CascadedVfoController<double> twin(sc.controller_model(), sc.controller);
-      run_testbed(controller, twin, [] {});
+      run_testbed(controller, twin);
     }
     const double samples = double(std::max<std::size_t>(1, tab.rows()));
     s.rms_omega_0_feedback_error = std::sqrt(sum_dw2 / samples);
     s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2 / samples);
   }
 
+  if (guarded_controller) {
+    s.pull_ups = guarded_controller->report().pull_ups;
+    s.pull_up_timeouts = guarded_controller->report().timeouts;
+  }
   s.samples = tab.rows();
   s.omega_0_variation = s.duration > 0 ? variation / s.duration : 0.0;
   if (testbed && s.samples > 0) {

@@ -152,6 +152,31 @@ void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
   out.write(text.data(), std::streamsize(text.size()));
 }
 
+namespace {
+nlohmann::json guard_json(const JointGuardParams<double>& g) {
+  return {{"guard", g.guard},
+          {"recovery", g.recovery},
+          {"block_factor", g.block_factor},
+          {"block_time", g.block_time},
+          {"release_fraction", g.release_fraction},
+          {"pull_up_speed", g.pull_up_speed},
+          {"max_pull_up_time", g.max_pull_up_time},
+          {"pull_up_alignment", g.pull_up_alignment},
+          {"pull_up_gain", g.pull_up_gain},
+          {"pull_up_turn_fraction", g.pull_up_turn_fraction},
+          {"reserve", g.reserve},
+          {"approach_distance", g.approach_distance},
+          {"approach_offset", g.approach_offset},
+          {"predictive_release", g.predictive_release},
+          {"release_horizon", g.release_horizon},
+          {"release_check_interval", g.release_check_interval}};
+}
+}  // namespace
+
+std::string joint_guard_json(const JointGuardParams<double>& guard) {
+  return guard_json(guard).dump();
+}
+
 std::string summary_json(const Scenario& sc, const RunSummary& s) {
   using nlohmann::json;
   const bool tracking = s.task == Task::tracking;
@@ -242,6 +267,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   }
   if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
   if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
+  if (sc.has_joint_limits()) ctl["joint_guard"] = guard_json(sc.joint_guard);
   j["controller"] = ctl;
   j["reference"] = reference_json(sc.reference);
   if (sc.path && s.path) {

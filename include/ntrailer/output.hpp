@@ -28,6 +28,10 @@ std::string trajectory_csv(const TrajectoryTable& table);
 /// run directory is self-describing (the plotting tools need nothing else).
 std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 
+/// The joint guard's parameters as the JSON object of a scenario's controller.joint_guard (what
+/// summary.json echoes for a run with joint limits).
+std::string joint_guard_json(const JointGuardParams<double>& guard);
+
 /// Writes trajectory.csv and summary.json into `dir` (created if missing). Refuses, with an
 /// OutputError and nothing touched, to replace the files of an earlier run unless `overwrite`.
 void write_run(const std::string& dir, const Scenario& scenario, const RunResult& result,

@@ -214,18 +214,9 @@ py::dict scenario_dict(const nt::Scenario& sc) {
   }
   if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
   if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
-  if (sc.has_joint_limits()) {
-    const auto& g = sc.joint_guard;
-    ctl["joint_guard"] = py::dict(
-        "guard"_a = g.guard, "recovery"_a = g.recovery, "block_factor"_a = g.block_factor,
-        "block_time"_a = g.block_time, "release_fraction"_a = g.release_fraction,
-        "pull_up_speed"_a = g.pull_up_speed, "max_pull_up_time"_a = g.max_pull_up_time,
-        "pull_up_alignment"_a = g.pull_up_alignment, "pull_up_gain"_a = g.pull_up_gain,
-        "pull_up_turn_fraction"_a = g.pull_up_turn_fraction, "reserve"_a = g.reserve,
-        "approach_distance"_a = g.approach_distance, "approach_offset"_a = g.approach_offset,
-        "predictive_release"_a = g.predictive_release, "release_horizon"_a = g.release_horizon,
-        "release_check_interval"_a = g.release_check_interval);
-  }
+  if (sc.has_joint_limits())
+    ctl["joint_guard"] =
+        py::module_::import("json").attr("loads")(nt::joint_guard_json(sc.joint_guard));
   // The tracking-only summary keys are refused for a set-point, as in a file.
   py::dict summary("folding_angle"_a = sc.summary.folding_angle);
   if (c.vfo.task == nt::Task::tracking) {

@@ -57,7 +57,8 @@ TEST(JointGuardFactor, RateNearTheLimitByHand) {
 }
 
 // The guarantee, over seeded random vehicles, joint states inside the limits and arbitrary
-// commands: holding k_g u for one period, no joint leaves its limit at any RK4 substep.
+// commands: holding k_g u for one period, no joint leaves its limit at any RK4 substep. A third
+// of the cases take a random reserve r: then the bound is beta_i,max - r.
 TEST(JointGuardProperty, BoundHoldsOverThePeriodForRandomStatesAndCommands) {
   const std::uint64_t s = seed();
   SCOPED_TRACE("seed " + std::to_string(s));
@@ -73,14 +74,15 @@ TEST(JointGuardProperty, BoundHoldsOverThePeriodForRandomStatesAndCommands) {
       t.push_back({0.25 + 0.2 * U(rng), (U(rng) < 0 ? -1 : 1) * (0.02 + 0.1 * std::abs(U(rng))),
                    0.3 + 0.9 * std::abs(U(rng))});
     const Vehicle<double> v(TractorParams<double>{0.03, 0.15, 10}, t);
+    const double reserve = k % 3 ? 0.0 : 0.2 * v.joint_limits().minCoeff() * std::abs(U(rng));
+    const Eigen::VectorXd bound = v.joint_limits().array() - reserve;
     StateVector<double, kDynamic> q(n + 3);
-    // Half the states within 5 % of a limit, where the guard has work to do.
+    // Half the states within 5 % of a bound, where the guard has work to do.
     for (int i = 0; i < n; ++i)
-      q[i] = v.joint_limits()[i] *
-             (k % 2 ? U(rng) : (U(rng) < 0 ? -1 : 1) * (1 - 0.05 * std::abs(U(rng))));
+      q[i] = bound[i] * (k % 2 ? U(rng) : (U(rng) < 0 ? -1 : 1) * (1 - 0.05 * std::abs(U(rng))));
     q.tail(3) << U(rng), U(rng), U(rng);
     const Velocity<double> u(5 * U(rng), 0.5 * U(rng));
-    const JointGuardFactor<double> g = joint_guard_factor(v, q.head(n), u, T);
+    const JointGuardFactor<double> g = joint_guard_factor(v, q.head(n), u, T, reserve);
     ASSERT_GE(g.factor, 0.0);
     ASSERT_LE(g.factor, 1.0);
     if (g.factor < 1) ++limited;
@@ -88,7 +90,8 @@ TEST(JointGuardProperty, BoundHoldsOverThePeriodForRandomStatesAndCommands) {
     for (int j = 0; j < substeps; ++j) {
       rk4_step(v, q, Velocity<double>(g.factor * u), T / substeps, w);
       for (int i = 0; i < n; ++i)
-        ASSERT_LE(std::abs(q[i]), v.joint_limits()[i]) << "k " << k << " joint " << i;
+        ASSERT_LE(std::abs(q[i]), bound[i])
+            << "k " << k << " joint " << i << " reserve " << reserve;
     }
   }
   EXPECT_GT(limited, 1000);  // the property was exercised where it matters

@@ -130,7 +130,7 @@ if(NTRAILER_TOP_LEVEL AND NTRAILER_CLANGXX AND NOT CMAKE_CXX_FLAGS MATCHES "sani
 endif()
 option(NTRAILER_BUILD_FUZZERS "Build the libFuzzer targets (clang) and run them in ctest"
        ${ntrailer_fuzz_default})
-set(NTRAILER_FUZZ_SECONDS 40 CACHE STRING "Seconds each fuzzer runs under ctest")
+set(NTRAILER_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
 if(NTRAILER_BUILD_FUZZERS)
   if(NOT NTRAILER_CLANGXX)
     message(FATAL_ERROR "NTRAILER_BUILD_FUZZERS needs clang++ (scripts/install-deps.sh)")

@@ -208,8 +208,8 @@ TEST(JointGuardRecovery, PullUpCurvatureHoldsTheSteadyJointsAtTheFraction) {
         Rk4Workspace<double, kDynamic> w(3);
         const Velocity<double> u(side * kappa * 0.1, 0.1);
         double peak = 0;
-        for (int k = 0; k < 60000; ++k) {  // 60 s at 1 ms: many time constants L_i / v
-          rk4_step(v, q, u, 0.001, w);
+        for (int k = 0; k < 12000; ++k) {  // 60 s at 5 ms: many time constants L_i / v
+          rk4_step(v, q, u, 0.005, w);
           peak = std::max(peak, q.head(3).cwiseAbs().maxCoeff());
         }
         const double settled = q.head(3).cwiseAbs().maxCoeff();

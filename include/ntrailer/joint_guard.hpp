@@ -311,13 +311,13 @@ class JointLimitedController {
     probe_state_.head(n) = beta;
     probe_state_[n] = q_N.theta, probe_state_[n + 1] = q_N.x, probe_state_[n + 2] = q_N.y;
     Scalar blocked = 0;
-    const long steps = long(std::ceil(guard_.release_horizon / T));
+    const long horizon_steps = long(std::ceil(guard_.release_horizon / T));
     const bool tracking = controller_.params().vfo.task == Task::tracking;
     if (tracking && !preview_) return false;
     if (tracking) preview_->reset();  // rollouts overlap in time: each starts a fresh branch
-    for (long k = 0; k < steps; ++k) {
+    for (long k = 0; k < horizon_steps; ++k) {
       const Posture<Scalar> p{probe_state_[n], probe_state_[n + 1], probe_state_[n + 2]};
-      const ReferenceSample<Scalar> r = tracking ? preview_->sample(time_ + Scalar(k) * T) : goal;
+      const ReferenceSample<Scalar> r = tracking ? preview_->sample(Scalar(steps_ + k) * T) : goal;
       const ControlOutput<Scalar> out = probe_.step(r, p, probe_state_.head(n));
       if (out.status == ControlStatus::goal_reached) return true;
       if (out.status != ControlStatus::ok) return false;
@@ -382,7 +382,7 @@ class JointLimitedController {
     }
     out.command = g.factor * out.command;
     out.wheels = wheel_speeds(model.tractor(), out.command);
-    time_ += guard_.control_period;
+    ++steps_;
     report_.mode = (mode_ == GuardMode::resumed && g.factor < 1) ? GuardMode::guarded : mode_;
     report_.factor = g.factor;
     report_.limiting_joint = g.limiting_joint;
@@ -397,7 +397,8 @@ class JointLimitedController {
   void reset() noexcept {
     controller_.reset();
     mode_ = GuardMode::task;
-    blocked_time_ = pull_up_time_ = since_check_ = time_ = 0;
+    blocked_time_ = pull_up_time_ = since_check_ = 0;
+    steps_ = 0;
     report_ = GuardReport<Scalar>{};
   }
 
@@ -491,7 +492,7 @@ class JointLimitedController {
   Scalar pull_up_time_{0};
   GuardReport<Scalar> report_;
   Scalar since_check_{0};
-  Scalar time_{0};  // of the current step, from the first one [s]
+  long steps_{0};  // steps so far: the current one is at t = steps_ T, as the loop samples it
   std::optional<ReferenceSampler<Scalar>> preview_;
   Scalar chain_length_{0};                  // sum of L_i + |L_hi| [m]
   Scalar pull_up_curvature_{0};             // kappa_p [1/m]

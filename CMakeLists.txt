@@ -79,15 +79,15 @@ add_custom_command(
 
 # The library: scenario files, runs, outputs, on top of the core.
 add_library(ntrailer
-  src/instantiations.cpp
-  src/output.cpp
-  src/plotting.cpp
-  src/path_follower.cpp
-  src/run.cpp
-  src/run_path.cpp
-  src/scenario.cpp
-  src/sweep.cpp
-  src/testbed_instantiations.cpp
+  src/core/instantiations.cpp
+  src/io/output.cpp
+  src/io/plotting.cpp
+  src/path/path_follower.cpp
+  src/io/run.cpp
+  src/io/run_path.cpp
+  src/io/scenario.cpp
+  src/io/sweep.cpp
+  src/testbed/testbed_instantiations.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)
@@ -107,7 +107,7 @@ endif()
 set(NTRAILER_PLOT_PYTHON ${ntrailer_default_python} CACHE FILEPATH
     "Python interpreter with numpy and matplotlib that renders figures")
 set(NTRAILER_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/ntrailer/python)
-set_source_files_properties(src/plotting.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/io/plotting.cpp PROPERTIES COMPILE_DEFINITIONS
   "NTRAILER_PLOT_PYTHON=\"${NTRAILER_PLOT_PYTHON}\";NTRAILER_PYTHON_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/python\";NTRAILER_PYTHON_INSTALL_DIR=\"${NTRAILER_PYTHON_INSTALL_DIR}\";NTRAILER_INSTALL_BINDIR=\"${CMAKE_INSTALL_BINDIR}\"")
 
 if(NTRAILER_BUILD_APPS)

@@ -3,9 +3,9 @@
 // writing trajectory.csv and summary.json. Process start-up is measured apart (README).
 #include "bench_common.hpp"
 
-#include <ntrailer/output.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <unistd.h>
 #include <filesystem>

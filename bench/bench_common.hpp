@@ -2,9 +2,9 @@
 // the trig floor, the sines, cosines, arctangent and square root a step cannot avoid.
 #pragma once
 
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/reference.hpp>
-#include <ntrailer/vehicle.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/vehicle.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <benchmark/benchmark.h>
 

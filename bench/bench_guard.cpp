@@ -3,7 +3,7 @@
 // release rollout, the worst-case step of a pull-up (one every release_check_interval).
 #include "bench_common.hpp"
 
-#include <ntrailer/joint_guard.hpp>
+#include <ntrailer/guard/joint_guard.hpp>
 
 #include <vector>
 

@@ -2,9 +2,9 @@
 // substeps) as simulated seconds per wall second, each next to its trig floor.
 #include "bench_common.hpp"
 
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/simulation.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <string>
 

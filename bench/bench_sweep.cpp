@@ -4,8 +4,8 @@
 // 1-thread rate.
 #include "bench_common.hpp"
 
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <atomic>
 #include <thread>

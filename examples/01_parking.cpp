@@ -1,7 +1,7 @@
 // 01_parking: backward parking of a tractor with three off-axle trailers (the set-point task,
 // as the paper's E2A), from a scenario written inline. Exits 1 if the vehicle does not park.
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <cstdio>
 

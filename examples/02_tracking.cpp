@@ -1,9 +1,9 @@
 // 02_tracking: the paper's E4, backward tracking of an eight, run from the built-in scenario;
 // writes trajectory.csv and summary.json (as `ntrailer simulate e4 -o DIR`) for plotting.
 // Usage: example_02_tracking [DIR] (default 02_tracking). Exits 1 if tracking is not precise.
-#include <ntrailer/output.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <cstdio>
 #include <string>

@@ -4,9 +4,9 @@
 // integrated by RK4 under the held command. The same loop runs without and with noise: white
 // noise on the measured posture is amplified along the trailer chain, so even half a millimetre
 // shows. Exits 1 if either run tracks worse than its bound.
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/reference.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -2,8 +2,8 @@
 // angles in the paper's E2A. Writes the table as CSV and a small SVG plot of it.
 // Usage: example_04_parameter_study [STEM] (default 04_parameter_study: STEM.csv, STEM.svg).
 // Exits 1 if a gain that parks in E2A (eta <= 0.8) fails to.
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <algorithm>
 #include <cstdio>

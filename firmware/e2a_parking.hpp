@@ -8,11 +8,11 @@
 // count instructions on the microcontroller.
 #pragma once
 
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/reference.hpp>
-#include <ntrailer/simulation.hpp>
-#include <ntrailer/vehicle.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/reference_sample.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/core/vehicle.hpp>
 
 #include <array>
 #include <cmath>
@@ -101,8 +101,7 @@ E2aResult<Scalar> run_e2a(Hooks& hooks) noexcept {
   result.valid = true;
 
   CascadedVfoController<Scalar, kTrailers> controller(*vehicle, params);
-  ReferenceSampler<Scalar> reference(SetPoint<Scalar>{{P::ref_theta, P::ref_x, P::ref_y}},
-                                     P::sigma);
+  SetPointSampler<Scalar> reference(SetPoint<Scalar>{{P::ref_theta, P::ref_x, P::ref_y}});
   StateVector<Scalar, kTrailers>& q = result.q;
   q << 0, 0, 0, P::theta0, P::x0, P::y0;
   Rk4Workspace<Scalar, kTrailers> work(kTrailers);
@@ -172,8 +171,7 @@ StateVector<Scalar, kTrailers> run_e2a_library() noexcept {
   params.w = P::w;
   params.delta = P::delta;
   CascadedVfoController<Scalar, kTrailers> controller(vehicle, params);
-  ReferenceSampler<Scalar> reference(SetPoint<Scalar>{{P::ref_theta, P::ref_x, P::ref_y}},
-                                     P::sigma);
+  SetPointSampler<Scalar> reference(SetPoint<Scalar>{{P::ref_theta, P::ref_x, P::ref_y}});
   StateVector<Scalar, kTrailers> q;
   q << 0, 0, 0, P::theta0, P::x0, P::y0;
   simulate_closed_loop(vehicle, controller, reference,

@@ -7,7 +7,7 @@
 
 #include <fuzzer/FuzzedDataProvider.h>
 
-#include <ntrailer/cascade.hpp>
+#include <ntrailer/core/cascade.hpp>
 
 #include <cstdint>
 #include <cstring>

@@ -1,7 +1,7 @@
 // What every control step must satisfy whatever it was fed; a breach aborts the fuzzer run.
 #pragma once
 
-#include <ntrailer/cascade.hpp>
+#include <ntrailer/core/cascade.hpp>
 
 #include <cmath>
 #include <cstdio>

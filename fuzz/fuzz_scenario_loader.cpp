@@ -4,8 +4,8 @@
 // safe.
 #include "fuzz_invariants.hpp"
 
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/simulation.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <cstdint>
 #include <cstring>

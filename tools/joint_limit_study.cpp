@@ -4,9 +4,9 @@
 // guard + pull-up, for beta_max = 1.0 and 0.6 rad. Prints a Markdown table.
 //
 //   build/release/bin/ntrailer_joint_limit_study [--runs 200] [--seed 1] [--jobs 2]
-#include <ntrailer/path.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/path/path.hpp>
 
 #include <CLI/CLI.hpp>
 

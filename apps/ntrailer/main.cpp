@@ -2,11 +2,11 @@
 //
 // Exit codes: 0 success, 2 bad input (scenario, usage, run directory), 1 anything else (I/O);
 // `plot` passes on the renderer's exit status.
-#include <ntrailer/output.hpp>
-#include <ntrailer/plotting.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/sweep.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/plotting.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/io/sweep.hpp>
 #include <ntrailer/version.hpp>
 
 #include <CLI/CLI.hpp>

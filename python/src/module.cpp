@@ -5,20 +5,20 @@
 // (copies, never views into the controller); statuses and tasks are Python IntEnums; library
 // errors become ntrailer.ScenarioError / ParameterError (ValueError) and OutputError (OSError)
 // with the C++ message unchanged.
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/estimation.hpp>
-#include <ntrailer/joint_guard.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/output.hpp>
-#include <ntrailer/reference.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scaling.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/simulation.hpp>
-#include <ntrailer/status.hpp>
-#include <ntrailer/vehicle.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/estimation.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/scaling.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/core/status.hpp>
+#include <ntrailer/core/vehicle.hpp>
+#include <ntrailer/core/vfo.hpp>
+#include <ntrailer/guard/joint_guard.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/reference/reference.hpp>
 #include <ntrailer/version.hpp>
-#include <ntrailer/vfo.hpp>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>

@@ -4,7 +4,7 @@
 // binary, not UTF-8, deeply nested, 100 MB, 100,000 trailers), and the warnings channel.
 #include "cli_runner.hpp"
 
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // --force; no temporary file survives a run.
 #include "cli_runner.hpp"
 
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

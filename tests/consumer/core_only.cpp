@@ -1,5 +1,5 @@
 // The header-only real-time core alone: a fixed-size controller, one step.
-#include <ntrailer/cascade.hpp>
+#include <ntrailer/core/cascade.hpp>
 
 #include <array>
 

@@ -1,5 +1,5 @@
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 #include <ntrailer/version.hpp>
 
 #include <cstdio>

@@ -5,7 +5,7 @@
 // result. Exit status 1 if the firmware's constants no longer match scenarios/e2a.yaml.
 #include "../../firmware/e2a_parking.hpp"
 
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <cmath>
 #include <cstdio>

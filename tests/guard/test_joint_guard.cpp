@@ -1,8 +1,8 @@
 // The joint-limit guard and the pull-up recovery (joint_guard.hpp).
-#include <ntrailer/joint_guard.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/simulation.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/guard/joint_guard.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // library, with a streaming observer: 8.64 million control instants, nothing stored per instant.
 // After the first 70 s the tracking errors stay bounded and do not drift, nothing is NaN, every
 // status is ok, no joint folds, and the continuous angles (theta_N, theta_a, beta_i) never jump.
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/simulation.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

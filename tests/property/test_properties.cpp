@@ -1,8 +1,8 @@
 // Seeded random property tests, run for float and double (typed tests). The seed is printed
 // with every failure; rerun with NTRAILER_SEED=<seed> to reproduce.
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/scaling.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/scaling.hpp>
 
 #include <gtest/gtest.h>
 

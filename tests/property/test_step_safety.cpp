@@ -3,9 +3,9 @@
 // happened. Unit cases for each known hazard, then a seeded random campaign over millions of
 // states (the seed is printed on failure; NTRAILER_PROPERTY_SEED and NTRAILER_PROPERTY_STATES
 // override it and the count).
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/scaling.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/scaling.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // ||W e|| <= delta, tracking runs bring the position error under 1 cm after the transient
 // (except E3, whose mismatched, overestimated offsets the paper itself reports as degrading the
 // precision), every command respects Eq. 41, and nothing folds.
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

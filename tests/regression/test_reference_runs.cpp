@@ -1,8 +1,8 @@
 // Regression against three closed-loop runs of an independent implementation of the same paper
 // and conventions (tests/regression/data, 12 significant digits): every column, every instant,
 // within 1e-6 (the README's numerical contract; agreement seen is about 1e-10).
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Broken scenario files, each with the exact message it must produce: one line naming the key
 // path, the value and the rule.
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The paper's practical findings (Section 4), reproduced on the software testbed with small
 // sweeps; each test prints its figures. The full-size sweeps are under scenarios/sweeps/.
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/sweep.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/io/sweep.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The sweep: file parsing and its messages, grid order and common random numbers, percentiles,
 // byte-identical results for every thread count, the data-safety rules (no clobbering, stop
 // keeps the finished runs, resume continues to the same bytes).
-#include <ntrailer/output.hpp>
-#include <ntrailer/sweep.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/sweep.hpp>
 
 #include <gtest/gtest.h>
 

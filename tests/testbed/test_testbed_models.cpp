@@ -1,6 +1,6 @@
 // Unit tests of the testbed's real-time kernels: random numbers, sensors, estimator (Eq. 42),
 // wheel drives; float and double where the kernel is templated; no allocation in the loop.
-#include <ntrailer/testbed.hpp>
+#include <ntrailer/testbed/testbed.hpp>
 
 #include <gtest/gtest.h>
 

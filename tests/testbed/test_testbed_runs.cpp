@@ -1,10 +1,10 @@
 // Closed-loop tests of the testbed through scenario files: every model off equals the core bit
 // for bit; seeds; each sensor, the estimator, the drives and the r/b model errors act as
 // documented; bad testbed sections are refused with the field path.
-#include <ntrailer/output.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
-#include <ntrailer/testbed.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/testbed/testbed.hpp>
 
 #include <gtest/gtest.h>
 

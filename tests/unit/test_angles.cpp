@@ -1,5 +1,5 @@
 // The paper's F (Eq. 16) and the discrete Atan2c branch rule (Eq. 27).
-#include <ntrailer/types.hpp>
+#include <ntrailer/core/types.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,6 @@
 // The cascaded controller as a whole: Eq. 20-22 through step(), statuses and safe commands.
-#include <ntrailer/cascade.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // The plugin-shaped interface: its life cycle (configure, activate, set_plan, commands, progress,
 // goal, reset, deactivate, cleanup), its parameter errors with exact messages, its safe answers
 // to bad inputs, and a real-time step that allocates nothing.
-#include <ntrailer/controller_interface.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/path_follower.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/path/controller_interface.hpp>
+#include <ntrailer/path/path_follower.hpp>
 
 #include <gtest/gtest.h>
 

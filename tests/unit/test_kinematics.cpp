@@ -1,6 +1,6 @@
 // Joint matrices (Eq. 8-9), propagation (Eq. 11-12), the state derivative (Eq. 10), RK4 and the
 // segment geometry, on cases whose answer follows from the mechanism itself.
-#include <ntrailer/kinematics.hpp>
+#include <ntrailer/core/kinematics.hpp>
 
 #include <gtest/gtest.h>
 #include <Eigen/LU>

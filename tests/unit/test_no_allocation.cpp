@@ -22,10 +22,10 @@ long eigen_violations = 0;  // failed eigen_asserts (a disallowed malloc among t
     if (!(x) && guard::armed) ++guard::eigen_violations; \
   } while (false)
 
-#include <ntrailer/cascade.hpp>
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/reference.hpp>
-#include <ntrailer/vehicle.hpp>
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/vehicle.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <gtest/gtest.h>
 
@@ -221,7 +221,7 @@ TYPED_TEST(NoAllocation, TrackingStepAndNonFiniteInputs) {
   EXPECT_EQ(out.status, ControlStatus::invalid_input);
 }
 
-// The posture estimator (include/ntrailer/estimation.hpp, being built in parallel) belongs
+// The posture estimator (include/ntrailer/core/estimation.hpp, being built in parallel) belongs
 // here: a TYPED_TEST that constructs it outside the guard and calls its update step inside
 // EXPECT_NO_ALLOCATION, over the same Configs.
 

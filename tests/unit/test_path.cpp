@@ -1,9 +1,9 @@
 // Waypoint paths: bad waypoint lists with their exact messages, cusp handling, the speed profile's
 // limits (on the reference and in closed loop), the steady turn, and the example scenarios.
-#include <ntrailer/kinematics.hpp>
-#include <ntrailer/path.hpp>
-#include <ntrailer/run.hpp>
-#include <ntrailer/scenario.hpp>
+#include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+#include <ntrailer/path/path.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The library side of `ntrailer plot`: the renderer's command line, the run directory check and
 // the spawn (no shell: an argument with a space arrives whole; the exit status comes back).
-#include <ntrailer/plotting.hpp>
+#include <ntrailer/io/plotting.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

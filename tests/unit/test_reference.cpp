@@ -1,6 +1,6 @@
 // Reference trajectories: closed-form derivatives against finite differences, continuity of
 // theta_r, and the unicycle velocities (Eq. 15).
-#include <ntrailer/reference.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Reference kinds: derivatives against finite differences, C2 continuity at spline knots, the
 // smoothing spline's limits, admissibility of the unicycle-driven kind, and sampling without
 // allocation.
-#include <ntrailer/path.hpp>
-#include <ntrailer/reference.hpp>
+#include <ntrailer/path/path.hpp>
+#include <ntrailer/reference/reference.hpp>
 
 #include <gtest/gtest.h>
 

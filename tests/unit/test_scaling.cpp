@@ -1,5 +1,5 @@
 // Wheel speeds (Eq. 37) and the velocity scaling (Eq. 38-40).
-#include <ntrailer/scaling.hpp>
+#include <ntrailer/core/scaling.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The VFO outer loop (Eq. 23-32), worked by hand, and the stop rule (Eq. 43).
-#include <ntrailer/vfo.hpp>
+#include <ntrailer/core/vfo.hpp>
 
 #include <gtest/gtest.h>
 

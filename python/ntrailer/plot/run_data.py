@@ -1,5 +1,5 @@
 """Reading a run directory: ``trajectory.csv`` and ``summary.json`` as written by
-``ntrailer simulate`` (columns listed in include/ntrailer/run.hpp).
+``ntrailer simulate`` (columns listed in include/ntrailer/io/run.hpp).
 
 Angles are continuous (not wrapped) as the library logs them; lengths in m, time in s.
 """

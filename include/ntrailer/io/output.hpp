@@ -1,0 +1,43 @@
+// The files a run writes: DIR/trajectory.csv and DIR/summary.json. Each is written under a
+// temporary name in DIR and renamed when complete, so a reader never sees half a file.
+#pragma once
+
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
+
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+namespace ntrailer {
+
+/// An output that cannot be written (permissions, disk full, would clobber a previous run).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// trajectory.csv: a header line, then one line per control instant; numbers in their shortest
+/// round-trip form (at least 12 significant digits, bit-exact when read back).
+void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table);
+
+/// The text write_trajectory_csv() writes, built in one pre-sized string.
+std::string trajectory_csv(const TrajectoryTable& table);
+
+/// summary.json: the summary, plus the scenario's vehicle, controller and reference so that the
+/// run directory is self-describing (the plotting tools need nothing else).
+std::string summary_json(const Scenario& scenario, const RunSummary& summary);
+
+/// The joint guard's parameters as the JSON object of a scenario's controller.joint_guard (what
+/// summary.json echoes for a run with joint limits).
+std::string joint_guard_json(const JointGuardParams<double>& guard);
+
+/// Writes trajectory.csv and summary.json into `dir` (created if missing). Refuses, with an
+/// OutputError and nothing touched, to replace the files of an earlier run unless `overwrite`.
+void write_run(const std::string& dir, const Scenario& scenario, const RunResult& result,
+               bool overwrite);
+
+/// Writes `text` to `path` through a temporary file in the same directory and a rename.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace ntrailer

@@ -1,0 +1,126 @@
+// Running a scenario: the closed loop in double precision, its log as a table of named columns
+// (what trajectory.csv holds) and its summary (what summary.json holds).
+#pragma once
+
+#include <ntrailer/core/status.hpp>
+#include <ntrailer/guard/joint_guard.hpp>
+#include <ntrailer/io/scenario.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// The log of a run: one row per control instant, columns by name, row-major values.
+/// Columns, in order (N trailers):
+///   t, beta_1..beta_N, theta_N, x_N, y_N, omega_0, v_0, e_theta, e_x, e_y,
+///   theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
+///   We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
+///   i = 0 (tractor) .. N-1;
+///   and, when the vehicle has joint limits, k_g (the joint guard's factor);
+/// plus `status` per row (a ControlStatus, kept apart since it is not a number) and, with joint
+/// limits, `mode` per row (a GuardMode).
+struct TrajectoryTable {
+  std::vector<std::string> columns;
+  std::vector<double> values;  ///< rows() x columns.size(), row-major
+  std::vector<ControlStatus> status;
+  std::vector<GuardMode> mode;  ///< empty without joint limits
+
+  std::size_t rows() const noexcept { return status.size(); }
+  /// Index of a column, or -1.
+  int column(const std::string& name) const noexcept;
+  double at(std::size_t row, int col) const noexcept { return values[row * columns.size() + col]; }
+  /// A whole column, copied.
+  std::vector<double> column_values(const std::string& name) const;
+};
+
+/// What a path run adds to its summary (controller.task: path).
+struct PathRunSummary {
+  int segments{0};
+  int cusps_passed{0};
+  int cusp_timeouts{0};  ///< cusps left after settle_timeout without reaching delta
+  bool goal_reached{false};
+  std::optional<double> goal_time;           ///< [s]
+  double length{0};                          ///< of the path [m]
+  double planned_duration{0};                ///< sum of the segments' durations, no settling [s]
+  double max_reference_speed{0};             ///< max |v_Nr| [m/s]
+  double max_abs_v_N{0};                     ///< max |v_N| of the last trailer [m/s]
+  std::size_t tracking_samples{0};           ///< instants in the tracking mode
+  double rms_tracking_error{0};              ///< RMS ||e*|| over the tracking instants [m]
+  double max_tracking_error{0};              ///< max ||e*|| over the tracking instants [m]
+  double rms_tracking_orientation_error{0};  ///< RMS e_theta over the tracking instants [rad]
+  std::vector<double> end_errors;            ///< ||e*|| when each segment's set-point was left [m]
+};
+
+/// What a user asks first about a run (summary.json). Definitions in the README.
+struct RunSummary {
+  std::string name;
+  Task task{Task::set_point};
+  double sigma{-1};
+  int trailers{0};
+  std::size_t samples{0};
+  double duration{0};
+  bool converged{false};
+  std::optional<double> convergence_time;  ///< [s]
+  double final_error_norm{0};              ///< ||W e|| at the end
+  Vec3<double> final_error{Vec3<double>::Zero()};
+  std::vector<double> max_abs_beta;  ///< per joint [rad]
+  double folding_angle{0};
+  bool folded{false};
+  std::vector<int> folded_joints;  ///< 1-based
+  double max_abs_omega_0{0}, max_abs_v_0{0}, max_abs_wheel_speed{0};
+  double omega_0_max{0}, v_0_max{0}, max_wheel_speed{0};  ///< Eq. 41 (+inf without a limit)
+  double saturation_fraction{0};
+  int tractor_reversals{0};
+  /// Total variation of omega_0 per second, sum_k |omega_0(t_k) - omega_0(t_(k-1))| / duration
+  /// [rad/s^2]: how much the tractor's turning command oscillates.
+  double omega_0_variation{0};
+  /// Testbed only: RMS and max of the outer loop's feedback error (estimate - truth) over all
+  /// instants: position [m], orientation [rad].
+  std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error,
+      max_estimation_position_error;
+  /// Testbed only: RMS over all instants of omega_0 - omega_0', where omega_0' is what the same
+  /// controller (own theta_a memory) commands at the same state from the true posture: the part
+  /// of the turning command caused by the feedback error [rad/s]; after scaling (what reaches
+  /// the wheels) and before it (u_0c, Eq. 20: shows the amplification of Eq. 9 unclipped).
+  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
+  // tracking only
+  std::optional<double> settling_time;
+  std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
+  double path_length{0};  ///< length of the guidance point's path [m]
+  // joint limits (when the vehicle has them)
+  bool joint_limited{false};
+  std::size_t joint_limit_violations{0};  ///< instants with some |beta_i| > beta_i,max
+  double max_joint_limit_ratio{0};        ///< max over time and joints of |beta_i| / beta_i,max
+  double guard_active_fraction{0};        ///< share of instants with k_g < 1
+  int pull_ups{0}, pull_up_timeouts{0};
+  // instants per status
+  std::size_t status_counts[4]{0, 0, 0, 0};
+  std::vector<double> final_state;     ///< q at the end
+  std::optional<PathRunSummary> path;  ///< path runs only
+};
+
+/// A whole run.
+struct RunResult {
+  TrajectoryTable trajectory;
+  RunSummary summary;
+};
+
+/// Minimum |v_0| [m/s] for an instant to count in tractor_reversals.
+inline constexpr double kReversalSpeedThreshold = 1e-4;
+
+/// Runs a scenario in closed loop: perfect sensing and ideal actuators unless the scenario turns
+/// testbed models on (then simulate_testbed, testbed.hpp, and the trajectory gains the columns
+/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision,
+/// e_theta_true, e_x_true, e_y_true). e_* and We_norm are then what the controller saw; the
+/// summary's convergence and final errors use the true error.
+RunResult run_scenario(const Scenario& scenario);
+
+/// Runs a path scenario (scenario.path set) with a PathFollower; run_scenario calls it. Its table
+/// has the columns of any run plus, before status: segment (0-based), settling (1 while holding
+/// a cusp's or the goal's set-point, else 0), sigma (the strategy in use), s_r (reference arc
+/// length behind [m]), tractor_guided (1 on pulling segments, where the tractor is guided).
+RunResult run_path_scenario(const Scenario& scenario);
+
+}  // namespace ntrailer

@@ -1,0 +1,131 @@
+// Scenario files: a vehicle, a controller, a reference, an initial configuration and the timing
+// of a closed-loop run (YAML; JSON files read too). Loading validates everything: a bad file
+// throws ScenarioError whose what() is one line "key.path: rule (got value)".
+#pragma once
+
+#include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/core/vehicle.hpp>
+#include <ntrailer/guard/joint_guard.hpp>
+#include <ntrailer/path/path_follower.hpp>
+#include <ntrailer/reference/reference.hpp>
+#include <ntrailer/testbed/testbed.hpp>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// `s` with every control character (newlines, tabs, ESC, DEL) replaced by '?', so that a
+/// message quoting keys, values, file names or parser text stays one printable line.
+inline std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
+/// A scenario that cannot be used. what() = "<key path>: <rule> (got <value>)", or
+/// "<file>: <reason>" for a file that cannot be read or parsed; always one line, whatever the
+/// scenario quotes (the constructor passes the message through one_line).
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(const std::string& what) : std::runtime_error(one_line(what)) {}
+};
+
+/// Options of the run's summary (section `summary:`, all optional).
+struct SummaryOptions {
+  /// A joint is folded when |beta_i| exceeds this [rad] (default pi/2).
+  double folding_angle{Constants<double>::pi() / 2};
+  /// Tracking: RMS errors are taken over t >= settling_time [s] (default: half the duration).
+  std::optional<double> settling_time;
+  /// Tracking: converged once the position error stays <= this [m] (default 0.01).
+  double tracking_tolerance{0.01};
+  /// Tracking: w of W in final_error_norm (default sqrt(0.001), the paper's set-point value).
+  double w{0.0316227766016838};
+};
+
+/// Limits that keep loading and running a scenario within bounded time and memory.
+inline constexpr std::size_t kMaxScenarioBytes = 1u << 20;  ///< file size [bytes]
+inline constexpr int kMaxScenarioDepth = 32;                ///< nesting of mappings and lists
+inline constexpr int kMaxScenarioTrailers = 1000;           ///< N
+/// Logged values (instants x columns) that run_scenario may hold in memory (~400 MB).
+inline constexpr double kMaxTrajectoryValues = 5e7;
+/// RK4 steps of a run (control periods x substeps).
+inline constexpr double kMaxIntegrationSteps = 1e9;
+/// A waypoint path to follow (controller.task: path, reference.path): the follower's parameters
+/// and the plan, built and checked at load time with the controller's model.
+struct PathScenario {
+  PathFollowerParams follower;
+  PathPlan<double> plan;
+};
+
+/// A complete, validated scenario (double precision, N given at run time).
+struct Scenario {
+  std::string name;
+  std::string description;
+  TractorParams<double> tractor;
+  std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
+  ControllerParams<double> controller;
+  /// The controller's model; empty means "the true value". Sizes N when given.
+  std::vector<double> model_lengths;
+  std::vector<double> model_hitch_offsets;
+  /// The controller's r and b (keys controller.wheel_radius, controller.wheel_base) [m]; empty
+  /// means the true value.
+  std::optional<double> model_wheel_radius, model_wheel_base;
+  Reference<double> reference;
+  /// Set for controller.task: path; then `reference` holds the goal as a set-point.
+  std::optional<PathScenario> path;
+  std::vector<double> initial_beta;  ///< beta_1..beta_N at t = 0 [rad]
+  Posture<double> initial_posture;   ///< theta_N, x_N, y_N at t = 0
+  SimulationParams<double> simulation;
+  SummaryOptions summary;
+  /// The joint-limit guard and pull-up (`controller.joint_guard`); used when any trailer has a
+  /// `joint_limit`.
+  JointGuardParams<double> joint_guard;
+  /// What the file asks for that the paper advises against, without being wrong: tuning outside
+  /// Remark 2, sigma != -sgn(L_hi) (Eq. 36), heterogeneous hitching (Remark 3), epsilon not
+  /// below the reference speed (Eq. 34). Each is "<key path>: <what it means>", one line.
+  std::vector<std::string> warnings;
+  /// Sensors, estimator, actuators and the noise seed (sections sensors:, estimation:,
+  /// actuators:, key seed:); all off by default.
+  TestbedParams<double> testbed;
+
+  int trailer_count() const noexcept { return int(trailers.size()); }
+  /// Whether any trailer has a joint limit (the run then uses the guarded controller).
+  bool has_joint_limits() const noexcept;
+  /// The true vehicle.
+  Vehicle<double> vehicle() const;
+  /// The controller's model: the true vehicle with the model's lengths, offsets, r and b.
+  Vehicle<double> controller_model() const;
+  /// The initial configuration q(0) = [beta, theta_N, x_N, y_N].
+  StateVector<double, kDynamic> initial_state() const;
+};
+
+/// Parses and validates a scenario from YAML text; `source` names it in messages that are not
+/// about a key (e.g. a YAML syntax error); `default_name` (else `source`) is its name when the
+/// file gives none.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source = "scenario",
+                        const std::string& default_name = "");
+
+/// Loads a scenario file (see parse_scenario).
+Scenario load_scenario_file(const std::string& path);
+
+/// A scenario compiled into the library (the paper's experiments).
+struct BuiltinScenario {
+  const char* name;         ///< e.g. "e4"
+  const char* description;  ///< one line
+  const char* yaml;         ///< the file's text, as under scenarios/
+};
+
+/// All built-in scenarios, in a stable order.
+const std::vector<BuiltinScenario>& builtin_scenarios();
+
+/// The built-in scenario of that name, or nullptr.
+const BuiltinScenario* find_builtin_scenario(const std::string& name);
+
+/// A built-in name ("e4") or else a file path.
+Scenario load_scenario(const std::string& name_or_path);
+
+}  // namespace ntrailer

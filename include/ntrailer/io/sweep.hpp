@@ -1,0 +1,130 @@
+// Monte Carlo and grid sweeps: one base scenario run many times over a grid of parameter values
+// and/or random draws (initial configurations, any scenario parameter, noise seeds), in
+// parallel, with one CSV row of summary metrics per run and an aggregate. Results do not depend
+// on the number of threads: run i is a pure function of the sweep file and i.
+//
+// Data safety: every file is written under a temporary name and renamed; an earlier sweep's
+// results are never replaced without `force`; a stop request (Ctrl-C, SIGTERM) keeps the finished
+// runs and marks the result incomplete; `resume` continues an incomplete sweep.
+#pragma once
+
+#include <ntrailer/io/scenario.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ntrailer {
+
+/// A sweep file that cannot be used: "<key path>: <rule> (got <value>)", always one line.
+class SweepError : public std::runtime_error {
+ public:
+  explicit SweepError(const std::string& what) : std::runtime_error(one_line(what)) {}
+};
+
+/// One grid axis: every value (YAML text: a number, a list...) set at every path.
+struct SweepAxis {
+  std::vector<std::string> paths;   ///< scenario key paths, e.g. "vehicle.trailers[*].hitch_offset"
+  std::vector<std::string> values;  ///< YAML text of each value
+};
+
+/// One random parameter, drawn per draw index.
+struct SweepDraw {
+  enum class Kind { uniform, normal, integer };
+  std::string path;  ///< a scenario key path; "[*]" draws each element on its own
+  Kind kind{Kind::uniform};
+  double a{0}, b{1};  ///< uniform/integer: [a, b]; normal: mean a, std. dev. b
+};
+
+/// A parsed sweep file.
+struct SweepPlan {
+  std::string name;
+  std::string source;     ///< the sweep file
+  std::string base;       ///< the base scenario as named in the file
+  std::string base_text;  ///< its YAML text
+  std::vector<SweepAxis> grid;
+  std::vector<SweepDraw> draws;  ///< "[*]" expanded to one draw per element
+  long draws_per_point{1};       ///< runs per grid point
+  std::uint64_t seed{0};
+  bool seed_swept{false};   ///< the file sets "seed" itself (else one per draw index)
+  std::string fingerprint;  ///< hash of the sweep and base texts (resume checks it)
+
+  long grid_points() const noexcept;
+  long total_runs() const noexcept { return grid_points() * draws_per_point; }
+  /// Names of the varied-parameter columns of runs.csv, in order.
+  std::vector<std::string> parameter_columns() const;
+};
+
+/// Parses a sweep (YAML). `directory` resolves a relative `base:` path.
+SweepPlan parse_sweep(const std::string& text, const std::string& source,
+                      const std::string& directory = ".");
+/// Loads a sweep file.
+SweepPlan load_sweep_file(const std::string& path);
+
+/// Run `run` of the plan: the scenario and the varied values (parameter_columns() order).
+/// Throws ScenarioError when the values make the scenario invalid.
+Scenario sweep_scenario(const SweepPlan& plan, long run,
+                        std::vector<std::string>* values = nullptr);
+
+/// One CSV row: the run's identity, its varied values and its summary metrics.
+struct SweepRow {
+  long run{0}, group{0}, draw{0};
+  std::uint64_t seed{0};
+  std::vector<std::string> values;
+  std::string error;  ///< non-empty: the run's scenario was invalid (no metrics)
+  bool converged{false}, folded{false}, success{false};
+  std::optional<double> convergence_time;
+  double final_error_norm{0}, final_e_theta{0}, final_e_x{0}, final_e_y{0};
+  double max_abs_beta{0}, saturation_fraction{0}, max_abs_omega_0{0}, omega_0_variation{0};
+  int tractor_reversals{0};
+  long failed_steps{0};  ///< instants with status invalid_input or numerical_failure
+  std::optional<double> rms_position_error;  ///< tracking
+  std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error;
+  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
+};
+
+/// Runs run `run` of the plan (never throws for an invalid drawn scenario: see SweepRow::error).
+SweepRow run_sweep_run(const SweepPlan& plan, long run);
+
+/// runs.csv's header and one row's text (numbers round-trip exactly).
+std::string sweep_csv_header(const SweepPlan& plan);
+std::string sweep_csv_row(const SweepRow& row);
+
+/// aggregate.json for the finished rows (sorted by run): overall and per grid point.
+std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepRow>& rows,
+                                 bool complete);
+
+struct SweepOptions {
+  int jobs{0};                             ///< threads; 0: all cores
+  bool force{false};                       ///< replace an earlier sweep's results
+  bool resume{false};                      ///< continue an incomplete sweep in the same directory
+  double checkpoint_seconds{10};           ///< finished runs are written at least this often
+  const std::atomic<bool>* stop{nullptr};  ///< set (e.g. by a signal handler) to stop early
+  /// Called from the calling thread about 5 times a second: runs done (this sweep, resumed
+  /// included), total, seconds since start.
+  std::function<void(long, long, double)> progress;
+};
+
+struct SweepReport {
+  long total{0}, finished{0}, resumed{0};
+  bool complete{false};
+  int jobs{0};
+  double seconds{0};  ///< wall time of this call
+  long ran{0};        ///< runs computed by this call
+};
+
+/// Runs the sweep into `dir`: runs.csv, aggregate.json, sweep.yaml (the file, for the record)
+/// and timing.json. Throws OutputError (see output.hpp) for an output that must not be
+/// replaced or cannot be written, SweepError for a resume that does not match.
+SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, const std::string& dir,
+                      const SweepOptions& options);
+
+/// The p-th percentile (p in [0, 100]) with linear interpolation between order statistics
+/// (NumPy's default); `v` need not be sorted; empty gives NaN.
+double percentile(std::vector<double> v, double p);
+
+}  // namespace ntrailer

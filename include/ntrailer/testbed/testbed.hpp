@@ -1,0 +1,202 @@
+// The closed loop of the paper's testbed (Section 4, Fig. 7) in software: the true vehicle, the
+// sensors (camera, joint encoders, last-trailer wheel encoders), the posture estimator (Eq. 42),
+// the cascaded controller and the wheel drives, each model optional. The outer loop gets the
+// estimate, the inner loop the measured joint angles. With every model off the loop performs
+// exactly the operations of simulate_closed_loop (simulation.hpp), so its results are equal bit
+// for bit. Header-only and allocation-free after setup.
+#pragma once
+
+#include <ntrailer/core/estimation.hpp>
+#include <ntrailer/core/simulation.hpp>
+#include <ntrailer/reference/reference.hpp>
+#include <ntrailer/testbed/actuators.hpp>
+#include <ntrailer/testbed/random.hpp>
+#include <ntrailer/testbed/sensors.hpp>
+
+#include <cstdint>
+
+namespace ntrailer {
+
+/// Every testbed model of a run, each off by default.
+template <typename Scalar, int N = kDynamic>
+struct TestbedParams {
+  VisionParams<Scalar> vision;
+  JointEncoderParams<Scalar> joint_encoders;
+  /// Per-joint encoder offsets [rad] added to joint_encoders.offset (dim N, or 0: none).
+  JointVector<Scalar, N> joint_offsets{JointVector<Scalar, N>::Zero(N == kDynamic ? 0 : N)};
+  WheelEncoderParams<Scalar> wheel_encoders;
+  EstimatorParams<Scalar> estimator;
+  ActuatorParams<Scalar> actuators;
+  /// Seed of every noise source (each draws from its own sub-stream, random.hpp).
+  std::uint64_t seed{0};
+
+  bool any_enabled() const noexcept {
+    return vision.enabled || joint_encoders.enabled || wheel_encoders.enabled ||
+           estimator.enabled || actuators.enabled;
+  }
+};
+
+/// Checks every enabled model, and that MbE has its wheel encoders.
+template <typename Scalar, int N>
+CheckResult check_testbed(const TestbedParams<Scalar, N>& tb, Scalar control_period) noexcept {
+  if (tb.vision.enabled)
+    if (CheckResult c = check_vision(tb.vision, control_period); !c) return c;
+  if (tb.joint_encoders.enabled)
+    if (CheckResult c = check_joint_encoders(tb.joint_encoders); !c) return c;
+  if (tb.wheel_encoders.enabled)
+    if (CheckResult c = check_wheel_encoders(tb.wheel_encoders); !c) return c;
+  if (tb.estimator.enabled) {
+    if (CheckResult c = check_estimator(tb.estimator); !c) return c;
+    if (tb.estimator.source == OdometrySource::measurement && !tb.wheel_encoders.enabled)
+      return CheckResult::fail("estimation", -1, "odometry", 1, "mbe needs sensors.wheel_encoders");
+  }
+  if (tb.actuators.enabled)
+    if (CheckResult c = check_actuators(tb.actuators); !c) return c;
+  return CheckResult::pass();
+}
+
+/// What the observer sees besides the SimulationSample.
+template <typename Scalar, int N>
+struct TestbedSample {
+  const SimulationSample<Scalar, N>& base;
+  Posture<Scalar> feedback;                     ///< the posture the outer loop got (estimate)
+  const JointVector<Scalar, N>& beta_measured;  ///< what the inner loop got [rad]
+  WheelSpeeds<Scalar> wheels_actual;            ///< actual wheel speeds at t_k [rad/s]
+  Velocity<Scalar> tractor_velocity;            ///< actual u_0 at t_k [rad/s, m/s]
+  bool vision_delivered;                        ///< a camera frame arrived at this instant
+};
+
+/// Runs the testbed loop from q (in place) and calls observe(const TestbedSample&) at every
+/// control instant. `plant` is the true vehicle; the controller holds its own model (lengths,
+/// offsets, r, b), which PbE uses too. `Controller` is a CascadedVfoController, a
+/// JointLimitedController (fed the estimate and the measured joints) or anything with the same
+/// step() and model().
+template <typename Scalar, int N, typename Controller, typename Observer>
+void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
+                      ReferenceSampler<Scalar>& reference, const SimulationParams<Scalar>& sim,
+                      const TestbedParams<Scalar, N>& tb, StateVector<Scalar, N>& q,
+                      Observer&& observe) noexcept {
+  using Joints = JointVector<Scalar, N>;
+  const int n = plant.trailer_count();
+  const long periods = sim.periods();
+  const Scalar T_p = sim.control_period;
+  const Scalar h = T_p / Scalar(sim.substeps);
+  const Vehicle<Scalar, N>& model = controller.model();
+  const TractorParams<Scalar>& true_tractor = plant.tractor();
+  const TractorParams<Scalar>& model_tractor = model.tractor();
+  // Commands pass through wheel speeds only when that changes something: drives, or a
+  // controller whose r or b differs from the true one.
+  const bool wheel_path = tb.actuators.enabled ||
+                          model_tractor.wheel_radius != true_tractor.wheel_radius ||
+                          model_tractor.wheel_base != true_tractor.wheel_base;
+
+  Rk4Workspace<Scalar, N> work(n);
+  Random vision_noise(tb.seed, std::uint64_t(RandomStream::vision_noise));
+  Random dropout(tb.seed, std::uint64_t(RandomStream::vision_dropout));
+  Random joint_noise(tb.seed, std::uint64_t(RandomStream::joint_encoders));
+  PostureEstimator<Scalar> estimator(tb.estimator);
+  WheelDrives<Scalar> drives(tb.actuators);
+  const int delay = tb.vision.enabled ? vision_delay_steps(tb.vision, T_p) : 0;
+
+  Joints beta_m(n), beta_m_prev(n);
+  Velocity<Scalar> command_prev = Velocity<Scalar>::Zero();
+  Scalar wheel_angle_r = 0, wheel_angle_l = 0;
+  long long count_r = 0, count_l = 0;
+  bool pending = false;
+  long pending_k = 0;
+  Posture<Scalar> pending_frame{}, held_frame{};
+
+  for (long k = 0; k <= periods; ++k) {
+    const Scalar t = Scalar(k) * T_p;
+    const ReferenceSample<Scalar> ref = reference.sample(t);
+    const Posture<Scalar> truth{q[n], q[n + 1], q[n + 2]};
+
+    // Joint encoders: what the inner loop (and PbE) gets.
+    if (tb.joint_encoders.enabled)
+      measure_joints(tb.joint_encoders, q.head(n), tb.joint_offsets, joint_noise, beta_m);
+    else
+      beta_m = q.head(n);
+
+    // Proprioceptive prediction from instant k-1 to k (Section 4.2).
+    if (tb.estimator.enabled) {
+      if (k == 0) {
+        const Posture<Scalar>& e0 = tb.estimator.initial_error;
+        estimator.reset({truth.theta + e0.theta, truth.x + e0.x, truth.y + e0.y});
+      } else {
+        Velocity<Scalar> u_tilde;
+        if (tb.estimator.source == OdometrySource::prediction) {
+          u_tilde = predicted_last_trailer_velocity(model, beta_m_prev, command_prev);
+        } else {
+          const long long cr = encoder_count(tb.wheel_encoders, wheel_angle_r);
+          const long long cl = encoder_count(tb.wheel_encoders, wheel_angle_l);
+          u_tilde = wheel_odometry(tb.wheel_encoders, cr - count_r, cl - count_l, T_p);
+          count_r = cr;
+          count_l = cl;
+        }
+        estimator.predict(u_tilde, T_p);
+      }
+    }
+    if (k == 0) held_frame = truth;
+
+    // Camera: capture every T_d, deliver `delay` periods later, fuse by Eq. 42.
+    bool delivered = false;
+    if (tb.vision.enabled) {
+      if (k % tb.vision.period_steps == 0) {
+        const Posture<Scalar> frame = measure_vision(tb.vision, truth, vision_noise);
+        const bool lost = tb.vision.dropout_probability > 0 &&
+                          dropout.bernoulli(double(tb.vision.dropout_probability));
+        if (!lost) {
+          pending = true;
+          pending_k = k + delay;
+          pending_frame = frame;
+        }
+      }
+      if (pending && pending_k == k) {
+        pending = false;
+        delivered = true;
+        if (tb.estimator.enabled)
+          estimator.fuse(pending_frame);
+        else  // raw camera feedback, held; its angle kept on a continuous branch
+          held_frame = {nearest_branch(pending_frame.theta, held_frame.theta), pending_frame.x,
+                        pending_frame.y};
+      }
+    }
+    const Posture<Scalar> feedback =
+        tb.estimator.enabled ? estimator.estimate() : (tb.vision.enabled ? held_frame : truth);
+
+    const ControlOutput<Scalar> control = controller.step(ref, feedback, beta_m);
+    const WheelSpeeds<Scalar> wheels_now = tb.actuators.enabled ? drives.speeds() : control.wheels;
+    const Velocity<Scalar> u0_now =
+        wheel_path ? tractor_velocity(true_tractor, wheels_now) : control.command;
+    const Velocity<Scalar> u_N = propagate_from_tractor(plant, q.head(n), u0_now);
+    observe(TestbedSample<Scalar, N>{SimulationSample<Scalar, N>{k, t, q, ref, control, u_N},
+                                     feedback, beta_m, wheels_now, u0_now, delivered});
+    if (k == periods) break;
+
+    for (int s = 0; s < sim.substeps; ++s) {
+      Velocity<Scalar> u0 = control.command;
+      if (tb.actuators.enabled)
+        u0 = tractor_velocity(true_tractor, drives.advance(control.wheels, h));
+      else if (wheel_path)
+        u0 = tractor_velocity(true_tractor, control.wheels);
+      if (tb.wheel_encoders.enabled) {
+        // The last trailer's wheel angles: v_N by the trapezoidal rule over the substep, the
+        // turn exactly from theta_N; r_N phi_R,L' = v_N +- omega_N track / 2.
+        const Scalar v_before = propagate_from_tractor(plant, q.head(n), u0)[1];
+        const Scalar theta_before = q[n];
+        rk4_step(plant, q, u0, h, work);
+        const Scalar v_after = propagate_from_tractor(plant, q.head(n), u0)[1];
+        const Scalar ds = h * (v_before + v_after) / Scalar(2);
+        const Scalar dturn = (q[n] - theta_before) * tb.wheel_encoders.track / Scalar(2);
+        wheel_angle_r += (ds + dturn) / tb.wheel_encoders.wheel_radius;
+        wheel_angle_l += (ds - dturn) / tb.wheel_encoders.wheel_radius;
+      } else {
+        rk4_step(plant, q, u0, h, work);
+      }
+    }
+    beta_m_prev = beta_m;
+    command_prev = control.command;
+  }
+}
+
+}  // namespace ntrailer

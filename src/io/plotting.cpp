@@ -1,0 +1,125 @@
+#include <ntrailer/io/plotting.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+extern char** environ;
+
+// Fixed at configure time (src/CMake: target_compile_definitions of plotting.cpp).
+#ifndef NTRAILER_PLOT_PYTHON
+#define NTRAILER_PLOT_PYTHON "/usr/bin/python3"
+#endif
+#ifndef NTRAILER_PYTHON_SOURCE_DIR
+#define NTRAILER_PYTHON_SOURCE_DIR ""
+#endif
+#ifndef NTRAILER_PYTHON_INSTALL_DIR
+#define NTRAILER_PYTHON_INSTALL_DIR "share/ntrailer/python"
+#endif
+#ifndef NTRAILER_INSTALL_BINDIR
+#define NTRAILER_INSTALL_BINDIR "bin"
+#endif
+
+namespace ntrailer {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool has_package(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "ntrailer" / "plot" / "__main__.py", ec);
+}
+
+}  // namespace
+
+const std::vector<std::string>& plot_formats() {
+  static const std::vector<std::string> formats{"png", "svg", "pdf"};
+  return formats;
+}
+
+Plotter default_plotter() {
+  Plotter p;
+  const char* env = std::getenv("NTRAILER_PYTHON");
+  p.python = env && *env ? env : NTRAILER_PLOT_PYTHON;
+  p.package_dir = NTRAILER_PYTHON_SOURCE_DIR;
+  // Running from an install prefix (PREFIX/bin/ntrailer): that prefix's copy of the package.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path bindir = fs::path(NTRAILER_INSTALL_BINDIR);
+    fs::path prefix = exe.parent_path();
+    for (auto it = bindir.begin(); it != bindir.end(); ++it) prefix = prefix.parent_path();
+    const fs::path installed = prefix / NTRAILER_PYTHON_INSTALL_DIR;
+    if (has_package(installed) && fs::equivalent(exe.parent_path(), prefix / bindir, ec))
+      p.package_dir = installed.string();
+  }
+  return p;
+}
+
+void check_run_dir(const std::string& run_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec))
+    throw RunDirError(run_dir + ": not a run directory (no such directory)");
+  for (const char* f : {"trajectory.csv", "summary.json"})
+    if (!fs::is_regular_file(fs::path(run_dir) / f, ec))
+      throw RunDirError((fs::path(run_dir) / f).string() +
+                        ": missing (run `ntrailer simulate SCENARIO -o DIR` first)");
+}
+
+std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,
+                                      const PlotOptions& options) {
+  const auto& known = plot_formats();
+  std::string formats;
+  for (const std::string& f : options.formats) {
+    if (std::find(known.begin(), known.end(), f) == known.end())
+      throw std::invalid_argument("format '" + f + "': must be one of png, svg, pdf");
+    formats += (formats.empty() ? "" : ",") + f;
+  }
+  if (formats.empty()) throw std::invalid_argument("formats: must list at least one format");
+  std::vector<std::string> argv{plotter.python, "-m",       "ntrailer.plot",
+                                run_dir,        "--format", formats};
+  if (!options.animation) argv.emplace_back("--no-animation");
+  if (options.quiet) argv.emplace_back("--quiet");
+  return argv;
+}
+
+int render_run(const std::string& run_dir, const PlotOptions& options, const Plotter& plotter) {
+  check_run_dir(run_dir);
+  const std::vector<std::string> args = plot_command(plotter, run_dir, options);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+
+  // Our environment, with the package directory first on PYTHONPATH and a file-only backend.
+  std::vector<std::string> env_text;
+  std::string python_path = "PYTHONPATH=" + plotter.package_dir;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string kv = *e;
+    if (kv.rfind("PYTHONPATH=", 0) == 0) {
+      if (kv.size() > 11) python_path += ":" + kv.substr(11);
+    } else if (kv.rfind("MPLBACKEND=", 0) != 0) {
+      env_text.push_back(kv);
+    }
+  }
+  env_text.push_back(python_path);
+  env_text.emplace_back("MPLBACKEND=Agg");
+  std::vector<char*> envp;
+  for (const std::string& kv : env_text) envp.push_back(const_cast<char*>(kv.c_str()));
+  envp.push_back(nullptr);
+
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), envp.data());
+  if (err != 0)
+    throw std::runtime_error("cannot start " + plotter.python + ": " + std::strerror(err));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+}  // namespace ntrailer

@@ -86,6 +86,7 @@ add_library(ntrailer
   src/io/run.cpp
   src/io/run_path.cpp
   src/io/scenario.cpp
+  src/io/scenario_write.cpp
   src/io/sweep.cpp
   src/testbed/testbed_instantiations.cpp
   ${builtin_cpp})

@@ -128,4 +128,14 @@ const BuiltinScenario* find_builtin_scenario(const std::string& name);
 /// A built-in name ("e4") or else a file path.
 Scenario load_scenario(const std::string& name_or_path);
 
+/// The complete, resolved scenario as YAML: every key the schema knows, defaults written out,
+/// data read from files written inline. parse_scenario(scenario_to_yaml(s)) gives a scenario
+/// equal to `s` (same text again, the same bytes when run). What `ntrailer simulate` saves as
+/// DIR/scenario.yaml.
+std::string scenario_to_yaml(const Scenario& scenario);
+
+/// The same tree as scenario_to_yaml, as JSON text (Python's Scenario.to_dict(), summary.json's
+/// echo). Non-finite values (an absent limit) are left out, as in the YAML.
+std::string scenario_to_json(const Scenario& scenario);
+
 }  // namespace ntrailer

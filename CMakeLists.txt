@@ -85,7 +85,11 @@ add_library(ntrailer
   src/path/path_follower.cpp
   src/io/run.cpp
   src/io/run_path.cpp
+  src/io/csv_input.cpp
   src/io/scenario.cpp
+  src/io/scenario_schema.cpp
+  src/io/scenario_warnings.cpp
+  src/io/yaml_reader.cpp
   src/io/scenario_write.cpp
   src/io/sweep.cpp
   src/testbed/testbed_instantiations.cpp

@@ -15,6 +15,7 @@ get_filename_component(root ${PROJECT_SOURCE_DIR} DIRECTORY)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 if(TARGET yaml-cpp::yaml-cpp)
   set(yaml_target yaml-cpp::yaml-cpp)
 else()
@@ -32,10 +33,11 @@ add_custom_command(
           -P ${root}/cmake/embed_scenarios.cmake
   DEPENDS ${scenario_files} ${root}/cmake/embed_scenarios.cmake VERBATIM)
 
-add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/scenario.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
+add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/scenario.cpp ${root}/src/io/scenario_schema.cpp ${root}/src/io/scenario_warnings.cpp ${root}/src/io/yaml_reader.cpp ${root}/src/io/csv_input.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
             ${builtin_cpp})
 target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
-target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target})
+target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target}
+                      nlohmann_json::nlohmann_json)
 target_compile_options(ntrailer_fuzz_scenario PUBLIC ${sanitize} -fsanitize=fuzzer-no-link)
 target_link_options(ntrailer_fuzz_scenario PUBLIC ${sanitize})
 

@@ -28,6 +28,7 @@ ntrailer_add_gtest(test_unit
 ntrailer_add_gtest(test_property property/test_properties.cpp)
 ntrailer_add_gtest(test_paper_scenarios regression/test_paper_scenarios.cpp)
 ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp)
+ntrailer_add_gtest(test_scenario_io io/test_scenario_roundtrip.cpp)
 if(TARGET ntrailer_cli)
   ntrailer_add_gtest(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)

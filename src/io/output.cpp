@@ -33,57 +33,10 @@ nlohmann::json optional_json(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-nlohmann::json reference_json(const Reference<double>& ref) {
-  nlohmann::json j;
-  if (const auto* sp = std::get_if<SetPoint<double>>(&ref)) {
-    j["set_point"] = {{"theta", sp->posture.theta}, {"x", sp->posture.x}, {"y", sp->posture.y}};
-  } else if (const auto* e = std::get_if<EllipseTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "ellipse"}, {"ax", e->ax}, {"ay", e->ay}, {"omega", e->omega},
-                       {"phase", e->phase}, {"cx", e->cx}, {"cy", e->cy}};
-  } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "lissajous"}, {"ax", l->ax}, {"ay", l->ay},
-                       {"wx", l->wx},         {"wy", l->wy}, {"px", l->px},
-                       {"py", l->py},         {"cx", l->cx}, {"cy", l->cy}};
-  } else if (const auto* ln = std::get_if<LineTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "line"},
-                       {"x0", ln->x0},
-                       {"y0", ln->y0},
-                       {"heading", ln->heading},
-                       {"speed", ln->speed}};
-  } else if (const auto* c = std::get_if<CircleTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "circle"},    {"cx", c->cx},       {"cy", c->cy},
-                       {"radius", c->radius}, {"omega", c->omega}, {"phase", c->phase}};
-  } else if (const auto* u = std::get_if<UnicycleTrajectory<double>>(&ref)) {
-    nlohmann::json inputs = nlohmann::json::array();
-    for (std::size_t i = 0; i < u->omega().knot_count(); ++i)
-      inputs.push_back({u->omega().knots()[i], u->omega().values()[i], u->v().values()[i]});
-    j["trajectory"] = {
-        {"type", "unicycle"},
-        {"start", {{"theta", u->start().theta}, {"x", u->start().x}, {"y", u->start().y}}},
-        {"inputs", inputs}};
-  } else if (const auto* m = std::get_if<SampledTrajectory<double>>(&ref)) {
-    j["trajectory"] = {{"type", "samples"},
-                       {"samples", m->sample_count()},
-                       {"start_time", m->start_time()},
-                       {"end_time", m->end_time()},
-                       {"smoothing", m->smoothing()}};
-  } else if (const auto* p = std::get_if<PathTrajectory<double>>(&ref)) {
-    j["trajectory"] = {
-        {"type", "path_segment"}, {"length", p->length()}, {"duration", p->duration()}};
-  }
-  return j;
-}
-
-nlohmann::json path_json(const PathScenario& path, const Vehicle<double>& model) {
+// What a path plan is made of (derived at load time, not part of the scenario): its segments
+// and the guidance of each.
+nlohmann::json plan_json(const PathScenario& path, const Vehicle<double>& model) {
   using nlohmann::json;
-  json wps = json::array();
-  for (const Waypoint<double>& w : path.plan.waypoints) {
-    json x = {{"x", w.x}, {"y", w.y}};
-    if (w.theta) x["theta"] = *w.theta;
-    if (w.time) x["time"] = *w.time;
-    wps.push_back(x);
-  }
-  const PathLimits<double>& l = path.follower.limits;
   json segs = json::array();
   for (const PathSegment<double>& s : path.plan.segments) {
     // The same rule as PathFollower: pulling segments (sigma = sgn(L_hi) for all i) guide the
@@ -101,21 +54,7 @@ nlohmann::json path_json(const PathScenario& path, const Vehicle<double>& model)
                     {"max_curvature", s.max_curvature},
                     {"end", {{"theta", s.end.theta}, {"x", s.end.x}, {"y", s.end.y}}}});
   }
-  return {{"waypoints", wps},
-          {"timed", path.plan.timed},
-          {"limits",
-           {{"max_speed", l.max_speed},
-            {"min_speed", l.min_speed},
-            {"max_acceleration", l.max_acceleration},
-            {"max_lateral_acceleration", number_or_null(l.max_lateral_acceleration)},
-            {"max_curvature", number_or_null(l.max_curvature)},
-            {"wheel_speed_fraction", l.wheel_speed_fraction},
-            {"max_joint_angle", l.max_joint_angle},
-            {"cusp_angle", l.cusp_angle},
-            {"resolution", l.resolution},
-            {"min_spacing", l.min_spacing}}},
-          {"settle_timeout", path.follower.settle_timeout},
-          {"segments", segs}};
+  return {{"timed", path.plan.timed}, {"segments", segs}};
 }
 
 }  // namespace
@@ -152,29 +91,10 @@ void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
   out.write(text.data(), std::streamsize(text.size()));
 }
 
-namespace {
-nlohmann::json guard_json(const JointGuardParams<double>& g) {
-  return {{"guard", g.guard},
-          {"recovery", g.recovery},
-          {"block_factor", g.block_factor},
-          {"block_time", g.block_time},
-          {"release_fraction", g.release_fraction},
-          {"pull_up_speed", g.pull_up_speed},
-          {"max_pull_up_time", g.max_pull_up_time},
-          {"pull_up_alignment", g.pull_up_alignment},
-          {"pull_up_gain", g.pull_up_gain},
-          {"pull_up_turn_fraction", g.pull_up_turn_fraction},
-          {"reserve", g.reserve},
-          {"approach_distance", g.approach_distance},
-          {"approach_offset", g.approach_offset},
-          {"predictive_release", g.predictive_release},
-          {"release_horizon", g.release_horizon},
-          {"release_check_interval", g.release_check_interval}};
-}
-}  // namespace
-
 std::string joint_guard_json(const JointGuardParams<double>& guard) {
-  return guard_json(guard).dump();
+  Scenario sc;
+  sc.joint_guard = guard;
+  return nlohmann::json::parse(scenario_to_json(sc))["controller"]["joint_guard"].dump();
 }
 
 std::string summary_json(const Scenario& sc, const RunSummary& s) {
@@ -244,42 +164,14 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["final_state"] = s.final_state;
   j["warnings"] = sc.warnings;
 
-  json trailers = json::array();
-  for (int i = 0; i < sc.trailer_count(); ++i)
-    trailers.push_back({{"length", sc.trailers[i].length},
-                        {"hitch_offset", sc.trailers[i].hitch_offset},
-                        {"joint_limit", number_or_null(sc.trailers[i].joint_limit)}});
-  j["vehicle"] = {{"tractor",
-                   {{"wheel_radius", sc.tractor.wheel_radius},
-                    {"wheel_base", sc.tractor.wheel_base},
-                    {"max_wheel_speed", number_or_null(sc.tractor.max_wheel_speed)}}},
-                  {"trailers", trailers}};
-  const ControllerParams<double>& c = sc.controller;
-  json ctl = {{"task", j["task"]},
-              {"k_a", c.vfo.k_a},
-              {"k_p", c.vfo.k_p},
-              {"sigma", c.vfo.sigma},
-              {"epsilon", c.vfo.epsilon}};
-  if (!tracking) {
-    ctl["eta"] = c.vfo.eta;
-    ctl["w"] = c.w;
-    ctl["delta"] = c.delta;
-  }
-  if (!sc.model_lengths.empty()) ctl["lengths"] = sc.model_lengths;
-  if (!sc.model_hitch_offsets.empty()) ctl["hitch_offsets"] = sc.model_hitch_offsets;
-  if (sc.has_joint_limits()) ctl["joint_guard"] = guard_json(sc.joint_guard);
-  j["controller"] = ctl;
-  j["reference"] = reference_json(sc.reference);
+  // The whole resolved scenario, as scenario.yaml holds it: the run directory describes itself.
+  const json scenario = json::parse(scenario_to_json(sc));
+  j["scenario"] = scenario;
   if (sc.path && s.path) {
     const PathRunSummary& p = *s.path;
     j["task"] = "path";
-    ctl["task"] = "path";
-    ctl["eta"] = c.vfo.eta;
-    ctl["w"] = c.w;
-    ctl["delta"] = c.delta;
-    j["controller"] = ctl;
-    j["reference"] = {{"path", path_json(*sc.path, sc.controller_model())}};
-    j["path"] = {{"segments", p.segments},
+    j["path"] = {{"plan", plan_json(*sc.path, sc.controller_model())},
+                 {"segments", p.segments},
                  {"cusps_passed", p.cusps_passed},
                  {"cusp_timeouts", p.cusp_timeouts},
                  {"goal_reached", p.goal_reached},

@@ -5,6 +5,8 @@
 #include <ntrailer/testbed/random.hpp>
 #include <ntrailer/version.hpp>
 
+#include "scenario_schema.hpp"
+
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,15 @@
 
 namespace ntrailer {
 namespace fs = std::filesystem;
+
+namespace detail {
+struct SweepData {
+  Scenario base;
+  std::string directory;                      // the sweep file's folder
+  std::vector<std::vector<YAML::Node>> grid;  // per axis, per value
+  mutable PlanCache plans;
+};
+}  // namespace detail
 
 namespace {
 
@@ -98,58 +109,40 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& whe
   return parts;
 }
 
-// Sets `value` at the path below `node`, creating missing mapping keys; indices must exist.
-void set_at(YAML::Node node, const std::vector<PathPart>& parts, std::size_t i,
-            const YAML::Node& value, const std::string& path) {
-  const PathPart& p = parts[i];
-  if (!(node.IsMap() || node.IsNull()))
-    throw ScenarioError(path + ": '" + p.key + "' is below a value that is not a mapping");
-  const bool last = i + 1 == parts.size();
-  if (p.sub == PathPart::none) {
-    if (last) {
-      node[p.key] = YAML::Clone(value);
-      return;
-    }
-    YAML::Node child = node[p.key];
-    if (!child) {
-      node[p.key] = YAML::Node(YAML::NodeType::Map);
-      child = node[p.key];
-    }
-    set_at(child, parts, i + 1, value, path);
-    return;
-  }
-  YAML::Node seq = node[p.key];
-  if (!seq || !seq.IsSequence())
-    throw ScenarioError(path + ": '" + p.key + "' is not a list in the base scenario");
-  std::size_t lo = 0, hi = seq.size();
-  if (p.sub == PathPart::index) {
-    if (p.index_value >= seq.size())
-      throw ScenarioError(path + ": index " + std::to_string(p.index_value) +
-                          " is past the end of '" + p.key + "' (" + std::to_string(seq.size()) +
-                          " entries)");
-    lo = p.index_value;
-    hi = lo + 1;
-  }
-  for (std::size_t k = lo; k < hi; ++k) {
-    if (last) {
-      seq[k] = YAML::Clone(value);
-    } else {
-      set_at(seq[k], parts, i + 1, value, path);
+std::size_t list_size_at(const detail::Tree& root, const std::vector<PathPart>& parts,
+                         std::size_t star, const std::string& where, const std::string& path) {
+  const detail::Tree* n = &root;
+  for (std::size_t i = 0; i <= star; ++i) {
+    if (!n->is_object() || !n->contains(parts[i].key))
+      bad(where, "must name a list of the base scenario", "'" + path + "'");
+    n = &(*n)[parts[i].key];
+    if (i < star && parts[i].sub == PathPart::index) {
+      if (!n->is_array() || parts[i].index_value >= n->size())
+        bad(where, "must name a list of the base scenario", "'" + path + "'");
+      n = &(*n)[parts[i].index_value];
     }
   }
+  if (!n->is_array()) bad(where, "must name a list of the base scenario", "'" + path + "'");
+  return n->size();
 }
 
-std::size_t list_size_at(const YAML::Node& root, const std::vector<PathPart>& parts,
-                         std::size_t star, const std::string& where, const std::string& path) {
-  YAML::Node n = YAML::Clone(root);
-  for (std::size_t i = 0; i <= star; ++i) {
-    if (!n.IsMap() || !n[parts[i].key])
-      bad(where, "must name a list of the base scenario", "'" + path + "'");
-    n = n[parts[i].key];
-    if (i < star && parts[i].sub == PathPart::index) n = n[parts[i].index_value];
+// The edit of one key path as a tree for read_scenario_tree's overlay mode: {a: {b: V}}, with
+// list elements as tagged {index: ...} or {"*": ...} mappings.
+YAML::Node overlay_at(const std::vector<PathPart>& parts, const YAML::Node& value) {
+  YAML::Node node = YAML::Clone(value);
+  for (std::size_t i = parts.size(); i-- > 0;) {
+    const PathPart& p = parts[i];
+    if (p.sub != PathPart::none) {
+      YAML::Node elements(YAML::NodeType::Map);
+      elements.SetTag(detail::kElementsTag);
+      elements[p.sub == PathPart::all ? std::string("*") : std::to_string(p.index_value)] = node;
+      node = elements;
+    }
+    YAML::Node parent(YAML::NodeType::Map);
+    parent[p.key] = node;
+    node = parent;
   }
-  if (!n.IsSequence()) bad(where, "must name a list of the base scenario", "'" + path + "'");
-  return n.size();
+  return node;
 }
 
 std::string csv_field(const std::string& s) {
@@ -270,6 +263,9 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   plan.base = root["base"].Scalar();
   std::string stem = source.substr(source.find_last_of('/') + 1);
   plan.name = root["name"] ? root["name"].as<std::string>() : stem.substr(0, stem.find('.'));
+  auto data = std::make_shared<detail::SweepData>();
+  data->directory = directory;
+  std::string base_file;
   if (const BuiltinScenario* b = find_builtin_scenario(plan.base)) {
     plan.base_text = b->yaml;
   } else {
@@ -280,13 +276,15 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
     std::stringstream ss;
     ss << in.rdbuf();
     plan.base_text = ss.str();
+    base_file = p.string();
   }
-  YAML::Node base_root;
+  // The base is loaded once, its relative files resolved against its own folder.
   try {
-    base_root = YAML::Load(plan.base_text);
-  } catch (const YAML::Exception& e) {
-    bad("base", std::string("is not valid YAML: ") + e.msg, "'" + plan.base + "'");
+    data->base = base_file.empty() ? load_scenario(plan.base) : load_scenario_file(base_file);
+  } catch (const ScenarioError& e) {
+    throw SweepError(source + ": run 0: " + e.what());
   }
+  const detail::Tree base_tree = detail::scenario_tree(data->base);
   if (root["draws"]) {
     const double d = number_at(root["draws"], "draws");
     if (d != std::floor(d) || d < 1 || d > 1e9)
@@ -328,8 +326,13 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
       const YAML::Node v = a["values"];
       if (!v || !v.IsSequence() || v.size() == 0)
         bad(where + ".values", "must be a non-empty list", v ? node_text(v) : "nothing");
-      for (const auto& x : v) axis.values.push_back(node_text(x));
+      std::vector<YAML::Node> nodes;
+      for (const auto& x : v) {
+        axis.values.push_back(node_text(x));
+        nodes.push_back(YAML::Clone(x));
+      }
       plan.grid.push_back(axis);
+      data->grid.push_back(std::move(nodes));
     }
   }
   if (const YAML::Node r = root["random"]) {
@@ -376,7 +379,7 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
         plan.draws.push_back(d);
         continue;
       }
-      const std::size_t count = list_size_at(base_root, parts, star, where + ".path", d.path);
+      const std::size_t count = list_size_at(base_tree, parts, star, where + ".path", d.path);
       for (std::size_t e = 0; e < count; ++e) {
         SweepDraw one = d;
         const std::size_t at = d.path.find("[*]");
@@ -388,6 +391,7 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   if (plan.total_runs() > 100'000'000)
     bad("draws", "the sweep must not exceed 1e8 runs", std::to_string(plan.total_runs()));
   plan.fingerprint = fnv1a_hex(text, plan.base_text);
+  plan.data = data;
   // Run 0 must be a valid scenario: catches wrong paths before any work.
   try {
     sweep_scenario(plan, 0);
@@ -409,7 +413,21 @@ SweepPlan load_sweep_file(const std::string& path) {
 
 Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string>* values) {
   const long group = run / plan.draws_per_point, draw = run % plan.draws_per_point;
-  YAML::Node root = YAML::Load(plan.base_text);
+  const detail::SweepData& data = *plan.data;
+  Scenario sc = data.base;
+  // Each value is a typed edit through the field tables; files it names resolve against the
+  // sweep file's folder.
+  detail::ReadContext edit;
+  edit.overlay = true;
+  edit.base_dir = data.directory;
+  const std::string source = plan.source + " run " + std::to_string(run);
+  auto apply = [&](const std::string& path, const YAML::Node& value) {
+    try {
+      detail::read_scenario_tree(overlay_at(split_path(path, path), value), sc, edit);
+    } catch (const YAML::Exception& e) {
+      throw ScenarioError(source + ": " + path + ": " + one_line(e.msg));
+    }
+  };
   std::vector<std::string> vals;
   // Grid: the last axis varies fastest.
   long rest = group;
@@ -420,10 +438,8 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
     rest /= n;
   }
   for (std::size_t a = 0; a < plan.grid.size(); ++a) {
-    const std::string& text = plan.grid[a].values[pick[a]];
-    const YAML::Node value = YAML::Load(text);
-    for (const std::string& p : plan.grid[a].paths) set_at(root, split_path(p, p), 0, value, p);
-    vals.push_back(text);
+    for (const std::string& p : plan.grid[a].paths) apply(p, data.grid[a][pick[a]]);
+    vals.push_back(plan.grid[a].values[pick[a]]);
   }
   // Random draws: the same draw index gives the same values at every grid point.
   Random rng(plan.seed, std::uint64_t(draw));
@@ -441,18 +457,15 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
         break;
     }
     const std::string text = format_number(x);
-    set_at(root, split_path(d.path, d.path), 0, YAML::Node(text), d.path);
+    apply(d.path, YAML::Node(text));
     vals.push_back(text);
   }
   if (!plan.seed_swept)
-    root["seed"] = std::to_string(derive_seed(plan.seed ^ kNoiseSeedStream, std::uint64_t(draw)));
+    sc.testbed.seed = derive_seed(plan.seed ^ kNoiseSeedStream, std::uint64_t(draw));
   if (values) *values = vals;
-  const std::string base_name =
-      root["name"] && root["name"].IsScalar() ? root["name"].Scalar() : plan.base;
-  root["name"] = base_name + "#" + std::to_string(run);
-  YAML::Emitter named;
-  named << root;
-  return parse_scenario(named.c_str(), plan.source + " run " + std::to_string(run));
+  sc.name = data.base.name + "#" + std::to_string(run);
+  detail::resolve_scenario(sc, &data.plans);
+  return sc;
 }
 
 SweepRow run_sweep_run(const SweepPlan& plan, long run) {

@@ -71,7 +71,7 @@ TEST_F(Cli, SimulateWritesTrajectoryAndSummary) {
   EXPECT_TRUE(s["converged"].get<bool>());
   EXPECT_LE(s["final_error_norm"].get<double>(), 0.02);
   EXPECT_EQ(s["max_abs_beta"].size(), 3u);
-  EXPECT_EQ(s["vehicle"]["trailers"].size(), 3u);
+  EXPECT_EQ(s["scenario"]["vehicle"]["trailers"].size(), 3u);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
 }

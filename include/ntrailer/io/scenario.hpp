@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace ntrailer {
@@ -58,8 +59,36 @@ inline constexpr double kMaxIntegrationSteps = 1e9;
 /// and the plan, built and checked at load time with the controller's model.
 struct PathScenario {
   PathFollowerParams follower;
-  PathPlan<double> plan;
+  /// The waypoints as the scenario gave them (inline or read from reference.path.file).
+  std::vector<Waypoint<double>> waypoints;
+  PathPlan<double> plan;  ///< built from the waypoints with the controller's model
 };
+
+/// A unicycle-driven reference as the scenario gave it (reference.trajectory, type unicycle):
+/// `inputs` (inline or read from a file) or `segments` joined by quintic blends of `blend` s.
+struct UnicycleSpec {
+  Posture<double> start;
+  std::vector<UnicycleInputSample<double>> inputs;     ///< [t, omega, v]; empty with segments
+  std::vector<UnicycleInputSegment<double>> segments;  ///< [duration, omega, v]
+  double blend{1};                                     ///< [s], segments only
+  /// The CSV file `inputs` were read from (messages name it), empty when inline. The written
+  /// scenario holds the data inline, so that it reproduces the run without the file.
+  std::string file;
+};
+
+/// A sampled reference as the scenario gave it (reference.trajectory, type samples): its samples
+/// (inline or read from a file) and the smoothing of the spline through them.
+struct SamplesSpec {
+  std::vector<double> t, x, y;  ///< [s], [m], [m]
+  std::vector<double> theta;    ///< [rad]; empty when not given
+  double smoothing{0};
+  std::string file;  ///< the CSV file the samples were read from, empty when inline
+};
+
+/// The reference as the scenario describes it; Scenario::reference is built from it.
+using ReferenceSpec =
+    std::variant<SetPoint<double>, EllipseTrajectory<double>, LissajousTrajectory<double>,
+                 LineTrajectory<double>, CircleTrajectory<double>, UnicycleSpec, SamplesSpec>;
 
 /// A complete, validated scenario (double precision, N given at run time).
 struct Scenario {
@@ -74,6 +103,9 @@ struct Scenario {
   /// The controller's r and b (keys controller.wheel_radius, controller.wheel_base) [m]; empty
   /// means the true value.
   std::optional<double> model_wheel_radius, model_wheel_base;
+  /// The reference as given (not for the path task), and the object built from it that the
+  /// run samples. For the path task, `reference` holds the goal as a set-point.
+  ReferenceSpec reference_spec;
   Reference<double> reference;
   /// Set for controller.task: path; then `reference` holds the goal as a set-point.
   std::optional<PathScenario> path;
@@ -91,6 +123,9 @@ struct Scenario {
   /// Sensors, estimator, actuators and the noise seed (sections sensors:, estimation:,
   /// actuators:, key seed:); all off by default.
   TestbedParams<double> testbed;
+  /// sensors.vision.period or .rate as given (at most one); testbed.vision.period_steps is derived
+  /// from it and simulation.control_period. Neither: 4 control periods.
+  std::optional<double> vision_period, vision_rate;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// Whether any trailer has a joint limit (the run then uses the guarded controller).

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,10 @@ class SweepError : public std::runtime_error {
  public:
   explicit SweepError(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
+
+namespace detail {
+struct SweepData;
+}
 
 /// One grid axis: every value (YAML text: a number, a list...) set at every path.
 struct SweepAxis {
@@ -52,6 +57,10 @@ struct SweepPlan {
   std::uint64_t seed{0};
   bool seed_swept{false};   ///< the file sets "seed" itself (else one per draw index)
   std::string fingerprint;  ///< hash of the sweep and base texts (resume checks it)
+  /// The base scenario, loaded and validated once (its files read relative to its own folder),
+  /// the grid's values parsed once, and the path plans built so far: each run is a typed edit of
+  /// the base (no text round trip).
+  std::shared_ptr<const detail::SweepData> data;
 
   long grid_points() const noexcept;
   long total_runs() const noexcept { return grid_points() * draws_per_point; }

@@ -48,6 +48,11 @@ class Run:
         return str(self.summary.get("name", os.path.basename(self.directory)))
 
     @property
+    def scenario(self) -> dict:
+        """The resolved scenario summary.json holds (the top level for runs of 0.1.0)."""
+        return self.summary.get("scenario", self.summary)
+
+    @property
     def n(self) -> int:
         """Number of trailers N."""
         return len(self.trailers)
@@ -98,7 +103,7 @@ class Run:
     @property
     def set_point(self) -> tuple[float, float, float] | None:
         """(theta_r, x_r, y_r) of a set-point task, else None."""
-        sp = self.summary.get("reference", {}).get("set_point")
+        sp = self.scenario.get("reference", {}).get("set_point")
         if sp is None:
             return None
         return float(sp["theta"]), float(sp["x"]), float(sp["y"])
@@ -146,7 +151,7 @@ def load_run(directory: str) -> Run:
         raise RunDirError(f"{csv_path}: rows do not match the header's {len(columns)} columns")
 
     try:
-        vehicle = summary["vehicle"]
+        vehicle = summary.get("scenario", summary)["vehicle"]
         tractor = vehicle["tractor"]
         trailers = [Trailer(float(t["length"]), float(t["hitch_offset"]))
                     for t in vehicle["trailers"]]

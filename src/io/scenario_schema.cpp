@@ -1,0 +1,974 @@
+#include "scenario_schema.hpp"
+
+#include "csv_input.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+
+namespace ntrailer::detail {
+namespace {
+
+// --- fields -------------------------------------------------------------------------------
+
+/// A rule on one number; `ok == nullptr` means none beyond being a finite number.
+struct Rule {
+  bool (*ok)(double){nullptr};
+  const char* text{""};
+};
+constexpr Rule kAny{};
+constexpr Rule kPositive{[](double v) { return v > 0; }, "must be > 0"};
+constexpr Rule kNonNegative{[](double v) { return v >= 0; }, "must be >= 0"};
+
+template <class S>
+using Member =
+    std::variant<double S::*, int S::*, bool S::*, std::string S::*, std::optional<double> S::*>;
+
+/// One key of a section: where it lives in the struct, its unit and its rule. A field that is not
+/// required takes its default from the struct's own initialiser.
+template <class S>
+struct Field {
+  const char* key;
+  Member<S> member;
+  const char* unit;
+  Rule rule{};
+  bool required{false};
+  double lo{0}, hi{0};  ///< int fields: the inclusive range
+};
+
+template <class S>
+using Table = std::vector<Field<S>>;
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+/// The keys of a section: the table's, with `more` after its first `after` keys (the order in
+/// which "known keys" messages list them).
+template <class S>
+std::vector<std::string> keys_of(const Table<S>& table, std::vector<std::string> more = {},
+                                 std::size_t after = std::size_t(-1)) {
+  std::vector<std::string> k;
+  for (const Field<S>& f : table) k.emplace_back(f.key);
+  k.insert(k.begin() + std::ptrdiff_t(std::min(after, k.size())), more.begin(), more.end());
+  return k;
+}
+
+std::string integer_range(double lo, double hi) {
+  return "must be an integer in [" + got_number(lo) + ", " + got_number(hi) + "]";
+}
+
+template <class S>
+void read_field(const Section& sec, const Field<S>& f, S& s, bool overlay) {
+  if (!sec.has(f.key)) {
+    if (f.required && !overlay) sec.node(f.key);  // throws "is required"
+    return;
+  }
+  const std::string path = sec.child_path(f.key);
+  auto checked = [&](double v) {
+    if (f.rule.ok && !f.rule.ok(v)) fail(path, f.rule.text, got_number(v));
+    return v;
+  };
+  std::visit(Overloaded{
+                 [&](double S::*m) { s.*m = checked(sec.number(f.key)); },
+                 [&](std::optional<double> S::*m) { s.*m = checked(sec.number(f.key)); },
+                 [&](int S::*m) {
+                   const double v = sec.number(f.key);
+                   if (v != std::floor(v) || v < f.lo || v > f.hi)
+                     fail(path, integer_range(f.lo, f.hi), got_number(v));
+                   s.*m = int(v);
+                 },
+                 [&](bool S::*m) { s.*m = parse_flag(sec.node(f.key), path); },
+                 [&](std::string S::*m) { s.*m = sec.text(f.key); },
+             },
+             f.member);
+}
+
+template <class S>
+void read_fields(const Section& sec, const Table<S>& table, S& s, bool overlay) {
+  for (const Field<S>& f : table) read_field(sec, f, s, overlay);
+}
+
+template <class S>
+void write_fields(Tree& t, const Table<S>& table, const S& s) {
+  for (const Field<S>& f : table)
+    std::visit(Overloaded{
+                   [&](double S::*m) {
+                     if (std::isfinite(s.*m)) t[f.key] = s.*m;  // infinite: no limit, absent
+                   },
+                   [&](std::optional<double> S::*m) {
+                     if (s.*m) t[f.key] = *(s.*m);
+                   },
+                   [&](int S::*m) { t[f.key] = s.*m; },
+                   [&](bool S::*m) { t[f.key] = s.*m; },
+                   [&](std::string S::*m) { t[f.key] = s.*m; },
+               },
+               f.member);
+}
+
+// --- tables -------------------------------------------------------------------------------
+
+using T = TractorParams<double>;
+const Table<T> kTractor{
+    {"wheel_radius", &T::wheel_radius, "m", kAny, true},
+    {"wheel_base", &T::wheel_base, "m", kAny, true},
+    {"max_wheel_speed", &T::max_wheel_speed, "rad/s"},
+};
+
+using Tr = TrailerParams<double>;
+const Table<Tr> kTrailer{
+    {"length", &Tr::length, "m", kAny, true},
+    {"hitch_offset", &Tr::hitch_offset, "m", kAny, true},
+    {"joint_limit", &Tr::joint_limit, "rad"},
+};
+
+using V = VfoParams<double>;
+const Table<V> kVfo{
+    {"k_a", &V::k_a, "1/s", kAny, true},
+    {"k_p", &V::k_p, "1/s", kAny, true},
+    {"sigma", &V::sigma, "1", kAny, true},
+    {"epsilon", &V::epsilon, "m/s"},
+};
+// Set-point (and the path's cusps and goal) only.
+const Table<V> kVfoSetPoint{{"eta", &V::eta, "1/s", kAny, true}};
+using C = ControllerParams<double>;
+const Table<C> kStopRule{
+    {"w", &C::w, "1", kAny, true},
+    {"delta", &C::delta, "1", kAny, true},
+};
+
+using G = JointGuardParams<double>;
+const Table<G> kJointGuard{
+    {"guard", &G::guard, ""},
+    {"recovery", &G::recovery, ""},
+    {"block_factor", &G::block_factor, "1"},
+    {"block_time", &G::block_time, "s"},
+    {"release_fraction", &G::release_fraction, "1"},
+    {"pull_up_speed", &G::pull_up_speed, "m/s"},
+    {"max_pull_up_time", &G::max_pull_up_time, "s"},
+    {"pull_up_alignment", &G::pull_up_alignment, "rad"},
+    {"pull_up_gain", &G::pull_up_gain, "1/s"},
+    {"pull_up_turn_fraction", &G::pull_up_turn_fraction, "1"},
+    {"approach_distance", &G::approach_distance, "m"},
+    {"approach_offset", &G::approach_offset, "m"},
+    {"predictive_release", &G::predictive_release, ""},
+    {"release_horizon", &G::release_horizon, "s"},
+    {"release_check_interval", &G::release_check_interval, "s"},
+    {"reserve", &G::reserve, "rad"},
+};
+
+using P = Posture<double>;
+const Table<P> kPosture{
+    {"theta", &P::theta, "rad", kAny, true},
+    {"x", &P::x, "m", kAny, true},
+    {"y", &P::y, "m", kAny, true},
+};
+const Table<P> kPostureOptional{
+    {"theta", &P::theta, "rad"},
+    {"x", &P::x, "m"},
+    {"y", &P::y, "m"},
+};
+
+using E = EllipseTrajectory<double>;
+const Table<E> kEllipse{
+    {"ax", &E::ax, "m", {[](double v) { return v > 0; }, "must be > 0"}, true},
+    {"ay", &E::ay, "m", {[](double v) { return v > 0; }, "must be > 0"}, true},
+    {"omega",
+     &E::omega,
+     "rad/s",
+     {[](double v) { return v != 0; },
+      "must be non-zero for a persistently exciting reference (A2)"},
+     true},
+    {"phase", &E::phase, "rad"},
+    {"cx", &E::cx, "m"},
+    {"cy", &E::cy, "m"},
+};
+constexpr Rule kNonZero{[](double v) { return v != 0; }, "must be non-zero"};
+using Li = LissajousTrajectory<double>;
+const Table<Li> kLissajous{
+    {"ax", &Li::ax, "m", kPositive, true},
+    {"ay", &Li::ay, "m", kPositive, true},
+    {"wx", &Li::wx, "rad/s", kNonZero, true},
+    {"wy", &Li::wy, "rad/s", kNonZero, true},
+    {"px", &Li::px, "rad"},
+    {"py", &Li::py, "rad"},
+    {"cx", &Li::cx, "m"},
+    {"cy", &Li::cy, "m"},
+};
+using Ln = LineTrajectory<double>;
+const Table<Ln> kLine{
+    {"x0", &Ln::x0, "m"},
+    {"y0", &Ln::y0, "m"},
+    {"heading", &Ln::heading, "rad", kAny, true},
+    {"speed",
+     &Ln::speed,
+     "m/s",
+     {[](double v) { return v > 0; }, "must be > 0 for a persistently exciting reference (A2)"},
+     true},
+};
+using Ci = CircleTrajectory<double>;
+const Table<Ci> kCircle{
+    {"cx", &Ci::cx, "m"},
+    {"cy", &Ci::cy, "m"},
+    {"radius", &Ci::radius, "m", kPositive, true},
+    {"omega",
+     &Ci::omega,
+     "rad/s",
+     {[](double v) { return v != 0; },
+      "must be non-zero for a persistently exciting reference (A2)"},
+     true},
+    {"phase", &Ci::phase, "rad"},
+};
+
+using PL = PathLimits<double>;
+const Table<PL> kPathLimits{
+    {"max_speed", &PL::max_speed, "m/s"},
+    {"min_speed", &PL::min_speed, "m/s"},
+    {"max_acceleration", &PL::max_acceleration, "m/s^2"},
+    {"max_lateral_acceleration", &PL::max_lateral_acceleration, "m/s^2"},
+    {"max_curvature", &PL::max_curvature, "1/m"},
+    {"wheel_speed_fraction", &PL::wheel_speed_fraction, "1"},
+    {"max_joint_angle", &PL::max_joint_angle, "rad"},
+    {"cusp_angle", &PL::cusp_angle, "rad"},
+    {"resolution", &PL::resolution, "m"},
+    {"min_spacing", &PL::min_spacing, "m"},
+};
+using PF = PathFollowerParams;
+const Table<PF> kPathFollower{{"settle_timeout", &PF::settle_timeout, "s", kPositive}};
+
+using Si = SimulationParams<double>;
+const Table<Si> kSimulation{
+    {"duration", &Si::duration, "s", kAny, true},
+    {"control_period", &Si::control_period, "s"},
+    {"substeps", &Si::substeps, "1", kAny, false, 1, 1e6},
+};
+
+using SO = SummaryOptions;
+const Table<SO> kSummary{
+    {"folding_angle", &SO::folding_angle, "rad", kPositive},
+};
+// The tracking task's keys (set-point runs use controller.w and delta).
+const Table<SO> kSummaryTracking{
+    {"settling_time", &SO::settling_time, "s"},
+    {"tracking_tolerance", &SO::tracking_tolerance, "m", kPositive},
+    {"w", &SO::w, "1", {[](double v) { return v > 0 && v <= 1; }, "must lie in (0, 1]"}},
+};
+
+using Vi = VisionParams<double>;
+const Table<Vi> kVision{
+    {"enabled", &Vi::enabled, ""},
+    {"latency", &Vi::latency, "s", kNonNegative},
+    {"position_resolution", &Vi::position_resolution, "m", kNonNegative},
+    {"orientation_resolution", &Vi::orientation_resolution, "rad", kNonNegative},
+    {"position_noise", &Vi::position_noise, "m", kNonNegative},
+    {"orientation_noise", &Vi::orientation_noise, "rad", kNonNegative},
+    {"dropout", &Vi::dropout_probability, "1", kNonNegative},
+};
+using JE = JointEncoderParams<double>;
+const Table<JE> kJointEncoders{
+    {"enabled", &JE::enabled, ""},
+    {"bits", &JE::bits, "1", kAny, false, 0, 32},
+    {"noise", &JE::noise, "rad", kNonNegative},
+    {"offset", &JE::offset, "rad"},
+};
+using WE = WheelEncoderParams<double>;
+const Table<WE> kWheelEncoders{
+    {"enabled", &WE::enabled, ""},
+    {"pulses_per_revolution", &WE::pulses_per_revolution, "1", kAny, false, 1, double(1 << 30)},
+    {"wheel_radius", &WE::wheel_radius, "m", kPositive},
+    {"track", &WE::track, "m", kPositive},
+};
+using Es = EstimatorParams<double>;
+const Table<Es> kEstimation{
+    {"enabled", &Es::enabled, ""},
+    {"vision_weight",
+     &Es::vision_weight,
+     "1",
+     {[](double v) { return v >= 0 && v <= 1; }, "must lie in [0, 1] (w_1 + w_2 = 1, Eq. 42)"}},
+};
+using Ac = ActuatorParams<double>;
+const Table<Ac> kActuators{
+    {"enabled", &Ac::enabled, ""},
+    {"time_constant", &Ac::time_constant, "s", kNonNegative},
+    {"max_wheel_speed", &Ac::max_wheel_speed, "rad/s", kPositive},
+};
+struct SpeedFactor {
+  double right{1}, left{1};
+};
+const Table<SpeedFactor> kSpeedFactor{
+    {"right", &SpeedFactor::right, "1", kPositive},
+    {"left", &SpeedFactor::left, "1", kPositive},
+};
+
+// --- lists --------------------------------------------------------------------------------
+
+bool is_elements(const YAML::Node& n) {
+  return n.IsMap() && n.Tag() == kElementsTag;
+}
+
+/// The elements of the list at `path` that an edit addresses: "*" for all, else one index.
+std::vector<std::size_t> addressed(const std::string& key, std::size_t size,
+                                   const std::string& path) {
+  std::vector<std::size_t> out;
+  if (key == "*") {
+    for (std::size_t i = 0; i < size; ++i) out.push_back(i);
+    return out;
+  }
+  const std::size_t i = std::strtoull(key.c_str(), nullptr, 10);
+  if (i >= size)
+    throw ScenarioError(path + "[" + key + "]: index " + key + " is past the end of '" +
+                        path.substr(path.find_last_of('.') + 1) + "' (" + std::to_string(size) +
+                        " entries)");
+  out.push_back(i);
+  return out;
+}
+
+/// A list of numbers: a whole list, or (an edit) some of its elements.
+void read_numbers(const Section& sec, const std::string& key, std::vector<double>& v,
+                  bool overlay) {
+  if (!sec.has(key)) return;
+  const YAML::Node n = sec.node(key);
+  if (!(overlay && is_elements(n))) {
+    v = sec.numbers(key);
+    return;
+  }
+  for (const auto& kv : n)
+    for (std::size_t i : addressed(kv.first.Scalar(), v.size(), sec.child_path(key)))
+      v[i] = parse_number(kv.second, sec.child_path(key) + "[" + std::to_string(i) + "]");
+}
+
+// --- sections -----------------------------------------------------------------------------
+
+void read_vehicle(const Section& veh, Scenario& sc, bool overlay) {
+  if (veh.has("tractor"))
+    read_fields(veh.section("tractor", keys_of(kTractor)), kTractor, sc.tractor, overlay);
+  else if (!overlay)
+    veh.node("tractor");
+  if (!veh.has("trailers")) {
+    if (!overlay) veh.node("trailers");
+    return;
+  }
+  const YAML::Node trailers = veh.node("trailers");
+  if (overlay && is_elements(trailers)) {
+    for (const auto& kv : trailers)
+      for (std::size_t i : addressed(kv.first.Scalar(), sc.trailers.size(), "vehicle.trailers"))
+        read_fields(
+            Section(kv.second, "vehicle.trailers[" + std::to_string(i) + "]", keys_of(kTrailer)),
+            kTrailer, sc.trailers[i], true);
+    return;
+  }
+  if (!trailers.IsSequence() || trailers.size() == 0)
+    fail("vehicle.trailers", "must be a list of at least 1 trailer", shown(trailers));
+  if (trailers.size() > std::size_t(kMaxScenarioTrailers))
+    fail("vehicle.trailers",
+         "must list at most " + std::to_string(kMaxScenarioTrailers) + " trailers",
+         std::to_string(trailers.size()) + " trailers");
+  sc.trailers.clear();
+  for (std::size_t i = 0; i < trailers.size(); ++i) {
+    TrailerParams<double> p;
+    read_fields(
+        Section(trailers[i], "vehicle.trailers[" + std::to_string(i) + "]", keys_of(kTrailer)),
+        kTrailer, p, false);
+    sc.trailers.push_back(p);
+  }
+}
+
+void write_vehicle(Tree& t, const Scenario& sc) {
+  write_fields(t["tractor"], kTractor, sc.tractor);
+  Tree& list = t["trailers"] = Tree::array();
+  for (const TrailerParams<double>& p : sc.trailers) {
+    Tree e = Tree::object();
+    write_fields(e, kTrailer, p);
+    list.push_back(e);
+  }
+}
+
+// The task decides which keys apply: path runs use the set-point keys at cusps and the goal.
+enum class TaskKind { set_point, tracking, path };
+TaskKind task_of(const Scenario& sc) {
+  return sc.path                                     ? TaskKind::path
+         : sc.controller.vfo.task == Task::set_point ? TaskKind::set_point
+                                                     : TaskKind::tracking;
+}
+const char* task_name(TaskKind k) {
+  return k == TaskKind::path ? "path" : k == TaskKind::set_point ? "set_point" : "tracking";
+}
+
+void read_controller(const Section& ctl, Scenario& sc, TaskKind& task, bool overlay) {
+  if (ctl.has("task") || !overlay) {
+    const std::string name = ctl.text("task");
+    if (name == "set_point")
+      task = TaskKind::set_point;
+    else if (name == "tracking")
+      task = TaskKind::tracking;
+    else if (name == "path")
+      task = TaskKind::path;
+    else
+      fail("controller.task", "must be set_point, tracking or path", "'" + name + "'");
+    sc.controller.vfo.task = task == TaskKind::set_point ? Task::set_point : Task::tracking;
+  }
+  read_fields(ctl, kVfo, sc.controller.vfo, overlay);
+  if (task != TaskKind::tracking) {
+    read_fields(ctl, kVfoSetPoint, sc.controller.vfo, overlay);
+    read_fields(ctl, kStopRule, sc.controller, overlay);
+  } else {
+    for (const char* key : {"eta", "w", "delta"})
+      if (ctl.has(key))
+        fail(ctl.child_path(key), "applies to the set_point task only", shown(ctl.node(key)));
+  }
+  read_numbers(ctl, "lengths", sc.model_lengths, overlay);
+  read_numbers(ctl, "hitch_offsets", sc.model_hitch_offsets, overlay);
+  for (const char* key : {"wheel_radius", "wheel_base"}) {
+    if (!ctl.has(key)) continue;
+    const double v = ctl.number(key);
+    if (!(v > 0)) fail(ctl.child_path(key), "must be > 0", got_number(v));
+    (std::string(key) == "wheel_radius" ? sc.model_wheel_radius : sc.model_wheel_base) = v;
+  }
+  if (ctl.has("joint_guard"))
+    read_fields(ctl.section("joint_guard", keys_of(kJointGuard)), kJointGuard, sc.joint_guard,
+                overlay);
+}
+
+const std::vector<std::string> kControllerKeys{
+    "task",  "k_a",     "k_p",           "eta",          "sigma",      "epsilon",    "w",
+    "delta", "lengths", "hitch_offsets", "wheel_radius", "wheel_base", "joint_guard"};
+
+void write_controller(Tree& t, const Scenario& sc) {
+  const TaskKind task = task_of(sc);
+  t["task"] = task_name(task);
+  write_fields(t, kVfo, sc.controller.vfo);
+  if (task != TaskKind::tracking) {
+    write_fields(t, kVfoSetPoint, sc.controller.vfo);
+    write_fields(t, kStopRule, sc.controller);
+  }
+  if (!sc.model_lengths.empty()) t["lengths"] = sc.model_lengths;
+  if (!sc.model_hitch_offsets.empty()) t["hitch_offsets"] = sc.model_hitch_offsets;
+  if (sc.model_wheel_radius) t["wheel_radius"] = *sc.model_wheel_radius;
+  if (sc.model_wheel_base) t["wheel_base"] = *sc.model_wheel_base;
+  write_fields(t["joint_guard"], kJointGuard, sc.joint_guard);
+}
+
+// reference.trajectory: its type picks the table (closed-form kinds) or the data reader.
+const char* const kTrajectoryTypes = "ellipse, lissajous, line, circle, unicycle or samples";
+
+template <class K>
+void read_kind(const YAML::Node& n, const std::string& path, const Table<K>& table,
+               ReferenceSpec& spec, bool same_kind, bool overlay) {
+  K k = same_kind ? std::get<K>(spec) : K{};
+  read_fields(Section(n, path, keys_of(table, {"type"}, 0)), table, k, overlay && same_kind);
+  spec = k;
+}
+
+std::vector<UnicycleInputSample<double>> read_input_list(const YAML::Node& list,
+                                                         const std::string& where) {
+  if (!list.IsSequence()) fail(where, "must be a list of [t, omega, v]", shown(list));
+  std::vector<UnicycleInputSample<double>> samples;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = where + "[" + std::to_string(i) + "]";
+    if (!list[i].IsSequence() || list[i].size() != 3)
+      fail(item, "must be [t, omega, v]", shown(list[i]));
+    samples.push_back({parse_number(list[i][0], item + ".t"),
+                       parse_number(list[i][1], item + ".omega"),
+                       parse_number(list[i][2], item + ".v")});
+  }
+  return samples;
+}
+
+void read_unicycle(const YAML::Node& n, const std::string& path, ReferenceSpec& spec,
+                   bool same_kind, bool overlay, const std::string& base_dir) {
+  const Section s(n, path, {"type", "start", "inputs", "file", "segments", "blend"});
+  UnicycleSpec u = same_kind ? std::get<UnicycleSpec>(spec) : UnicycleSpec{};
+  const bool edit = overlay && same_kind;
+  if (s.has("start"))
+    read_fields(s.section("start", keys_of(kPosture)), kPosture, u.start, edit);
+  else if (!edit)
+    s.node("start");
+  const int forms = int(s.has("inputs")) + int(s.has("file")) + int(s.has("segments"));
+  if (forms > 1 || (forms == 0 && !edit))
+    fail(path,
+         "needs exactly one of inputs (a list of [t, omega, v]), file (a CSV with columns t, "
+         "omega, v) or segments (a list of [duration, omega, v])",
+         forms == 0 ? "none" : std::to_string(forms) + " of them");
+  if (s.has("blend") && !s.has("segments") && !(edit && !u.segments.empty()))
+    fail(s.child_path("blend"), "applies to segments only", shown(s.node("blend")));
+  if (s.has("inputs")) {
+    u.inputs = read_input_list(s.node("inputs"), s.child_path("inputs"));
+    u.segments.clear();
+    u.file.clear();
+  } else if (s.has("file")) {
+    const std::string where = s.child_path("file");
+    u.file = resolve_file(base_dir, s.text("file"));
+    auto cols = read_csv_columns(u.file, where, {"t", "omega", "v"}, {});
+    u.inputs.clear();
+    for (std::size_t i = 0; i < cols["t"].size(); ++i)
+      u.inputs.push_back({cols["t"][i], cols["omega"][i], cols["v"][i]});
+    u.segments.clear();
+  } else if (s.has("segments")) {
+    const std::string where = s.child_path("segments");
+    const YAML::Node list = s.node("segments");
+    if (!list.IsSequence() || list.size() == 0)
+      fail(where, "must be a list of [duration, omega, v]", shown(list));
+    u.segments.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = where + "[" + std::to_string(i) + "]";
+      if (!list[i].IsSequence() || list[i].size() != 3)
+        fail(item, "must be [duration, omega, v]", shown(list[i]));
+      u.segments.push_back({parse_number(list[i][0], item + ".duration"),
+                            parse_number(list[i][1], item + ".omega"),
+                            parse_number(list[i][2], item + ".v")});
+    }
+    u.inputs.clear();
+    u.file.clear();
+    if (!s.has("blend") && !edit) u.blend = 1;
+  }
+  if (s.has("blend")) {
+    u.blend = s.number("blend");
+    if (!(u.blend > 0)) fail(s.child_path("blend"), "must be > 0", got_number(u.blend));
+  }
+  spec = u;
+}
+
+void read_samples(const YAML::Node& n, const std::string& path, ReferenceSpec& spec, bool same_kind,
+                  bool overlay, const std::string& base_dir) {
+  const Section s(n, path, {"type", "file", "samples", "smoothing"});
+  SamplesSpec m = same_kind ? std::get<SamplesSpec>(spec) : SamplesSpec{};
+  const bool edit = overlay && same_kind;
+  if (s.has("file") && s.has("samples"))
+    fail(path, "needs one of file (a CSV with columns t, x, y[, theta]) or samples", "both");
+  if (s.has("file")) {
+    const std::string where = s.child_path("file");
+    m.file = resolve_file(base_dir, s.text("file"));
+    auto cols = read_csv_columns(m.file, where, {"t", "x", "y"}, {"theta"});
+    m.t = cols["t"], m.x = cols["x"], m.y = cols["y"], m.theta = cols["theta"];
+  } else if (s.has("samples")) {
+    const std::string where = s.child_path("samples");
+    const YAML::Node list = s.node("samples");
+    if (!list.IsSequence()) fail(where, "must be a list of [t, x, y] or [t, x, y, theta]", "x");
+    m = SamplesSpec{{}, {}, {}, {}, m.smoothing, {}};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = where + "[" + std::to_string(i) + "]";
+      const std::size_t k = list[i].IsSequence() ? list[i].size() : 0;
+      if (k != 3 && k != 4) fail(item, "must be [t, x, y] or [t, x, y, theta]", shown(list[i]));
+      if (i > 0 && (k == 4) != !m.theta.empty())
+        fail(item, "must have theta like the samples before", shown(list[i]));
+      m.t.push_back(parse_number(list[i][0], item + ".t"));
+      m.x.push_back(parse_number(list[i][1], item + ".x"));
+      m.y.push_back(parse_number(list[i][2], item + ".y"));
+      if (k == 4) m.theta.push_back(parse_number(list[i][3], item + ".theta"));
+    }
+    if (m.t.size() < 2) fail(where, "must hold at least 2 samples", std::to_string(m.t.size()));
+  } else if (!edit) {
+    s.node("file");  // "is required"
+  }
+  if (s.has("smoothing")) {
+    m.smoothing = s.number("smoothing");
+    if (!(m.smoothing >= 0))
+      fail(s.child_path("smoothing"), "must be >= 0", got_number(m.smoothing));
+  } else if (!edit) {
+    m.smoothing = 0;
+  }
+  spec = m;
+}
+
+void read_trajectory(const Section& ref, Scenario& sc, bool overlay, const std::string& base_dir) {
+  const YAML::Node n = ref.node("trajectory");
+  const std::string path = ref.child_path("trajectory");
+  if (!n.IsMap()) fail(path, "must be a mapping", shown(n));
+  static const char* const kinds[] = {"",       "ellipse",  "lissajous", "line",
+                                      "circle", "unicycle", "samples"};
+  const std::size_t current = sc.reference_spec.index();
+  std::string type;
+  if (n["type"]) {
+    type = n["type"].IsScalar() ? n["type"].Scalar() : shown(n["type"]);
+  } else if (overlay && current > 0) {
+    type = kinds[current];
+  } else {
+    fail(path + ".type", std::string("is required (") + kTrajectoryTypes + ")", "nothing");
+  }
+  const auto same = [&](std::size_t k) { return current == k; };
+  if (type == "ellipse") return read_kind(n, path, kEllipse, sc.reference_spec, same(1), overlay);
+  if (type == "lissajous")
+    return read_kind(n, path, kLissajous, sc.reference_spec, same(2), overlay);
+  if (type == "line") return read_kind(n, path, kLine, sc.reference_spec, same(3), overlay);
+  if (type == "circle") return read_kind(n, path, kCircle, sc.reference_spec, same(4), overlay);
+  if (type == "unicycle")
+    return read_unicycle(n, path, sc.reference_spec, same(5), overlay, base_dir);
+  if (type == "samples")
+    return read_samples(n, path, sc.reference_spec, same(6), overlay, base_dir);
+  fail(path + ".type", "must be one of: ellipse, lissajous, line, circle, unicycle, samples",
+       "'" + type + "'");
+}
+
+Tree trajectory_tree(const ReferenceSpec& spec) {
+  Tree t = Tree::object();
+  if (const auto* e = std::get_if<EllipseTrajectory<double>>(&spec)) {
+    t["type"] = "ellipse";
+    write_fields(t, kEllipse, *e);
+  } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&spec)) {
+    t["type"] = "lissajous";
+    write_fields(t, kLissajous, *l);
+  } else if (const auto* ln = std::get_if<LineTrajectory<double>>(&spec)) {
+    t["type"] = "line";
+    write_fields(t, kLine, *ln);
+  } else if (const auto* c = std::get_if<CircleTrajectory<double>>(&spec)) {
+    t["type"] = "circle";
+    write_fields(t, kCircle, *c);
+  } else if (const auto* u = std::get_if<UnicycleSpec>(&spec)) {
+    t["type"] = "unicycle";
+    write_fields(t["start"], kPosture, u->start);
+    if (!u->segments.empty()) {
+      Tree& segs = t["segments"] = Tree::array();
+      for (const auto& s : u->segments) segs.push_back({s.duration, s.omega, s.v});
+      t["blend"] = u->blend;
+    } else {
+      Tree& in = t["inputs"] = Tree::array();
+      for (const auto& s : u->inputs) in.push_back({s.t, s.omega, s.v});
+    }
+  } else if (const auto* m = std::get_if<SamplesSpec>(&spec)) {
+    t["type"] = "samples";
+    Tree& list = t["samples"] = Tree::array();
+    for (std::size_t i = 0; i < m->t.size(); ++i) {
+      Tree row = {m->t[i], m->x[i], m->y[i]};
+      if (!m->theta.empty()) row.push_back(m->theta[i]);
+      list.push_back(row);
+    }
+    t["smoothing"] = m->smoothing;
+  }
+  return t;
+}
+
+std::vector<Waypoint<double>> read_waypoint_list(const Section& p) {
+  const YAML::Node list = p.node("waypoints");
+  if (!list.IsSequence())
+    fail(p.child_path("waypoints"), "must be a list of waypoints", shown(list));
+  std::vector<Waypoint<double>> wps;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = p.child_path("waypoints") + "[" + std::to_string(i) + "]";
+    Waypoint<double> w;
+    if (list[i].IsSequence()) {
+      if (list[i].size() != 2 && list[i].size() != 3)
+        fail(item, "must be [x, y], [x, y, theta] or a mapping {x, y, theta, time}",
+             "a list of " + std::to_string(list[i].size()));
+      w.x = parse_number(list[i][0], item + "[0]");
+      w.y = parse_number(list[i][1], item + "[1]");
+      if (list[i].size() == 3) w.theta = parse_number(list[i][2], item + "[2]");
+    } else {
+      const Section m(list[i], item, {"x", "y", "theta", "time"});
+      w.x = m.number("x");
+      w.y = m.number("y");
+      if (m.has("theta")) w.theta = m.number("theta");
+      if (m.has("time")) w.time = m.number("time");
+    }
+    wps.push_back(w);
+  }
+  return wps;
+}
+
+void read_path(const Section& ref, Scenario& sc, bool overlay, const std::string& base_dir) {
+  const Section p = ref.section("path", {"waypoints", "file", "limits", "settle_timeout"});
+  if (!sc.path) sc.path.emplace();
+  PathScenario& ps = *sc.path;
+  const bool edit = overlay && !ps.waypoints.empty();
+  if (p.has("waypoints") && p.has("file"))
+    fail(p.child_path("waypoints"),
+         "exactly one of waypoints (a list) or file (a CSV with columns x, y[, theta][, time]) "
+         "is needed",
+         "both");
+  if (p.has("waypoints")) {
+    ps.waypoints = read_waypoint_list(p);
+  } else if (p.has("file")) {
+    auto cols = read_csv_columns(resolve_file(base_dir, p.text("file")), p.child_path("file"),
+                                 {"x", "y"}, {"theta", "time"});
+    ps.waypoints.clear();
+    for (std::size_t i = 0; i < cols["x"].size(); ++i) {
+      Waypoint<double> w;
+      w.x = cols["x"][i];
+      w.y = cols["y"][i];
+      if (!cols["theta"].empty()) w.theta = cols["theta"][i];
+      if (!cols["time"].empty()) w.time = cols["time"][i];
+      ps.waypoints.push_back(w);
+    }
+  } else if (!edit) {
+    fail(p.child_path("waypoints"),
+         "exactly one of waypoints (a list) or file (a CSV with columns x, y[, theta][, time]) "
+         "is needed",
+         "neither");
+  }
+  if (p.has("limits")) {
+    const Section s = p.section("limits", keys_of(kPathLimits));
+    read_fields(s, kPathLimits, ps.follower.limits, overlay);
+    require(check_path_limits(ps.follower.limits), s.child_path(""));
+  }
+  read_fields(p, kPathFollower, ps.follower, overlay);
+}
+
+Tree path_tree(const PathScenario& ps) {
+  Tree t = Tree::object();
+  Tree& wps = t["waypoints"] = Tree::array();
+  for (const Waypoint<double>& w : ps.waypoints) {
+    Tree x = {{"x", w.x}, {"y", w.y}};
+    if (w.theta) x["theta"] = *w.theta;
+    if (w.time) x["time"] = *w.time;
+    wps.push_back(x);
+  }
+  write_fields(t["limits"], kPathLimits, ps.follower.limits);
+  write_fields(t, kPathFollower, ps.follower);
+  return t;
+}
+
+void read_reference(const Section& ref, Scenario& sc, TaskKind task, bool overlay,
+                    const std::string& base_dir) {
+  if (task == TaskKind::path) {
+    for (const char* key : {"set_point", "trajectory"})
+      if (ref.has(key))
+        fail(ref.child_path(key), "does not apply to the path task (reference.path)",
+             shown(ref.node(key)));
+    if (ref.has("path") || !overlay) read_path(ref, sc, overlay, base_dir);
+    return;
+  }
+  sc.path.reset();
+  if (ref.has("path"))
+    fail("reference.path", "applies to the path task only (controller.task: path)", "a path");
+  if (task == TaskKind::set_point) {
+    if (ref.has("trajectory"))
+      fail("reference.trajectory", "applies to the tracking task only", "a trajectory");
+    if (!ref.has("set_point") && overlay) return;
+    const Section s = ref.section("set_point", keys_of(kPosture));
+    SetPoint<double> sp;
+    if (const auto* old = std::get_if<SetPoint<double>>(&sc.reference_spec)) sp = *old;
+    read_fields(s, kPosture, sp.posture, overlay);
+    sc.reference_spec = sp;
+    return;
+  }
+  if (ref.has("set_point"))
+    fail("reference.set_point", "applies to the set_point task only", "a set-point");
+  if (!ref.has("trajectory") && overlay) return;
+  read_trajectory(ref, sc, overlay, base_dir);
+}
+
+void write_reference(Tree& t, const Scenario& sc) {
+  if (sc.path) {
+    t["path"] = path_tree(*sc.path);
+  } else if (const auto* sp = std::get_if<SetPoint<double>>(&sc.reference_spec)) {
+    write_fields(t["set_point"], kPosture, sp->posture);
+  } else {
+    t["trajectory"] = trajectory_tree(sc.reference_spec);
+  }
+}
+
+void read_initial(const Section& ini, Scenario& sc, bool overlay) {
+  if (!overlay) ini.node("beta");
+  read_numbers(ini, "beta", sc.initial_beta, overlay);
+  read_fields(ini, kPosture, sc.initial_posture, overlay);
+}
+
+void write_initial(Tree& t, const Scenario& sc) {
+  t["beta"] = sc.initial_beta;
+  write_fields(t, kPosture, sc.initial_posture);
+}
+
+void read_summary(const Section& sum, Scenario& sc, TaskKind task, bool overlay) {
+  if (task == TaskKind::set_point)
+    for (const auto& f : kSummaryTracking)
+      if (sum.has(f.key))
+        fail(sum.child_path(f.key),
+             "applies to the tracking task only (set-point uses controller.w and delta)",
+             shown(sum.node(f.key)));
+  read_fields(sum, kSummary, sc.summary, overlay);
+  read_fields(sum, kSummaryTracking, sc.summary, overlay);
+}
+
+void write_summary(Tree& t, const Scenario& sc) {
+  write_fields(t, kSummary, sc.summary);
+  if (task_of(sc) != TaskKind::set_point) write_fields(t, kSummaryTracking, sc.summary);
+}
+
+// A model section present in the file is on unless it says `enabled: false`.
+template <class S>
+void read_model(const Section& parent, const std::string& key, const Table<S>& table,
+                const std::vector<std::string>& keys, S& s, bool overlay) {
+  if (!parent.has(key)) return;
+  const Section sec = parent.section(key, keys);
+  if (!overlay) s.enabled = true;
+  read_fields(sec, table, s, overlay);
+}
+
+void read_sensors(const Section& sen, Scenario& sc, bool overlay) {
+  TestbedParams<double>& tb = sc.testbed;
+  if (sen.has("vision")) {
+    const std::vector<std::string> keys = keys_of(kVision, {"period", "rate"}, 1);
+    read_model(sen, "vision", kVision, keys, tb.vision, overlay);
+    const Section v = sen.section("vision", keys);
+    if (v.has("period") && v.has("rate"))
+      fail(v.child_path("rate"), "excludes period (give one of them)", shown(v.node("rate")));
+    for (const char* key : {"period", "rate"}) {
+      if (!v.has(key)) continue;
+      const double x = v.number(key);
+      if (!(x > 0)) fail(v.child_path(key), "must be > 0", got_number(x));
+      sc.vision_period.reset(), sc.vision_rate.reset();
+      (std::string(key) == "period" ? sc.vision_period : sc.vision_rate) = x;
+    }
+  }
+  if (sen.has("joint_encoders")) {
+    const std::vector<std::string> keys = keys_of(kJointEncoders, {"offsets"});
+    read_model(sen, "joint_encoders", kJointEncoders, keys, tb.joint_encoders, overlay);
+    const Section j = sen.section("joint_encoders", keys);
+    std::vector<double> offsets(tb.joint_offsets.data(),
+                                tb.joint_offsets.data() + tb.joint_offsets.size());
+    read_numbers(j, "offsets", offsets, overlay);
+    tb.joint_offsets =
+        Eigen::Map<const Eigen::VectorXd>(offsets.data(), Eigen::Index(offsets.size()));
+  }
+  if (sen.has("wheel_encoders"))
+    read_model(sen, "wheel_encoders", kWheelEncoders, keys_of(kWheelEncoders), tb.wheel_encoders,
+               overlay);
+}
+
+void write_sensors(Tree& t, const Scenario& sc) {
+  const TestbedParams<double>& tb = sc.testbed;
+  Tree& v = t["vision"];
+  write_fields(v, kVision, tb.vision);
+  v["period"] = double(tb.vision.period_steps) * sc.simulation.control_period;
+  Tree& j = t["joint_encoders"];
+  write_fields(j, kJointEncoders, tb.joint_encoders);
+  if (tb.joint_offsets.size() > 0)
+    j["offsets"] = std::vector<double>(tb.joint_offsets.data(),
+                                       tb.joint_offsets.data() + tb.joint_offsets.size());
+  write_fields(t["wheel_encoders"], kWheelEncoders, tb.wheel_encoders);
+}
+
+void read_estimation(const Section& top, Scenario& sc, bool overlay) {
+  EstimatorParams<double>& p = sc.testbed.estimator;
+  const std::vector<std::string> keys = keys_of(kEstimation, {"odometry"}, 1);
+  std::vector<std::string> all = keys;
+  all.emplace_back("initial_error");
+  read_model(top, "estimation", kEstimation, all, p, overlay);
+  if (!top.has("estimation")) return;
+  const Section e = top.section("estimation", all);
+  if (e.has("odometry") || !overlay) {
+    const std::string odo = e.text_or("odometry", "pbe");
+    if (odo == "pbe")
+      p.source = OdometrySource::prediction;
+    else if (odo == "mbe")
+      p.source = OdometrySource::measurement;
+    else
+      fail(e.child_path("odometry"), "must be pbe or mbe", "'" + odo + "'");
+  }
+  if (e.has("initial_error"))
+    read_fields(e.section("initial_error", keys_of(kPostureOptional)), kPostureOptional,
+                p.initial_error, overlay);
+}
+
+void write_estimation(Tree& t, const Scenario& sc) {
+  const EstimatorParams<double>& p = sc.testbed.estimator;
+  write_fields(t, kEstimation, p);
+  t["odometry"] = p.source == OdometrySource::measurement ? "mbe" : "pbe";
+  write_fields(t["initial_error"], kPostureOptional, p.initial_error);
+}
+
+void read_actuators(const Section& top, Scenario& sc, bool overlay) {
+  ActuatorParams<double>& p = sc.testbed.actuators;
+  const std::vector<std::string> keys = keys_of(kActuators, {"speed_factor"});
+  read_model(top, "actuators", kActuators, keys, p, overlay);
+  if (!top.has("actuators")) return;
+  const Section a = top.section("actuators", keys);
+  if (!a.has("speed_factor")) return;
+  SpeedFactor f{p.right_speed_factor, p.left_speed_factor};
+  if (a.node("speed_factor").IsMap()) {
+    read_fields(a.section("speed_factor", keys_of(kSpeedFactor)), kSpeedFactor, f, overlay);
+  } else {
+    const double k = a.number("speed_factor");
+    if (!(k > 0)) fail(a.child_path("speed_factor"), "must be > 0", got_number(k));
+    f = {k, k};
+  }
+  p.right_speed_factor = f.right, p.left_speed_factor = f.left;
+}
+
+void write_actuators(Tree& t, const Scenario& sc) {
+  const ActuatorParams<double>& p = sc.testbed.actuators;
+  write_fields(t, kActuators, p);
+  write_fields(t["speed_factor"], kSpeedFactor,
+               SpeedFactor{p.right_speed_factor, p.left_speed_factor});
+}
+
+std::uint64_t read_seed(const Section& top) {
+  const YAML::Node n = top.node("seed");
+  const std::string s = n.IsScalar() ? n.Scalar() : "";
+  const bool digits = !s.empty() && s.size() <= 20 &&
+                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(s.c_str(), nullptr, 10) : 0;
+  if (!digits || errno == ERANGE) fail("seed", "must be an integer in [0, 2^64)", shown(n));
+  return std::uint64_t(v);
+}
+
+const std::vector<std::string> kTopKeys{"name",      "description", "vehicle",    "controller",
+                                        "reference", "initial",     "simulation", "summary",
+                                        "seed",      "sensors",     "estimation", "actuators"};
+
+}  // namespace
+
+void read_scenario_tree(const YAML::Node& root, Scenario& sc, const ReadContext& cx) {
+  const bool overlay = cx.overlay;
+  const Section top(root, "", kTopKeys);
+  if (top.has("name")) sc.name = top.text("name");
+  if (top.has("description")) sc.description = top.text("description");
+  if (top.has("vehicle") || !overlay)
+    read_vehicle(top.section("vehicle", {"tractor", "trailers"}), sc, overlay);
+  TaskKind task = task_of(sc);
+  if (top.has("controller") || !overlay)
+    read_controller(top.section("controller", kControllerKeys), sc, task, overlay);
+  if (task != TaskKind::path) sc.path.reset();
+  if (top.has("reference") || !overlay)
+    read_reference(top.section("reference", {"set_point", "trajectory", "path"}), sc, task, overlay,
+                   cx.base_dir);
+  if (top.has("initial") || !overlay)
+    read_initial(top.section("initial", {"beta", "theta", "x", "y"}), sc, overlay);
+  if (top.has("simulation") || !overlay)
+    read_fields(top.section("simulation", keys_of(kSimulation)), kSimulation, sc.simulation,
+                overlay);
+  if (top.has("summary"))
+    read_summary(top.section("summary", keys_of(kSummary, keys_of(kSummaryTracking))), sc, task,
+                 overlay);
+  if (top.has("seed")) sc.testbed.seed = read_seed(top);
+  if (top.has("sensors"))
+    read_sensors(top.section("sensors", {"vision", "joint_encoders", "wheel_encoders"}), sc,
+                 overlay);
+  read_estimation(top, sc, overlay);
+  read_actuators(top, sc, overlay);
+}
+
+Tree scenario_tree(const Scenario& sc) {
+  Tree t = Tree::object();
+  t["name"] = sc.name;
+  t["description"] = sc.description;
+  write_vehicle(t["vehicle"], sc);
+  write_controller(t["controller"], sc);
+  write_reference(t["reference"], sc);
+  write_initial(t["initial"], sc);
+  write_fields(t["simulation"], kSimulation, sc.simulation);
+  write_summary(t["summary"], sc);
+  t["seed"] = sc.testbed.seed;
+  write_sensors(t["sensors"], sc);
+  write_estimation(t["estimation"], sc);
+  write_actuators(t["actuators"], sc);
+  return t;
+}
+
+std::shared_ptr<const PathPlan<double>> PlanCache::find(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = plans_.find(key);
+  return it == plans_.end() ? nullptr : it->second;
+}
+
+void PlanCache::insert(const std::string& key, std::shared_ptr<const PathPlan<double>> plan) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  plans_.emplace(key, std::move(plan));
+}
+
+}  // namespace ntrailer::detail

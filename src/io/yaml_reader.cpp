@@ -1,0 +1,225 @@
+#include "yaml_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace ntrailer::detail {
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+void check_scenario_text(const std::string& text, const std::string& source) {
+  std::size_t line = 1, column = 0;
+  int depth = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    ++column;
+    if (c == 0)
+      throw ScenarioError(source + ": is binary (a NUL byte at offset " + std::to_string(i) +
+                          "); expected a YAML text file");
+    if (c >= 0x80) {
+      // One UTF-8 sequence: a lead byte and 1-3 continuation bytes (no overlongs, <= U+10FFFF).
+      const int extra = (c >= 0xc2 && c <= 0xdf)   ? 1
+                        : (c >= 0xe0 && c <= 0xef) ? 2
+                        : (c >= 0xf0 && c <= 0xf4) ? 3
+                                                   : -1;
+      bool valid = extra > 0 && i + std::size_t(extra) < text.size();
+      for (int k = 1; valid && k <= extra; ++k)
+        valid = (static_cast<unsigned char>(text[i + std::size_t(k)]) & 0xc0) == 0x80;
+      if (valid && extra == 2 && c == 0xe0) valid = static_cast<unsigned char>(text[i + 1]) >= 0xa0;
+      if (valid && extra == 3 && c == 0xf0) valid = static_cast<unsigned char>(text[i + 1]) >= 0x90;
+      if (valid && extra == 3 && c == 0xf4) valid = static_cast<unsigned char>(text[i + 1]) < 0x90;
+      if (!valid) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", unsigned(c));
+        throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                            ": is not UTF-8 text (byte " + hex + ")");
+      }
+      i += std::size_t(extra);
+      continue;
+    }
+    if (c == '\n') {
+      ++line, column = 0;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"')
+        ++i, ++column;
+      else if (c == static_cast<unsigned char>(quote))
+        quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n'))
+      comment = true;
+    else if (c == '"' || c == '\'')
+      quote = char(c);
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxScenarioDepth)
+        throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                            ": is nested more than " + std::to_string(kMaxScenarioDepth) +
+                            " levels deep; a scenario needs 4");
+    } else if ((c == ']' || c == '}') && depth > 0)
+      --depth;
+  }
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = int(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    int diag = row[0];
+    row[0] = int(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string shown(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: {
+      std::string s = one_line(n.Scalar());
+      if (s.size() > 40) s = s.substr(0, 37) + "...";
+      return s.empty() ? "an empty string" : s;
+    }
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "nothing";
+  }
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& rule, const std::string& got) {
+  throw ScenarioError(path + ": " + rule + " (got " + got + ")");
+}
+
+void require(const CheckResult& c, const std::string& prefix) {
+  if (!c) throw ScenarioError(check_message(c, prefix));
+}
+
+std::string got_number(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
+  return format_number(v);
+}
+
+double parse_number(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "must be a number", shown(n));
+  const std::string& s = n.Scalar();
+  const std::string got = s.empty() ? "an empty string" : "'" + one_line(s) + "'";
+  // YAML's own spellings of the special values.
+  for (const char* inf : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf",
+                          "-.INF", ".nan", ".NaN", ".NAN"})
+    if (s == inf) fail(path, "must be a finite number", one_line(s));
+  // A plain decimal number, as YAML's core schema writes it: optional sign, digits, point,
+  // exponent. No hex, no "inf"/"nan" words, no thousands separators.
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+' && last - first > 1 && first[1] != '-') ++first;
+  if (first == last ||
+      !(std::isdigit(static_cast<unsigned char>(*first)) || *first == '.' || *first == '-'))
+    fail(path, "must be a number", got);
+  double value = 0;
+  const auto res = std::from_chars(first, last, value, std::chars_format::general);
+  if (res.ec == std::errc::result_out_of_range)
+    fail(path, "must be a finite number within the range of double", got);
+  if (res.ec != std::errc() || res.ptr != last) fail(path, "must be a number", got);
+  if (!std::isfinite(value)) fail(path, "must be a finite number", got);
+  return value;
+}
+
+bool parse_flag(const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return false;
+  }
+  fail(path, "must be true or false", shown(n));
+}
+
+Section::Section(const YAML::Node& node, std::string path, std::vector<std::string> allowed)
+    : node_(node), path_(std::move(path)), allowed_(std::move(allowed)) {
+  if (!node_.IsMap()) fail(path_.empty() ? "scenario" : path_, "must be a mapping", shown(node_));
+  std::vector<std::string> seen;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar())
+      fail(path_.empty() ? "scenario" : path_, "keys must be plain names", shown(kv.first));
+    const std::string key = kv.first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      fail(child_path(one_line(key)), "is given twice; each key may appear once",
+           "a second '" + one_line(key) + "'");
+    seen.push_back(key);
+    if (std::find(allowed_.begin(), allowed_.end(), key) != allowed_.end()) continue;
+    std::string rule = "is not a known key";
+    const std::string* best = nullptr;
+    int best_d = 3;
+    for (const auto& a : allowed_) {
+      const int d = edit_distance(key, a);
+      if (d < best_d) best_d = d, best = &a;
+    }
+    if (best)
+      rule += "; did you mean '" + *best + "'?";
+    else
+      rule += " here; known keys: " + join(allowed_);
+    fail(child_path(one_line(key)), rule, "'" + one_line(key) + "'");
+  }
+}
+
+YAML::Node Section::node(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  if (!n) fail(child_path(key), "is required", "nothing");
+  return n;
+}
+
+std::string Section::text(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) fail(child_path(key), "must be a string", shown(n));
+  return n.Scalar();
+}
+
+std::vector<double> Section::numbers(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) fail(child_path(key), "must be a list of numbers", shown(n));
+  std::vector<double> v;
+  v.reserve(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i)
+    v.push_back(parse_number(n[i], child_path(key) + "[" + std::to_string(i) + "]"));
+  return v;
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " +
+                        // yaml-cpp reports its nesting limit (about 500 levels) as "bad file".
+                        (e.msg == YAML::ErrorMsg::BAD_FILE
+                             ? std::string("nested too deeply; a scenario needs 4 levels")
+                             : one_line(e.msg)));
+  }
+}
+
+}  // namespace ntrailer::detail

@@ -6,6 +6,7 @@
 #include <ntrailer/core/cascade.hpp>
 #include <ntrailer/core/check.hpp>
 #include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/core/loop_controller.hpp>
 #include <ntrailer/core/reference_sample.hpp>
 
 #include <algorithm>
@@ -62,30 +63,45 @@ struct SimulationSample {
   Velocity<Scalar> last_trailer_velocity;
 };
 
-/// Runs the closed loop from q (in place: q ends as the final state) and calls
-/// observe(const SimulationSample&) at every control instant, t = 0 to duration inclusive.
-/// The controller sees the true posture and joint angles (perfect sensing). `Controller` is a
-/// CascadedVfoController, a JointLimitedController or anything with the same step();
-/// `Sampler` is a ReferenceSampler (reference/reference.hpp), a SetPointSampler or anything with
-/// sample(t) returning a ReferenceSample.
-template <typename Scalar, int N, typename Controller, typename Sampler, typename Observer>
+/// Runs the closed loop of a loop controller (loop_controller.hpp) from q (in place: q ends as
+/// the final state) and calls observe(const SimulationSample&, const Step&) at every control
+/// instant, t = 0 to duration inclusive; Step is what the controller's step returned (the
+/// sample's reference and control refer into it). The controller sees the true posture and joint
+/// angles (perfect sensing).
+template <typename Scalar, int N, typename Controller, typename Observer>
 void simulate_closed_loop(const Vehicle<Scalar, N>& plant, Controller& controller,
-                          Sampler& reference, const SimulationParams<Scalar>& sim,
-                          StateVector<Scalar, N>& q, Observer&& observe) noexcept {
+                          const SimulationParams<Scalar>& sim, StateVector<Scalar, N>& q,
+                          Observer&& observe) noexcept {
   const int n = plant.trailer_count();
   const long periods = sim.periods();
   const Scalar h = sim.control_period / Scalar(sim.substeps);
   Rk4Workspace<Scalar, N> work(n);
   for (long k = 0; k <= periods; ++k) {
     const Scalar t = Scalar(k) * sim.control_period;
-    const ReferenceSample<Scalar> ref = reference.sample(t);
     const Posture<Scalar> q_N{q[n], q[n + 1], q[n + 2]};
-    const ControlOutput<Scalar> control = controller.step(ref, q_N, q.head(n));
+    const auto step = controller.step(t, q_N, q.head(n));
+    const ControlOutput<Scalar>& control = step.control;
     const Velocity<Scalar> u_N = propagate_from_tractor(plant, q.head(n), control.command);
-    observe(SimulationSample<Scalar, N>{k, t, q, ref, control, u_N});
+    observe(SimulationSample<Scalar, N>{k, t, q, step.reference, control, u_N}, step);
     if (k == periods) break;
     for (int s = 0; s < sim.substeps; ++s) rk4_step(plant, q, control.command, h, work);
   }
+}
+
+/// Runs the closed loop from q (in place: q ends as the final state) and calls
+/// observe(const SimulationSample&) at every control instant, t = 0 to duration inclusive.
+/// The controller sees the true posture and joint angles (perfect sensing). `Controller` is a
+/// CascadedVfoController, a JointLimitedController or anything with the same step();
+/// `Sampler` is a ReferenceSampler (reference/reference.hpp), a SetPointSampler or anything with
+/// sample(t) returning a ReferenceSample. The loop above with the two as a ReferenceTracker.
+template <typename Scalar, int N, typename Controller, typename Sampler, typename Observer>
+void simulate_closed_loop(const Vehicle<Scalar, N>& plant, Controller& controller,
+                          Sampler& reference, const SimulationParams<Scalar>& sim,
+                          StateVector<Scalar, N>& q, Observer&& observe) noexcept {
+  ReferenceTracker<Controller, Sampler> tracker(controller, reference);
+  simulate_closed_loop(
+      plant, tracker, sim, q,
+      [&](const SimulationSample<Scalar, N>& x, const LoopStep<Scalar>&) { observe(x); });
 }
 
 }  // namespace ntrailer

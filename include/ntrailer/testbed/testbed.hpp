@@ -66,16 +66,15 @@ struct TestbedSample {
   bool vision_delivered;                        ///< a camera frame arrived at this instant
 };
 
-/// Runs the testbed loop from q (in place) and calls observe(const TestbedSample&) at every
-/// control instant. `plant` is the true vehicle; the controller holds its own model (lengths,
-/// offsets, r, b), which PbE uses too. `Controller` is a CascadedVfoController, a
-/// JointLimitedController (fed the estimate and the measured joints) or anything with the same
-/// step() and model().
+/// Runs the testbed loop of a loop controller (core/loop_controller.hpp) from q (in place) and
+/// calls observe(const TestbedSample&, const Step&) at every control instant; Step is what the
+/// controller's step returned (the sample's reference and control refer into it). `plant` is the
+/// true vehicle; the controller holds its own model (lengths, offsets, r, b), which PbE uses too,
+/// and is fed the estimate and the measured joints.
 template <typename Scalar, int N, typename Controller, typename Observer>
 void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
-                      ReferenceSampler<Scalar>& reference, const SimulationParams<Scalar>& sim,
-                      const TestbedParams<Scalar, N>& tb, StateVector<Scalar, N>& q,
-                      Observer&& observe) noexcept {
+                      const SimulationParams<Scalar>& sim, const TestbedParams<Scalar, N>& tb,
+                      StateVector<Scalar, N>& q, Observer&& observe) noexcept {
   using Joints = JointVector<Scalar, N>;
   const int n = plant.trailer_count();
   const long periods = sim.periods();
@@ -108,7 +107,6 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
 
   for (long k = 0; k <= periods; ++k) {
     const Scalar t = Scalar(k) * T_p;
-    const ReferenceSample<Scalar> ref = reference.sample(t);
     const Posture<Scalar> truth{q[n], q[n + 1], q[n + 2]};
 
     // Joint encoders: what the inner loop (and PbE) gets.
@@ -164,13 +162,16 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
     const Posture<Scalar> feedback =
         tb.estimator.enabled ? estimator.estimate() : (tb.vision.enabled ? held_frame : truth);
 
-    const ControlOutput<Scalar> control = controller.step(ref, feedback, beta_m);
+    const auto step = controller.step(t, feedback, beta_m);
+    const ControlOutput<Scalar>& control = step.control;
     const WheelSpeeds<Scalar> wheels_now = tb.actuators.enabled ? drives.speeds() : control.wheels;
     const Velocity<Scalar> u0_now =
         wheel_path ? tractor_velocity(true_tractor, wheels_now) : control.command;
     const Velocity<Scalar> u_N = propagate_from_tractor(plant, q.head(n), u0_now);
-    observe(TestbedSample<Scalar, N>{SimulationSample<Scalar, N>{k, t, q, ref, control, u_N},
-                                     feedback, beta_m, wheels_now, u0_now, delivered});
+    observe(
+        TestbedSample<Scalar, N>{SimulationSample<Scalar, N>{k, t, q, step.reference, control, u_N},
+                                 feedback, beta_m, wheels_now, u0_now, delivered},
+        step);
     if (k == periods) break;
 
     for (int s = 0; s < sim.substeps; ++s) {
@@ -197,6 +198,21 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
     beta_m_prev = beta_m;
     command_prev = control.command;
   }
+}
+
+/// Runs the testbed loop from q (in place) and calls observe(const TestbedSample&) at every
+/// control instant. `plant` is the true vehicle; the controller holds its own model (lengths,
+/// offsets, r, b), which PbE uses too. `Controller` is a CascadedVfoController, a
+/// JointLimitedController (fed the estimate and the measured joints) or anything with the same
+/// step() and model(). The loop above with the two as a ReferenceTracker.
+template <typename Scalar, int N, typename Controller, typename Observer>
+void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
+                      ReferenceSampler<Scalar>& reference, const SimulationParams<Scalar>& sim,
+                      const TestbedParams<Scalar, N>& tb, StateVector<Scalar, N>& q,
+                      Observer&& observe) noexcept {
+  ReferenceTracker<Controller, ReferenceSampler<Scalar>> tracker(controller, reference);
+  simulate_testbed(plant, tracker, sim, tb, q,
+                   [&](const TestbedSample<Scalar, N>& x, const LoopStep<Scalar>&) { observe(x); });
 }
 
 }  // namespace ntrailer

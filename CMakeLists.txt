@@ -83,8 +83,9 @@ add_library(ntrailer
   src/io/output.cpp
   src/io/plotting.cpp
   src/path/path_follower.cpp
+  src/io/recorder.cpp
   src/io/run.cpp
-  src/io/run_path.cpp
+  src/io/run_controllers.cpp
   src/io/scenario.cpp
   src/io/scenario_write.cpp
   src/io/sweep.cpp

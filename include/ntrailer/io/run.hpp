@@ -13,14 +13,22 @@
 namespace ntrailer {
 
 /// The log of a run: one row per control instant, columns by name, row-major values.
-/// Columns, in order (N trailers):
-///   t, beta_1..beta_N, theta_N, x_N, y_N, omega_0, v_0, e_theta, e_x, e_y,
-///   theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
-///   We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
-///   i = 0 (tractor) .. N-1;
-///   and, when the vehicle has joint limits, k_g (the joint guard's factor);
+/// Columns, in order (N trailers), each group present when its ingredient is:
+///   core (every run):
+///     t, beta_1..beta_N, theta_N, x_N, y_N, omega_0, v_0, e_theta, e_x, e_y,
+///     theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
+///     We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
+///     i = 0 (tractor) .. N-1;
+///   testbed (any testbed model on, see run_scenario):
+///     theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual,
+///     vision, e_theta_true, e_x_true, e_y_true;
+///   path (controller.task: path):
+///     segment (0-based), settling (1 while holding a cusp's or the goal's set-point, else 0),
+///     sigma (the strategy in use), s_r (reference arc length behind [m]), tractor_guided (1 on
+///     pulling segments, where the tractor is guided);
+///   joint limits (the vehicle has some): k_g (the joint guard's factor);
 /// plus `status` per row (a ControlStatus, kept apart since it is not a number) and, with joint
-/// limits, `mode` per row (a GuardMode).
+/// limits, `mode` per row (a GuardMode). trajectory_columns (recorder.hpp) lists them.
 struct TrajectoryTable {
   std::vector<std::string> columns;
   std::vector<double> values;  ///< rows() x columns.size(), row-major
@@ -110,17 +118,14 @@ struct RunResult {
 /// Minimum |v_0| [m/s] for an instant to count in tractor_reversals.
 inline constexpr double kReversalSpeedThreshold = 1e-4;
 
-/// Runs a scenario in closed loop: perfect sensing and ideal actuators unless the scenario turns
-/// testbed models on (then simulate_testbed, testbed.hpp, and the trajectory gains the columns
-/// theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual, vision,
-/// e_theta_true, e_x_true, e_y_true). e_* and We_norm are then what the controller saw; the
-/// summary's convergence and final errors use the true error.
+/// Runs a scenario in closed loop, one loop for every task and reference kind: the scenario's
+/// controller (run_controllers.hpp: the cascade and its reference, or the path follower; inside
+/// the joint guard when the vehicle has joint limits) driven by simulate_closed_loop with
+/// perfect sensing and ideal actuators, or by simulate_testbed (testbed.hpp) when the scenario
+/// turns testbed models on; RunRecorder (recorder.hpp) keeps the log and the summary. On the
+/// testbed e_* and We_norm are what the controller saw; the summary's convergence, final and
+/// path errors use the true error. Throws ScenarioError for a path with joint limits and
+/// controller.joint_guard.recovery (check_path_guard).
 RunResult run_scenario(const Scenario& scenario);
-
-/// Runs a path scenario (scenario.path set) with a PathFollower; run_scenario calls it. Its table
-/// has the columns of any run plus, before status: segment (0-based), settling (1 while holding
-/// a cusp's or the goal's set-point, else 0), sigma (the strategy in use), s_r (reference arc
-/// length behind [m]), tractor_guided (1 on pulling segments, where the tractor is guided).
-RunResult run_path_scenario(const Scenario& scenario);
 
 }  // namespace ntrailer

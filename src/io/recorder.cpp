@@ -1,0 +1,267 @@
+#include <ntrailer/io/recorder.hpp>
+
+#include <ntrailer/core/kinematics.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ntrailer {
+
+std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool joint_limited) {
+  std::vector<std::string> c{"t"};
+  for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
+  for (const char* s :
+       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
+        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
+        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
+    c.emplace_back(s);
+  for (int i = 0; i < n; ++i)
+    for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
+  if (testbed) {
+    for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
+    for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
+    for (const char* s :
+         {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true", "e_y_true"})
+      c.emplace_back(s);
+  }
+  if (path)
+    for (const char* s : {"segment", "settling", "sigma", "s_r", "tractor_guided"})
+      c.emplace_back(s);
+  if (joint_limited) c.emplace_back("k_g");
+  return c;
+}
+
+RunRecorder::RunRecorder(const Scenario& sc)
+    : sc_(sc),
+      n_(sc.trailer_count()),
+      tracking_(sc.controller.vfo.task == Task::tracking),
+      testbed_(sc.testbed.any_enabled()),
+      path_(bool(sc.path)),
+      limited_(sc.has_joint_limits()),
+      w_(tracking_ && !path_ ? sc.summary.w : sc.controller.w),
+      plant_(sc.vehicle()),
+      poses_(std::size_t(n_ + 1)) {
+  TrajectoryTable& tab = result_.trajectory;
+  tab.columns = trajectory_columns(n_, testbed_, path_, limited_);
+  const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
+  tab.values.reserve(rows * tab.columns.size());
+  tab.status.reserve(rows);
+  if (limited_) tab.mode.reserve(rows);
+  norms_.reserve(rows);
+
+  RunSummary& s = result_.summary;
+  s.name = sc.name;
+  s.task = path_ ? Task::tracking : sc.controller.vfo.task;
+  s.sigma = path_ ? sc.path->follower.first_sigma : sc.controller.vfo.sigma;
+  s.trailers = n_;
+  s.duration = sc.simulation.duration;
+  s.max_abs_beta.assign(std::size_t(n_), 0.0);
+  s.folding_angle = sc.summary.folding_angle;
+  s.omega_0_max = plant_.max_angular_velocity();
+  s.v_0_max = plant_.max_linear_velocity();
+  s.max_wheel_speed = sc.tractor.max_wheel_speed;
+  s.joint_limited = limited_;
+  if (tracking_ && !path_)
+    s.settling_time = sc.summary.settling_time.value_or(sc.simulation.duration / 2);
+  if (path_) {
+    path_summary_.segments = int(sc.path->plan.segments.size());
+    path_summary_.length = sc.path->plan.length();
+    path_summary_.planned_duration = sc.path->plan.duration();
+  }
+}
+
+// The core columns and the accumulators every run has; `e` is the error the summary judges.
+void RunRecorder::record_core(const SimulationSample<double, kDynamic>& x, const Vec3<double>& e) {
+  const int n = n_;
+  const ControlOutput<double>& c = x.control;
+  const ReferenceSample<double>& r = x.reference;
+  TrajectoryTable& tab = result_.trajectory;
+  RunSummary& s = result_.summary;
+  segment_poses(plant_, x.q, poses_);
+  auto& v = tab.values;
+  v.push_back(x.t);
+  for (int i = 0; i < n + 3; ++i) v.push_back(x.q[i]);
+  for (double d :
+       {c.command[0], c.command[1], c.error[0], c.error[1], c.error[2], r.posture.theta,
+        r.posture.x, r.posture.y, r.unicycle[0], r.unicycle[1], x.last_trailer_velocity[0],
+        x.last_trailer_velocity[1], c.nominal[0], c.nominal[1], c.wheels.right, c.wheels.left,
+        c.scale, c.weighted_error_norm, c.theta_a})
+    v.push_back(d);
+  for (int i = 0; i < n; ++i) {
+    v.push_back(poses_[i].posture.theta);
+    v.push_back(poses_[i].posture.x);
+    v.push_back(poses_[i].posture.y);
+  }
+  tab.status.push_back(c.status);
+
+  for (int i = 0; i < n; ++i) {
+    const double b = std::abs(x.q[i]);
+    s.max_abs_beta[i] = std::max(s.max_abs_beta[i], b);
+    if (limited_)
+      s.max_joint_limit_ratio = std::max(s.max_joint_limit_ratio, b / sc_.trailers[i].joint_limit);
+  }
+  if (limited_) {
+    bool violated = false;
+    for (int i = 0; i < n; ++i) violated |= std::abs(x.q[i]) > sc_.trailers[i].joint_limit;
+    if (violated) ++s.joint_limit_violations;
+  }
+  const double xN = x.q[n + 1], yN = x.q[n + 2];
+  if (has_prev_) s.path_length += std::hypot(xN - prev_x_, yN - prev_y_);
+  has_prev_ = true, prev_x_ = xN, prev_y_ = yN;
+  s.max_abs_omega_0 = std::max(s.max_abs_omega_0, std::abs(c.command[0]));
+  s.max_abs_v_0 = std::max(s.max_abs_v_0, std::abs(c.command[1]));
+  s.max_abs_wheel_speed =
+      std::max({s.max_abs_wheel_speed, std::abs(c.wheels.right), std::abs(c.wheels.left)});
+  if (c.saturated) ++saturated_;
+  ++s.status_counts[int(c.status)];
+  if (std::abs(c.command[1]) > kReversalSpeedThreshold) {
+    const int sign = c.command[1] > 0 ? 1 : -1;
+    if (last_sign_ != 0 && sign != last_sign_) ++s.tractor_reversals;
+    last_sign_ = sign;
+  }
+  s.final_error = e;
+  s.final_error_norm = weighted_error_norm(e, w_);
+  if (x.k > 0) variation_ += std::abs(c.command[0] - last_omega_0_);
+  last_omega_0_ = c.command[0];
+}
+
+// The task's accumulators, then the path's and the guard's columns (after any testbed columns).
+void RunRecorder::record_ingredients(const SimulationSample<double, kDynamic>& x,
+                                     const RunStep& step, const Vec3<double>& e) {
+  TrajectoryTable& tab = result_.trajectory;
+  const double pos = std::hypot(e[1], e[2]);
+  if (step.path) {
+    const PathReport& p = *step.path;
+    PathRunSummary& ps = path_summary_;
+    tab.values.push_back(double(p.segment));
+    tab.values.push_back(p.mode == FollowerMode::settling ? 1.0 : 0.0);
+    tab.values.push_back(p.sigma);
+    tab.values.push_back(p.distance);
+    tab.values.push_back(p.guidance == Guidance::tractor ? 1.0 : 0.0);
+    // A segment's set-point was left (next segment) or reached (the goal): its end error.
+    const bool goal_now = p.mode == FollowerMode::goal_reached && !ps.goal_time;
+    if (p.segment != last_segment_) ps.end_errors.push_back(last_error_);
+    if (goal_now) ps.end_errors.push_back(pos);
+    if (p.mode == FollowerMode::tracking) {
+      ++ps.tracking_samples;
+      sum_track2_ += pos * pos;
+      sum_track_theta2_ += e[0] * e[0];
+      ps.max_tracking_error = std::max(ps.max_tracking_error, pos);
+      ps.max_reference_speed = std::max(ps.max_reference_speed, std::abs(x.reference.unicycle[1]));
+    }
+    ps.max_abs_v_N = std::max(ps.max_abs_v_N, std::abs(x.last_trailer_velocity[1]));
+    if (goal_now) ps.goal_time = x.t;
+    last_segment_ = p.segment;
+    last_error_ = pos;
+    last_path_ = p;
+  } else {
+    norms_.push_back(tracking_ ? pos : weighted_error_norm(e, sc_.controller.w));
+    const RunSummary& s = result_.summary;
+    if (tracking_ && x.t >= *s.settling_time - 1e-9 * sc_.simulation.control_period) {
+      ++settled_;
+      sum_pos2_ += pos * pos;
+      sum_theta2_ += e[0] * e[0];
+      max_pos_ = std::max(max_pos_, pos);
+    }
+  }
+  if (step.guard) {
+    const GuardReport<double>& g = *step.guard;
+    tab.values.push_back(g.factor);
+    tab.mode.push_back(g.mode);
+    if (g.factor < 1) ++guarded_;
+    last_guard_ = g;
+  }
+}
+
+void RunRecorder::record(const SimulationSample<double, kDynamic>& x, const RunStep& step) {
+  record_core(x, x.control.error);
+  record_ingredients(x, step, x.control.error);
+}
+
+void RunRecorder::record(const TestbedSample<double, kDynamic>& x, const RunStep& step,
+                         const ControlOutput<double>& twin) {
+  const int n = n_;
+  const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
+  const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
+  record_core(x.base, e_true);
+  auto& v = result_.trajectory.values;
+  for (double d : {x.feedback.theta, x.feedback.x, x.feedback.y}) v.push_back(d);
+  for (int i = 0; i < n; ++i) v.push_back(x.beta_measured[i]);
+  v.push_back(x.wheels_actual.right);
+  v.push_back(x.wheels_actual.left);
+  v.push_back(x.vision_delivered ? 1.0 : 0.0);
+  for (int i = 0; i < 3; ++i) v.push_back(e_true[i]);
+  // estimate error: feedback vs the true last-trailer posture
+  const double ex = x.feedback.x - x.base.q[n + 1];
+  const double ey = x.feedback.y - x.base.q[n + 2];
+  const double et = wrap_to_pi(x.feedback.theta - x.base.q[n]);
+  const double ep = std::hypot(ex, ey);
+  sum_est2_ += ep * ep;
+  sum_est_theta2_ += et * et;
+  max_est_ = std::max(max_est_, ep);
+  const double dw = x.base.control.command[0] - twin.command[0];
+  const double dwc = x.base.control.nominal[0] - twin.nominal[0];
+  sum_dw2_ += dw * dw;
+  sum_dwc2_ += dwc * dwc;
+  record_ingredients(x.base, step, e_true);
+}
+
+RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
+  TrajectoryTable& tab = result_.trajectory;
+  RunSummary& s = result_.summary;
+  if (last_guard_) {
+    s.pull_ups = last_guard_->pull_ups;
+    s.pull_up_timeouts = last_guard_->timeouts;
+  }
+  s.samples = tab.rows();
+  s.omega_0_variation = s.duration > 0 ? variation_ / s.duration : 0.0;
+  if (testbed_ && s.samples > 0) {
+    const double samples = double(s.samples);
+    s.rms_omega_0_feedback_error = std::sqrt(sum_dw2_ / samples);
+    s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2_ / samples);
+    s.rms_estimation_position_error = std::sqrt(sum_est2_ / samples);
+    s.rms_estimation_orientation_error = std::sqrt(sum_est_theta2_ / samples);
+    s.max_estimation_position_error = max_est_;
+  }
+  s.saturation_fraction = s.samples ? double(saturated_) / double(s.samples) : 0.0;
+  s.guard_active_fraction = s.samples ? double(guarded_) / double(s.samples) : 0.0;
+  for (int i = 0; i < n_; ++i)
+    if (s.max_abs_beta[i] > s.folding_angle) s.folded_joints.push_back(i + 1);
+  s.folded = !s.folded_joints.empty();
+
+  if (path_) {
+    PathRunSummary& ps = path_summary_;
+    if (last_path_) {
+      ps.cusps_passed = last_path_->cusps_passed;
+      ps.cusp_timeouts = last_path_->cusp_timeouts;
+      ps.goal_reached = last_path_->goal_reached;
+    }
+    if (ps.tracking_samples) {
+      ps.rms_tracking_error = std::sqrt(sum_track2_ / double(ps.tracking_samples));
+      ps.rms_tracking_orientation_error =
+          std::sqrt(sum_track_theta2_ / double(ps.tracking_samples));
+      s.rms_position_error = ps.rms_tracking_error;
+      s.rms_orientation_error = ps.rms_tracking_orientation_error;
+      s.max_position_error = ps.max_tracking_error;
+    }
+    s.converged = ps.goal_reached;
+    s.convergence_time = ps.goal_time;
+    s.path = ps;
+  } else {
+    // Convergence: the first instant from which the error stays within the bound to the end.
+    const double bound = tracking_ ? sc_.summary.tracking_tolerance : sc_.controller.delta;
+    std::size_t first = norms_.size();
+    while (first > 0 && norms_[first - 1] <= bound) --first;
+    s.converged = first < norms_.size();
+    if (s.converged) s.convergence_time = double(first) * sc_.simulation.control_period;
+    if (tracking_ && settled_ > 0) {
+      s.rms_position_error = std::sqrt(sum_pos2_ / double(settled_));
+      s.rms_orientation_error = std::sqrt(sum_theta2_ / double(settled_));
+      s.max_position_error = max_pos_;
+    }
+  }
+  s.final_state.assign(q.data(), q.data() + q.size());
+  return std::move(result_);
+}
+
+}  // namespace ntrailer

@@ -172,6 +172,6 @@ add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_te
 ntrailer_add_gtest(test_findings testbed/test_findings.cpp)
 ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_path unit/test_path.cpp)
-ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp)
+ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
                    unit/allocation_counter.cpp)

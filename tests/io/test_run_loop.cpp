@@ -9,6 +9,8 @@
 #include <ntrailer/io/scenario.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
+#include "../unit/allocation_counter.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -251,6 +253,52 @@ TEST(PathLoopController, TestbedLoopWithModelsOffEqualsTheCoreLoopBitForBit) {
   ASSERT_GT(core.size(), 0u);
   for (std::size_t i = 0; i < core.size(); ++i)
     ASSERT_TRUE(same_bits(core[i], bed[i])) << "value " << i << ": " << core[i] << " vs " << bed[i];
+}
+
+// The step of every loop controller is real-time: stepped along a whole run (segment changes, the
+// cusp's set-point, guard factors below 1 included), it allocates nothing. Only the steps are
+// counted; the RK4 step of the plant between them is not under test here.
+template <typename Controller>
+long allocations_in_steps(const Scenario& sc, Controller& ctl, std::size_t& guarded) {
+  const Vehicle<double> plant = sc.vehicle();
+  const int n = sc.trailer_count();
+  StateVector<double, kDynamic> q = sc.initial_state();
+  Rk4Workspace<double, kDynamic> work(n);
+  const double T = sc.simulation.control_period;
+  long allocations = 0;
+  for (long k = 0; k <= sc.simulation.periods(); ++k) {
+    const Posture<double> q_N{q[n], q[n + 1], q[n + 2]};
+    ntrailer::testing::start_counting_allocations();
+    const RunStep step = ctl.step(double(k) * T, q_N, q.head(n));
+    allocations += ntrailer::testing::stop_counting_allocations();
+    if (step.guard && step.guard->factor < 1) ++guarded;
+    rk4_step(plant, q, step.control.command, T, work);
+  }
+  return allocations;
+}
+
+TEST(LoopControllers, StepsAllocateNothing) {
+  std::string text = file_text("bay-parking.yaml");
+  text = replaced(text, "hitch_offset: 0.048}", "hitch_offset: 0.048, joint_limit: 0.45}");
+  text = replaced(text, "  delta: 0.02\n", "  delta: 0.02\n  joint_guard: {recovery: false}\n");
+  const Scenario path = parse_scenario(text, "limited");
+  std::size_t guarded = 0;
+  PathLoopController p(path.controller_model(), path.path->follower, path.path->plan,
+                       path.joint_guard);
+  EXPECT_EQ(allocations_in_steps(path, p, guarded), 0);
+  EXPECT_GT(guarded, 0u);
+  EXPECT_TRUE(p.follower().is_goal_reached());
+
+  const Scenario sp = load_scenario_file(kDir + "/e2a-joint-limits.yaml");
+  guarded = 0;
+  GuardedCascadeLoopController g(sp.controller_model(), sp.controller, sp.joint_guard,
+                                 sp.reference);
+  EXPECT_EQ(allocations_in_steps(sp, g, guarded), 0);
+  EXPECT_GT(guarded, 0u);
+
+  const Scenario tt = load_scenario("e4");
+  CascadeLoopController c(tt.controller_model(), tt.controller, tt.reference);
+  EXPECT_EQ(allocations_in_steps(tt, c, guarded), 0);
 }
 
 }  // namespace

@@ -124,7 +124,8 @@ inline constexpr double kReversalSpeedThreshold = 1e-4;
 /// perfect sensing and ideal actuators, or by simulate_testbed (testbed.hpp) when the scenario
 /// turns testbed models on; RunRecorder (recorder.hpp) keeps the log and the summary. On the
 /// testbed e_* and We_norm are what the controller saw; the summary's convergence, final and
-/// path errors use the true error. Throws ScenarioError for a path with joint limits and
+/// path errors use the true error, except that a path's `converged` is the follower's goal_reached
+/// (Eq. 43 on what it saw). Throws ScenarioError for a path with joint limits and
 /// controller.joint_guard.recovery (check_path_guard).
 RunResult run_scenario(const Scenario& scenario);
 

@@ -35,14 +35,8 @@ RunController make_controller(const Scenario& sc) {
   const Vehicle<double> model = sc.controller_model();
   const bool limited = sc.has_joint_limits();
   if (sc.path) {
-    if (limited) {
-      if (const CheckResult c = check_path_guard(sc.joint_guard); !c)
-        throw ScenarioError(
-            "controller.joint_guard.recovery: must be false with the path task "
-            "(controller.task: path): the pull-up resumes a single task, a path has several "
-            "(got true)");
-      return PathLoopController(model, sc.path->follower, sc.path->plan, sc.joint_guard);
-    }
+    // The loader refuses the pull-up with a path (resolve_scenario); the guard's factor remains.
+    if (limited) return PathLoopController(model, sc.path->follower, sc.path->plan, sc.joint_guard);
     return PathLoopController(model, sc.path->follower, sc.path->plan);
   }
   if (limited)

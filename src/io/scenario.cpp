@@ -2,6 +2,8 @@
 // join sections and the objects the run uses (resolve_scenario).
 #include <ntrailer/io/scenario.hpp>
 
+#include <ntrailer/io/recorder.hpp>
+
 #include "csv_input.hpp"
 #include "scenario_schema.hpp"
 #include "yaml_reader.hpp"
@@ -214,9 +216,19 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
            "must be below every joint limit (vehicle.trailers[" + std::to_string(i) +
                "].joint_limit = " + got_number(sc.trailers[i].joint_limit) + ")",
            got_number(sc.joint_guard.reserve));
+  // A path is several tasks in a row; the guard's pull-up resumes one task only.
+  if (sc.path && sc.has_joint_limits() && sc.joint_guard.recovery)
+    fail("controller.joint_guard.recovery",
+         "must be false with the path task (controller.task: path): the pull-up resumes a single "
+         "task, a path has several",
+         "true");
   // Bounded memory and time: run_scenario logs every instant, and integrates every substep.
   const double instants = double(sc.simulation.periods()) + 1;
-  const double columns = 24.0 + 4.0 * n;  // trajectory.csv: t, q, 22 signals, 3 N poses, status
+  // trajectory.csv's numeric columns, plus status (and mode with joint limits)
+  const bool limited = sc.has_joint_limits();
+  const double columns =
+      double(trajectory_columns(n, sc.testbed.any_enabled(), bool(sc.path), limited).size()) + 1 +
+      (limited ? 1 : 0);
   if (instants * columns > kMaxTrajectoryValues)
     fail("simulation.duration",
          "must keep the log within " + got_number(kMaxTrajectoryValues) +

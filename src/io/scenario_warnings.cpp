@@ -52,7 +52,7 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
 
   // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The minimum speed is
   // exact for an ellipse and sampled for a Lissajous curve.
-  if (v.task == Task::tracking) {
+  if (v.task == Task::tracking && !sc.path) {
     double min_speed = 0, max_speed = 0, at = 0;
     if (const auto* e = std::get_if<EllipseTrajectory<double>>(&sc.reference)) {
       min_speed = std::abs(e->omega) * std::min(e->ax, e->ay);

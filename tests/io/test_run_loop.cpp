@@ -185,10 +185,9 @@ TEST(PathInsideTheGuard, HoldsTheLimitsWithoutReserveWhereTheModelIsTheVehicle) 
 TEST(PathInsideTheGuard, ThePullUpRecoveryIsRefusedWithBothKeysNamed) {
   std::string text = file_text("bay-parking.yaml");
   text = replaced(text, "hitch_offset: 0.048}", "hitch_offset: 0.048, joint_limit: 0.45}");
-  const Scenario sc = parse_scenario(text, "limited");
-  ASSERT_TRUE(sc.joint_guard.recovery);  // the default
+  ASSERT_TRUE(JointGuardParams<double>{}.recovery);  // the default
   try {
-    run_scenario(sc);
+    parse_scenario(text, "limited");  // refused at load time: validate agrees with simulate
     FAIL() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_STREQ(e.what(),

@@ -21,6 +21,7 @@ ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 ntrailer_add_gtest(test_unit
   unit/test_angles.cpp
   unit/test_controller.cpp
+  unit/test_error.cpp
   unit/test_kinematics.cpp
   unit/test_reference.cpp
   unit/test_scaling.cpp

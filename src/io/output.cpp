@@ -324,7 +324,8 @@ void commit(const fs::path& tmp, const fs::path& target, bool overwrite, const s
   std::remove(tmp.c_str());  // after a link, the temporary name; after a failure, the file
   if (done) return;
   if (!overwrite && err == EEXIST)
-    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
+    throw OutputError(ErrorKind::refused,
+                      dir + ": holds the files of an earlier run; pass --force to replace them");
   throw OutputError(target.string() + ": cannot be written: " + std::strerror(err));
 }
 
@@ -349,7 +350,8 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   const fs::path csv = d / "trajectory.csv", json = d / "summary.json";
   std::error_code ec;
   if (!overwrite && (fs::exists(csv, ec) || fs::exists(json, ec)))
-    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
+    throw OutputError(ErrorKind::refused,
+                      dir + ": holds the files of an earlier run; pass --force to replace them");
   fs::create_directories(d, ec);
   if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
 

@@ -76,10 +76,11 @@ std::vector<std::string> plot_command(const Plotter& plotter, const std::string&
   std::string formats;
   for (const std::string& f : options.formats) {
     if (std::find(known.begin(), known.end(), f) == known.end())
-      throw std::invalid_argument("format '" + f + "': must be one of png, svg, pdf");
+      throw Error(ErrorKind::invalid_input, "format '" + f + "': must be one of png, svg, pdf");
     formats += (formats.empty() ? "" : ",") + f;
   }
-  if (formats.empty()) throw std::invalid_argument("formats: must list at least one format");
+  if (formats.empty())
+    throw Error(ErrorKind::invalid_input, "formats: must list at least one format");
   std::vector<std::string> argv{plotter.python, "-m",       "ntrailer.plot",
                                 run_dir,        "--format", formats};
   if (!options.animation) argv.emplace_back("--no-animation");
@@ -114,10 +115,10 @@ int render_run(const std::string& run_dir, const PlotOptions& options, const Plo
   pid_t pid = 0;
   const int err = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), envp.data());
   if (err != 0)
-    throw std::runtime_error("cannot start " + plotter.python + ": " + std::strerror(err));
+    throw Error(ErrorKind::io, "cannot start " + plotter.python + ": " + std::strerror(err));
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    if (errno != EINTR) throw Error(ErrorKind::io, std::string("waitpid: ") + std::strerror(errno));
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }

@@ -690,10 +690,13 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   std::error_code ec;
   const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec);
   if (earlier && !options.force && !options.resume)
-    throw OutputError(dir +
-                      ": holds the results of an earlier sweep; pass --resume to continue it or "
-                      "--force to replace it");
-  if (options.force && options.resume) throw OutputError("--force and --resume exclude each other");
+    throw OutputError(
+        ErrorKind::refused,
+        dir +
+            ": holds the results of an earlier sweep; pass --resume to continue it or "
+            "--force to replace it");
+  if (options.force && options.resume)
+    throw OutputError(ErrorKind::refused, "--force and --resume exclude each other");
   const long total = plan.total_runs();
   std::vector<std::optional<SweepRow>> slots(static_cast<std::size_t>(total));
   SweepReport report;

@@ -72,11 +72,12 @@ TEST(PlotCommand, RejectsUnknownAndEmptyFormats) {
   try {
     ntrailer::plot_command({"py", "d"}, "r", o);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const ntrailer::Error& e) {
     EXPECT_STREQ(e.what(), "format 'gif': must be one of png, svg, pdf");
+    EXPECT_EQ(e.kind(), ntrailer::ErrorKind::invalid_input);
   }
   o.formats.clear();
-  EXPECT_THROW(ntrailer::plot_command({"py", "d"}, "r", o), std::invalid_argument);
+  EXPECT_THROW(ntrailer::plot_command({"py", "d"}, "r", o), ntrailer::Error);
 }
 
 TEST(CheckRunDir, NamesTheMissingFile) {

@@ -206,7 +206,7 @@ TEST(SmoothingSpline, ZeroLambdaInterpolatesLargeLambdaTendsToTheLine) {
     e_fit += (mid.evaluate(x[i]).value - truth) * (mid.evaluate(x[i]).value - truth);
   }
   EXPECT_LT(e_fit, 0.5 * e_data);
-  EXPECT_THROW(CubicSpline<double>::smooth(x, y, -1.0), std::invalid_argument);
+  EXPECT_THROW(CubicSpline<double>::smooth(x, y, -1.0), ntrailer::Error);
 }
 
 TEST(SplineIntegral, MatchesQuadrature) {

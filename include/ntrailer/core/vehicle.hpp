@@ -3,13 +3,12 @@
 #pragma once
 
 #include <ntrailer/core/check.hpp>
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/core/types.hpp>
 
 #include <cassert>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
-#include <string>
 
 namespace ntrailer {
 
@@ -70,33 +69,6 @@ CheckResult check_trailer(const TrailerParams<Scalar>& p, int index) noexcept {
                              "must be > 0 (or absent for no limit)");
   return CheckResult::pass();
 }
-
-/// Thrown by constructors that validate (vehicle, controller) when a parameter breaks its rule.
-/// what() is the project's error line, e.g.
-/// "trailers[1].hitch_offset: must be non-zero for a non-standard N-trailer (got 0)".
-class InvalidParameter : public std::invalid_argument {
- public:
-  explicit InvalidParameter(const CheckResult& check, const std::string& prefix = "")
-      : std::invalid_argument(check_message(check, prefix)), check_(check) {}
-  const CheckResult& check() const noexcept { return check_; }
-
- private:
-  CheckResult check_;
-};
-
-namespace detail {
-/// Reports a failed check from a validating constructor: InvalidParameter where exceptions
-/// exist; where they do not (-fno-exceptions firmware), use the non-throwing create()
-/// functions: this aborts.
-[[noreturn]] inline void raise(const CheckResult& check) {
-#if NTRAILER_HAS_EXCEPTIONS
-  throw InvalidParameter(check);
-#else
-  (void)check;
-  std::abort();
-#endif
-}
-}  // namespace detail
 
 /// The vehicle: tractor and N trailers (N fixed at compile time, or kDynamic).
 /// Only the parameters: no run-time state. Sized once, at construction.

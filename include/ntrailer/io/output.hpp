@@ -2,19 +2,24 @@
 // temporary name in DIR and renamed when complete, so a reader never sees half a file.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/scenario.hpp>
 
 #include <ostream>
-#include <stdexcept>
 #include <string>
 
 namespace ntrailer {
 
-/// An output that cannot be written (permissions, disk full, would clobber a previous run).
-class OutputError : public std::runtime_error {
+/// An output that cannot be written: ErrorKind::io (permissions, disk full) unless told otherwise;
+/// a refusal to replace an earlier run's files, or options that exclude each other, are
+/// ErrorKind::refused (the run directory's contents or the command line are the problem).
+class OutputError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit OutputError(const std::string& what) : Error(ErrorKind::io, what) {}
+  OutputError(ErrorKind kind, const std::string& what) : Error(kind, what) {}
+  OutputError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::io, key_path, rule, got) {}
 };
 
 /// trajectory.csv: a header line, then one line per control instant; numbers in their shortest

@@ -4,16 +4,20 @@
 // shell.
 #pragma once
 
-#include <stdexcept>
+#include <ntrailer/core/error.hpp>
+
 #include <string>
 #include <vector>
 
 namespace ntrailer {
 
-/// A run directory that lacks trajectory.csv or summary.json. what() is one line naming the file.
-class RunDirError : public std::runtime_error {
+/// A run directory that lacks trajectory.csv or summary.json (ErrorKind::refused). what() is
+/// one line naming the file.
+class RunDirError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit RunDirError(const std::string& what) : Error(ErrorKind::refused, what) {}
+  RunDirError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::refused, key_path, rule, got) {}
 };
 
 /// What to render.
@@ -40,14 +44,14 @@ Plotter default_plotter();
 /// Throws RunDirError unless `run_dir` holds trajectory.csv and summary.json.
 void check_run_dir(const std::string& run_dir);
 
-/// The renderer's argument vector (argv[0] the interpreter). Throws std::invalid_argument for a
-/// format not in plot_formats().
+/// The renderer's argument vector (argv[0] the interpreter). Throws Error
+/// (ErrorKind::invalid_input) for a format not in plot_formats().
 std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,
                                       const PlotOptions& options);
 
 /// Checks the run directory (RunDirError), then runs the renderer with the package directory first
 /// on PYTHONPATH, waits for it and returns its exit status (its output goes to ours). Throws
-/// std::runtime_error when the interpreter cannot be started.
+/// Error (ErrorKind::io) when the interpreter cannot be started.
 int render_run(const std::string& run_dir, const PlotOptions& options,
                const Plotter& plotter = default_plotter());
 

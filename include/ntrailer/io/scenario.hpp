@@ -4,6 +4,7 @@
 #pragma once
 
 #include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/core/simulation.hpp>
 #include <ntrailer/core/vehicle.hpp>
 #include <ntrailer/guard/joint_guard.hpp>
@@ -12,7 +13,6 @@
 #include <ntrailer/testbed/testbed.hpp>
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,12 +26,16 @@ inline std::string one_line(std::string s) {
   return s;
 }
 
-/// A scenario that cannot be used. what() = "<key path>: <rule> (got <value>)", or
-/// "<file>: <reason>" for a file that cannot be read or parsed; always one line, whatever the
-/// scenario quotes (the constructor passes the message through one_line).
-class ScenarioError : public std::runtime_error {
+/// A scenario that cannot be used (ErrorKind::invalid_input). what() = "<key path>: <rule> (got
+/// <value>)", or "<file>: <reason>" for a file that cannot be read or parsed; always one line,
+/// whatever the scenario quotes (the constructors pass the message, or each part, through
+/// one_line).
+class ScenarioError : public Error {
  public:
-  explicit ScenarioError(const std::string& what) : std::runtime_error(one_line(what)) {}
+  explicit ScenarioError(const std::string& what)
+      : Error(ErrorKind::invalid_input, one_line(what)) {}
+  ScenarioError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::invalid_input, one_line(key_path), one_line(rule), one_line(got)) {}
 };
 
 /// Options of the run's summary (section `summary:`, all optional).

@@ -8,22 +8,26 @@
 // runs and marks the result incomplete; `resume` continues an incomplete sweep.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/io/scenario.hpp>
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace ntrailer {
 
-/// A sweep file that cannot be used: "<key path>: <rule> (got <value>)", always one line.
-class SweepError : public std::runtime_error {
+/// A sweep file, or an earlier sweep's results to resume, that cannot be used
+/// (ErrorKind::invalid_input): "<key path>: <rule> (got <value>)" or "<file>: <reason>", always
+/// one line (the constructors pass the message, or each part, through one_line).
+class SweepError : public Error {
  public:
-  explicit SweepError(const std::string& what) : std::runtime_error(one_line(what)) {}
+  explicit SweepError(const std::string& what) : Error(ErrorKind::invalid_input, one_line(what)) {}
+  SweepError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::invalid_input, one_line(key_path), one_line(rule), one_line(got)) {}
 };
 
 /// One grid axis: every value (YAML text: a number, a list...) set at every path.

@@ -9,6 +9,7 @@
 // with a plan; otherwise compute_velocity_command returns a zero command.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/core/status.hpp>
 #include <ntrailer/core/types.hpp>
 #include <ntrailer/path/path.hpp>
@@ -16,7 +17,6 @@
 #include <Eigen/Core>
 
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -28,17 +28,20 @@ using ParameterValue = std::variant<double, std::vector<double>>;
 /// Named parameters, as a ROS 2 node declares them (names without the plugin's prefix).
 using Parameters = std::map<std::string, ParameterValue>;
 
-/// A parameter set that configure() refuses. what() = "<name>: <rule> (got <value>)".
-class ConfigurationError : public std::invalid_argument {
+/// A parameter set that configure() refuses (ErrorKind::invalid_input). what() = "<name>: <rule>
+/// (got <value>)".
+class ConfigurationError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit ConfigurationError(const std::string& what) : Error(ErrorKind::invalid_input, what) {}
+  ConfigurationError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::invalid_input, key_path, rule, got) {}
 };
 
 /// A call that the life cycle does not allow in the current state (e.g. set_plan before
-/// configure). what() names the call and the state.
-class LifecycleError : public std::logic_error {
+/// configure; ErrorKind::logic). what() names the call and the state.
+class LifecycleError : public Error {
  public:
-  using std::logic_error::logic_error;
+  explicit LifecycleError(const std::string& what) : Error(ErrorKind::logic, what) {}
 };
 
 /// A plan as a planner hands it over: poses of the last trailer, optionally timed.

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <ntrailer/core/check.hpp>
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/core/kinematics.hpp>
 #include <ntrailer/core/types.hpp>
 #include <ntrailer/core/vehicle.hpp>
@@ -24,7 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,9 +32,12 @@ namespace ntrailer {
 
 /// A path that cannot be used. what() = "<field path>: <rule> (got <value>)", the field path
 /// relative to the path (e.g. "waypoints[3]"); the scenario loader prefixes "reference.path.".
-class PathError : public std::invalid_argument {
+/// ErrorKind::invalid_input.
+class PathError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit PathError(const std::string& what) : Error(ErrorKind::invalid_input, what) {}
+  PathError(const std::string& key_path, const std::string& rule, const std::string& got)
+      : Error(ErrorKind::invalid_input, key_path, rule, got) {}
 };
 
 /// A waypoint for the last trailer's axle midpoint.
@@ -160,7 +163,7 @@ inline std::string waypoint_path(int i) {
 template <typename Scalar>
 [[noreturn]] void path_fail(const std::string& field, const std::string& rule,
                             const std::string& got) {
-  throw PathError(field + ": " + rule + " (got " + got + ")");
+  throw PathError(field, rule, got);
 }
 
 }  // namespace detail

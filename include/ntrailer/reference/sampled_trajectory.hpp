@@ -17,8 +17,8 @@ class SampledTrajectory {
   SampledTrajectory() = default;
 
   /// x(t) and y(t) as smoothing splines with parameter `smoothing` (lambda [m^2 s^3], >= 0;
-  /// 0 interpolates the samples). Throws std::invalid_argument on fewer than 2 samples, times
-  /// that do not increase or a negative smoothing.
+  /// 0 interpolates the samples). Throws Error (ErrorKind::invalid_input) on fewer than 2 samples,
+  /// times that do not increase or a negative smoothing.
   SampledTrajectory(std::vector<Scalar> t, std::vector<Scalar> x, std::vector<Scalar> y,
                     Scalar smoothing = 0)
       : x_(CubicSpline<Scalar>::smooth(t, std::move(x), smoothing)),

@@ -11,11 +11,12 @@
 // first and last cubic pieces are continued.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,7 @@ class CubicSpline {
   CubicSpline() = default;
 
   /// The C2 spline through (x_i, y_i), x strictly increasing, n >= 2; natural or clamped ends.
-  /// Throws std::invalid_argument on fewer than 2 knots or knots that do not increase.
+  /// Throws Error (ErrorKind::invalid_input) on fewer than 2 knots or knots that do not increase.
   static CubicSpline interpolate(std::vector<Scalar> x, std::vector<Scalar> y,
                                  SplineEnd<Scalar> start = {}, SplineEnd<Scalar> end = {}) {
     check_knots(x, y);
@@ -81,12 +82,12 @@ class CubicSpline {
 
   /// The cubic smoothing spline (Reinsch): minimises sum (y_i - g(x_i))^2 + lambda int g''^2
   /// over C2 functions, natural ends. lambda = 0 interpolates; lambda -> inf tends to the
-  /// least-squares line. lambda [units of y^2 x^3] >= 0. Throws std::invalid_argument on bad
-  /// knots or a negative lambda.
+  /// least-squares line. lambda [units of y^2 x^3] >= 0. Throws Error (ErrorKind::invalid_input) on
+  /// bad knots or a negative lambda.
   static CubicSpline smooth(std::vector<Scalar> x, std::vector<Scalar> y, Scalar lambda) {
     check_knots(x, y);
     if (!(lambda >= 0) || !std::isfinite(double(lambda)))
-      throw std::invalid_argument("smoothing must be a finite number >= 0");
+      throw Error(ErrorKind::invalid_input, "smoothing must be a finite number >= 0");
     const std::size_t n = x.size();
     if (lambda == 0 || n < 3) return interpolate(std::move(x), std::move(y));
     // Green & Silverman, Sec. 2.3.3: (R + lambda Q^T Q) gamma = Q^T y, g = y - lambda Q gamma,
@@ -185,16 +186,17 @@ class CubicSpline {
   friend class CubicSpline;
 
   static void check_knots(const std::vector<Scalar>& x, const std::vector<Scalar>& y) {
-    if (x.size() != y.size()) throw std::invalid_argument("as many values as knots are needed");
+    if (x.size() != y.size())
+      throw Error(ErrorKind::invalid_input, "as many values as knots are needed");
     if (x.size() < 2)
-      throw std::invalid_argument("at least 2 knots are needed (got " + std::to_string(x.size()) +
-                                  ")");
+      throw Error(ErrorKind::invalid_input,
+                  "at least 2 knots are needed (got " + std::to_string(x.size()) + ")");
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(double(x[i])) || !std::isfinite(double(y[i])))
-        throw std::invalid_argument("knot " + std::to_string(i) + " is not finite");
+        throw Error(ErrorKind::invalid_input, "knot " + std::to_string(i) + " is not finite");
       if (i > 0 && !(x[i] > x[i - 1]))
-        throw std::invalid_argument("knots must increase strictly (knot " + std::to_string(i) +
-                                    " does not)");
+        throw Error(ErrorKind::invalid_input,
+                    "knots must increase strictly (knot " + std::to_string(i) + " does not)");
     }
   }
 

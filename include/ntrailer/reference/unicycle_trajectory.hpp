@@ -5,6 +5,7 @@
 // spline between them.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
 #include <ntrailer/core/types.hpp>
 #include <ntrailer/reference/curve.hpp>
 #include <ntrailer/reference/spline.hpp>
@@ -12,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,17 +37,19 @@ struct UnicycleInputSegment {
 /// Samples of piecewise-smooth inputs: constant on each segment, joined at every boundary by a
 /// quintic smoothstep over `blend` seconds centred on it (C2 in time), sampled every blend / 8
 /// (at most 0.1 s) for the cubic splines of UnicycleTrajectory. Starts at t = 0. Throws
-/// std::invalid_argument on an empty list, blend <= 0 or a segment not longer than blend.
+/// Error (ErrorKind::invalid_input) on an empty list, blend <= 0 or a segment not longer than
+/// blend.
 template <typename Scalar>
 std::vector<UnicycleInputSample<Scalar>> blend_input_segments(
     const std::vector<UnicycleInputSegment<Scalar>>& segments, Scalar blend) {
-  if (segments.empty()) throw std::invalid_argument("at least 1 segment is needed");
-  if (!(blend > 0)) throw std::invalid_argument("blend must be > 0");
+  if (segments.empty()) throw Error(ErrorKind::invalid_input, "at least 1 segment is needed");
+  if (!(blend > 0)) throw Error(ErrorKind::invalid_input, "blend must be > 0");
   std::vector<Scalar> ends;
   Scalar total = 0;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     if (!(segments[i].duration > blend))
-      throw std::invalid_argument("segment " + std::to_string(i) + " must last longer than blend");
+      throw Error(ErrorKind::invalid_input,
+                  "segment " + std::to_string(i) + " must last longer than blend");
     total += segments[i].duration;
     ends.push_back(total);
   }
@@ -83,8 +85,8 @@ class UnicycleTrajectory {
 
   /// Builds the curve from >= 2 input samples and the posture at the first sample's time.
   /// The inputs are interpolated by natural cubic splines; x, y at each sample time are integrated
-  /// here once (Gauss-Legendre, 4 x 5 nodes per interval). Throws std::invalid_argument on bad
-  /// samples (see CubicSpline::interpolate).
+  /// here once (Gauss-Legendre, 4 x 5 nodes per interval). Throws Error (ErrorKind::invalid_input)
+  /// on bad samples (see CubicSpline::interpolate).
   UnicycleTrajectory(const std::vector<UnicycleInputSample<Scalar>>& samples,
                      const Posture<Scalar>& start)
       : start_(start) {

@@ -123,6 +123,10 @@ add_dependencies(test_bad_scenarios ntrailer_cli)
 ntrailer_add_gtest(test_outputs cli/test_outputs.cpp)
 target_compile_definitions(test_outputs PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
 add_dependencies(test_outputs ntrailer_cli)
+# One error of each kind through the CLI: its exit code and its one line.
+ntrailer_add_gtest(test_exit_codes cli/test_exit_codes.cpp)
+target_compile_definitions(test_exit_codes PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(test_exit_codes ntrailer_cli)
 
 # Guarantees: a 24-hour simulated E4 through the library (a few seconds optimised; the
 # release-only label keeps it out of the sanitizer run).

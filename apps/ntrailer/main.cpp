@@ -1,7 +1,13 @@
 // ntrailer: the command-line shell over the library. It parses, calls and prints; nothing else.
 //
-// Exit codes: 0 success, 2 bad input (scenario, usage, run directory), 1 anything else (I/O);
-// `plot` passes on the renderer's exit status.
+// Exit codes (the README's): 0 success; 2 bad input: a scenario, a sweep, a path, the command line,
+// a run directory's contents (an earlier run without --force, a run to plot that lacks its
+// files): every ntrailer::Error of kind invalid_input or refused; 1 anything else: I/O (a
+// directory that cannot be created, a file that cannot be written: ErrorKind::io), a misuse
+// (ErrorKind::logic), any other std::exception. An error is one line on stderr: the library's
+// message as it is for invalid_input (it begins with the key path or the input file), after
+// "ntrailer: " otherwise.
+// `plot` passes on the renderer's exit status; a stopped sweep exits 128 + the signal.
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/plotting.hpp>
 #include <ntrailer/io/run.hpp>
@@ -25,6 +31,18 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
+
+int exit_code(ntrailer::ErrorKind kind) {
+  switch (kind) {
+    case ntrailer::ErrorKind::invalid_input:
+    case ntrailer::ErrorKind::refused:
+      return kExitBadInput;
+    case ntrailer::ErrorKind::io:
+    case ntrailer::ErrorKind::logic:
+      return kExitFailure;
+  }
+  return kExitFailure;
+}
 
 std::string fixed(double v, int digits) {
   char buf[64];
@@ -257,24 +275,10 @@ int main(int argc, char** argv) {
       return ntrailer::render_run(out_dir, opt);
     }
     return 0;
-  } catch (const ntrailer::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const ntrailer::InvalidParameter& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const ntrailer::SweepError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const ntrailer::RunDirError& e) {
-    std::cerr << "ntrailer: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "ntrailer: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const ntrailer::OutputError& e) {
-    std::cerr << "ntrailer: " << e.what() << "\n";
-    return kExitBadInput;
+  } catch (const ntrailer::Error& e) {
+    std::cerr << (e.kind() == ntrailer::ErrorKind::invalid_input ? "" : "ntrailer: ") << e.what()
+              << "\n";
+    return exit_code(e.kind());
   } catch (const std::exception& e) {
     std::cerr << "ntrailer: " << e.what() << "\n";
     return kExitFailure;

@@ -91,13 +91,15 @@ TEST(NoClobber, OtherFilesInTheDirectoryAreLeftAlone) {
   EXPECT_EQ(listing(out), (std::set<std::string>{"notes.txt", "summary.json", "trajectory.csv"}));
 }
 
-TEST(NoClobber, AnUnwritableOutputIsOneLineAndExitTwo) {
+// An output directory that cannot be created is an I/O failure (the README's exit 1), not bad
+// input: the scenario is fine.
+TEST(NoClobber, AnUnwritableOutputIsOneLineAndExitOne) {
   ScratchDir dir("unwritable");
   write_text(dir / "file", "x");
   const auto out = dir / "file" / "run";  // a directory below a regular file
   const CliResult r =
       run_cli(dir, {"simulate", short_scenario(dir, "e2c"), "-o", out.string(), "-q"});
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1);
   ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_EQ(r.err_lines()[0].rfind("ntrailer: " + out.string() + ": cannot be created: ", 0), 0u)
       << r.err;

@@ -17,6 +17,9 @@ function(ntrailer_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The core-header rule (tests/layers/check_core_header.cmake).
+add_subdirectory(layers)
+
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 ntrailer_add_gtest(test_unit
   unit/test_angles.cpp

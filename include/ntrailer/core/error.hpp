@@ -86,6 +86,13 @@ class Error : public std::runtime_error {
   /// The value shown, as the message quotes it (e.g. "0", "'kp'"); empty when none is shown.
   const std::string& got() const noexcept { return parts_->got; }
 
+ protected:
+  /// A message and its parts, each given (for a subclass whose message has its own shape).
+  Error(ErrorKind kind, const std::string& message, const std::string& key_path,
+        const std::string& rule, const std::string& got)
+      : std::runtime_error(message),
+        parts_(std::make_shared<const Parts>(Parts{kind, key_path, rule, got})) {}
+
  private:
   struct Parts {
     ErrorKind kind;
@@ -145,8 +152,8 @@ inline std::string check_message(const CheckResult& check, const std::string& pr
 class InvalidParameter : public Error {
  public:
   explicit InvalidParameter(const CheckResult& check, const std::string& prefix = "")
-      : Error(ErrorKind::invalid_input, check_path(check, prefix), check.rule,
-              format_number(check.value)),
+      : Error(ErrorKind::invalid_input, check_message(check, prefix), check_path(check, prefix),
+              check.rule, format_number(check.value)),
         check_(check) {}
   /// From parts; check() is then a failed check that names no field (value NaN).
   InvalidParameter(const std::string& key_path, const std::string& rule, const std::string& got)

@@ -17,10 +17,14 @@ function(ntrailer_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The core-header rule (tests/layers/check_core_header.cmake).
+add_subdirectory(layers)
+
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
 ntrailer_add_gtest(test_unit
   unit/test_angles.cpp
   unit/test_controller.cpp
+  unit/test_error.cpp
   unit/test_kinematics.cpp
   unit/test_reference.cpp
   unit/test_scaling.cpp
@@ -124,6 +128,10 @@ add_dependencies(test_bad_scenarios ntrailer_cli)
 ntrailer_add_gtest(test_outputs cli/test_outputs.cpp)
 target_compile_definitions(test_outputs PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
 add_dependencies(test_outputs ntrailer_cli)
+# One error of each kind through the CLI: its exit code and its one line.
+ntrailer_add_gtest(test_exit_codes cli/test_exit_codes.cpp)
+target_compile_definitions(test_exit_codes PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(test_exit_codes ntrailer_cli)
 
 # Guarantees: a 24-hour simulated E4 through the library (a few seconds optimised; the
 # release-only label keeps it out of the sanitizer run).

@@ -3,7 +3,17 @@
 #   PYTHONPATH=build/<preset>/python /usr/bin/python3 -c "import ntrailer"
 # works straight after the normal build. setup.py drives the same target for pip.
 # NO_EXTRAS: no LTO, which tripled the build time for no measurable gain in a shell.
-pybind11_add_module(_ntrailer MODULE NO_EXTRAS src/module.cpp)
+pybind11_add_module(
+  _ntrailer MODULE NO_EXTRAS
+  src/module.cpp
+  src/common.cpp
+  src/bind_core.cpp
+  src/bind_reference.cpp
+  src/bind_testbed.cpp
+  src/bind_path.cpp
+  src/bind_guard.cpp
+  src/bind_scenario.cpp
+  src/bind_sweep.cpp)
 target_link_libraries(_ntrailer PRIVATE ntrailer::ntrailer ntrailer_warnings)
 # GCC 12 reports a false -Wmaybe-uninitialized inside pybind11 2.10's Eigen caster
 # (pybind11/eigen/matrix.h, a fixed-size vector assigned from its own temporary).

@@ -1,0 +1,326 @@
+// ntrailer._ntrailer: sweeps (ntrailer.sweep): the runs of a sweep file or dict on a thread pool
+// with the GIL released, the rows as numpy columns, the aggregate, and write() giving the bytes
+// of `ntrailer sweep FILE -o DIR`. Each run is the library's run_sweep_run and each output its
+// sweep_csv_header / sweep_csv_row / sweep_aggregate_json, so the numbers are the CLI's.
+#include "bindings.hpp"
+
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+namespace ntrailer_python {
+
+namespace {
+
+/// Most threads a sweep may be asked for.
+constexpr long long kMaxSweepJobs = 4096;
+/// How often the waiting thread reports progress and checks for Ctrl-C.
+constexpr auto kProgressInterval = std::chrono::milliseconds(200);
+
+struct SweepResult {
+  nt::SweepPlan plan;
+  std::string sweep_text;  ///< sweep.yaml: the file's text, or the dict as JSON
+  std::vector<nt::SweepRow> rows;
+  std::string csv;
+  std::string aggregate_text;
+  py::dict columns;
+  py::dict aggregate;
+  int jobs{0};
+  double seconds{0};
+};
+
+// A column of runs.csv as numpy: int64 when every cell is an integer (uint64 for a seed past
+// int64), float64 when every cell is a number or empty (NaN), else an object array of str.
+py::object column_array(const std::vector<std::string>& cells) {
+  bool integers = true, numbers = true;
+  for (const std::string& c : cells) {
+    long long i = 0;
+    const auto [p, ec] = std::from_chars(c.data(), c.data() + c.size(), i);
+    if (c.empty() || ec != std::errc() || p != c.data() + c.size()) integers = false;
+    if (!c.empty()) {
+      char* end = nullptr;
+      std::strtod(c.c_str(), &end);
+      if (end != c.c_str() + c.size()) numbers = false;
+    }
+  }
+  const py::ssize_t n = py::ssize_t(cells.size());
+  if (integers) {
+    py::array_t<long long> a(n);
+    for (py::ssize_t k = 0; k < n; ++k)
+      std::from_chars(cells[k].data(), cells[k].data() + cells[k].size(), a.mutable_data()[k]);
+    return std::move(a);
+  }
+  if (numbers) {
+    py::array_t<double> a(n);
+    for (py::ssize_t k = 0; k < n; ++k)
+      a.mutable_data()[k] =
+          cells[k].empty() ? std::nan("") : std::strtod(cells[k].c_str(), nullptr);
+    return std::move(a);
+  }
+  py::list l;
+  for (const std::string& c : cells) l.append(c);
+  return py::module_::import("numpy").attr("array")(l, "dtype"_a = "object");
+}
+
+void build_views(SweepResult& r) {
+  r.csv = nt::sweep_csv_header(r.plan);
+  for (const nt::SweepRow& row : r.rows) r.csv += nt::sweep_csv_row(row);
+  r.aggregate_text = nt::sweep_aggregate_json(r.plan, r.rows, true);
+  r.aggregate = json_loads(r.aggregate_text);
+  // The columns are read back from runs.csv's own text (Python's csv module, the CLI's quoting),
+  // so they cannot disagree with the file.
+  py::module_ csv = py::module_::import("csv"), io = py::module_::import("io");
+  py::list table = py::list(csv.attr("reader")(io.attr("StringIO")(r.csv)));
+  const py::list header = table[0];
+  std::vector<std::vector<std::string>> cells(header.size());
+  for (std::size_t k = 1; k < table.size(); ++k) {
+    const py::list row = table[k];
+    for (std::size_t c = 0; c < cells.size() && c < row.size(); ++c)
+      cells[c].push_back(row[c].cast<std::string>());
+  }
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    py::object a = header[c].cast<std::string>() == "seed" ? py::object() : column_array(cells[c]);
+    if (!a) {  // seeds are uint64
+      py::array_t<unsigned long long> s(py::ssize_t(cells[c].size()));
+      for (std::size_t k = 0; k < cells[c].size(); ++k) s.mutable_data()[k] = r.rows[k].seed;
+      a = std::move(s);
+    }
+    r.columns[header[c]] = a;
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw nt::SweepError(path + ": cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Calls progress(done, total, seconds) under the GIL; True prints a line on sys.stderr.
+void report(const py::object& progress, long done, long total, double seconds) {
+  if (progress.is_none() || (PyBool_Check(progress.ptr()) && !progress.cast<bool>())) return;
+  if (PyBool_Check(progress.ptr())) {
+    py::module_ sys = py::module_::import("sys");
+    sys.attr("stderr").attr("write")("\r" + std::to_string(done) + "/" + std::to_string(total) +
+                                     " runs, " + std::to_string(long(seconds)) + " s");
+    sys.attr("stderr").attr("flush")();
+    return;
+  }
+  progress(done, total, seconds);
+}
+
+SweepResult run(nt::SweepPlan plan, std::string text, int jobs, const py::object& progress) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const long total = plan.total_runs();
+  std::vector<std::optional<nt::SweepRow>> slots(static_cast<std::size_t>(total));
+  if (jobs <= 0) jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = int(std::max<long>(1, std::min<long>(jobs, total)));
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::atomic<long> next{0};
+  std::atomic<bool> stop{false};
+  long done = 0;
+  int running = jobs;
+  std::exception_ptr failure;
+  std::vector<std::thread> workers;
+  {
+    py::gil_scoped_release release;
+    for (int w = 0; w < jobs; ++w)
+      workers.emplace_back([&] {
+        for (;;) {
+          if (stop.load()) break;
+          const long i = next.fetch_add(1);
+          if (i >= total) break;
+          try {
+            nt::SweepRow row = nt::run_sweep_run(plan, i);
+            std::lock_guard<std::mutex> lock(mutex);
+            slots[std::size_t(i)] = std::move(row);
+            ++done;
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!failure) failure = std::current_exception();
+            stop.store(true);
+          }
+          cv.notify_one();
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        --running;
+        cv.notify_one();
+      });
+  }
+  // The calling thread waits without the GIL and takes it back briefly to report progress and
+  // to see a Ctrl-C; either raising stops the workers, which are joined before anything returns.
+  std::exception_ptr interrupted;
+  for (;;) {
+    long done_now;
+    bool finished;
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_for(lock, kProgressInterval);
+      done_now = done;
+      finished = running == 0;
+    }
+    if (!interrupted) try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        report(progress, done_now, total,
+               std::chrono::duration<double>(clock::now() - start).count());
+      } catch (...) {
+        interrupted = std::current_exception();
+        stop.store(true);
+      }
+    if (finished) break;
+  }
+  {
+    py::gil_scoped_release release;
+    for (std::thread& t : workers) t.join();
+  }
+  if (interrupted) std::rethrow_exception(interrupted);
+  if (failure) std::rethrow_exception(failure);
+  if (!progress.is_none() && PyBool_Check(progress.ptr()) && progress.cast<bool>())
+    py::module_::import("sys").attr("stderr").attr("write")("\n");
+
+  SweepResult r;
+  r.plan = std::move(plan);
+  r.sweep_text = std::move(text);
+  for (auto& s : slots) r.rows.push_back(std::move(*s));
+  r.jobs = jobs;
+  r.seconds = std::chrono::duration<double>(clock::now() - start).count();
+  build_views(r);
+  return r;
+}
+
+}  // namespace
+
+}  // namespace ntrailer_python
+
+NTRAILER_BOUND_CLASS(ntrailer_python::SweepResult)
+
+namespace ntrailer_python {
+
+void bind_sweep(py::module_& m) {
+  py::class_<nt::SweepPlan>(m, "SweepPlan", "A parsed sweep: its base, grid, draws and seed.")
+      .def_readonly("name", &nt::SweepPlan::name)
+      .def_readonly("source", &nt::SweepPlan::source, "the sweep file ('sweep' for a dict)")
+      .def_readonly("base", &nt::SweepPlan::base, "the base scenario as named in the sweep")
+      .def_readonly("draws_per_point", &nt::SweepPlan::draws_per_point)
+      .def_readonly("seed", &nt::SweepPlan::seed)
+      .def_readonly("seed_swept", &nt::SweepPlan::seed_swept)
+      .def_readonly("fingerprint", &nt::SweepPlan::fingerprint)
+      .def_property_readonly("grid_points", &nt::SweepPlan::grid_points)
+      .def_property_readonly("total_runs", &nt::SweepPlan::total_runs)
+      .def_property_readonly("parameter_columns", &nt::SweepPlan::parameter_columns,
+                             "the varied-parameter columns of runs.csv, in order")
+      .def(
+          "scenario", [](const nt::SweepPlan& p, long run) { return nt::sweep_scenario(p, run); },
+          "run"_a, "The scenario of run `run` (0-based); ScenarioError when it is invalid.")
+      .def("__repr__", [](const nt::SweepPlan& p) {
+        return "SweepPlan(name='" + p.name + "', runs=" + std::to_string(p.total_runs()) + ")";
+      });
+
+  py::class_<SweepResult>(m, "SweepResult",
+                          "A finished sweep: rows (runs.csv as numpy columns), the aggregate, "
+                          "the plan; write() saves what `ntrailer sweep -o DIR` saves.")
+      .def_readonly("rows", &SweepResult::columns,
+                    "dict column -> numpy array, runs.csv's columns in order: int64 for integer "
+                    "columns (uint64 seed), float64 for numbers (NaN for an empty cell), object "
+                    "arrays of str otherwise")
+      .def_readonly("aggregate", &SweepResult::aggregate, "aggregate.json as a dict")
+      .def_readonly("plan", &SweepResult::plan)
+      .def_readonly("runs_csv", &SweepResult::csv, "runs.csv's text")
+      .def_readonly("aggregate_json", &SweepResult::aggregate_text, "aggregate.json's text")
+      .def_readonly("jobs", &SweepResult::jobs, "threads used")
+      .def_readonly("seconds", &SweepResult::seconds, "wall time")
+      .def("__len__", [](const SweepResult& r) { return r.rows.size(); })
+      .def(
+          "write",
+          [](const SweepResult& r, py::handle dir, bool force) {
+            namespace fs = std::filesystem;
+            const fs::path d(fspath(dir));
+            std::error_code ec;
+            const bool earlier =
+                fs::exists(d / "runs.csv", ec) || fs::exists(d / "aggregate.json", ec);
+            if (earlier && !force)
+              throw nt::OutputError(d.string() +
+                                    ": holds the results of an earlier sweep; pass force=True to "
+                                    "replace it");
+            fs::create_directories(d, ec);
+            if (ec) throw nt::OutputError(d.string() + ": cannot be created: " + ec.message());
+            nt::write_file_atomically((d / "sweep.yaml").string(), r.sweep_text);
+            nt::write_file_atomically((d / "runs.csv").string(), r.csv);
+            nt::write_file_atomically((d / "aggregate.json").string(), r.aggregate_text);
+          },
+          "directory"_a, "force"_a = false,
+          "Writes runs.csv, aggregate.json and sweep.yaml as `ntrailer sweep FILE -o DIR` does "
+          "(the same bytes for runs.csv and aggregate.json); raises OutputError rather than "
+          "replace an earlier sweep unless force.")
+      .def("__repr__", [](const SweepResult& r) {
+        return "SweepResult(name='" + r.plan.name + "', runs=" + std::to_string(r.rows.size()) +
+               ")";
+      });
+
+  m.def(
+      "load_sweep",
+      [](py::handle sweep) {
+        if (PyDict_Check(sweep.ptr())) {
+          const std::string cwd = fspath(py::module_::import("os").attr("getcwd")());
+          return nt::parse_sweep(python_to_json(sweep, "sweep"), "sweep", cwd);
+        }
+        return nt::load_sweep_file(fspath(sweep));
+      },
+      "sweep"_a,
+      "Parses a sweep file (path) or a dict in the sweep schema (a relative base: resolves "
+      "against the current directory). Raises ScenarioError.");
+
+  m.def(
+      "sweep",
+      [](py::handle sweep, const py::object& jobs, const py::object& progress,
+         const py::object& client, const py::object& batch, const py::object& resume_dir) {
+        for (const auto& [name, value] :
+             {std::pair<const char*, const py::object*>{"client", &client},
+              {"batch", &batch},
+              {"resume_dir", &resume_dir}})
+          if (!value->is_none())
+            throw py::value_error(std::string(name) + ": not supported yet (must be None)");
+        if (!progress.is_none() && !PyBool_Check(progress.ptr()) &&
+            !PyCallable_Check(progress.ptr()))
+          throw py::type_error("progress: must be a bool or a callable(done, total, seconds)");
+        const int threads =
+            jobs.is_none() ? 0 : int(checked_integer(jobs, 1, kMaxSweepJobs, "jobs"));
+        nt::SweepPlan plan;
+        std::string text;
+        if (PyDict_Check(sweep.ptr())) {
+          text = python_to_json(sweep, "sweep");
+          const std::string cwd = fspath(py::module_::import("os").attr("getcwd")());
+          plan = nt::parse_sweep(text, "sweep", cwd);
+        } else if (PyUnicode_Check(sweep.ptr()) || py::hasattr(sweep, "__fspath__")) {
+          const std::string path = fspath(sweep);
+          text = read_text(path);
+          plan = nt::load_sweep_file(path);
+        } else {
+          throw py::type_error("sweep: must be a sweep file path or a dict (got " +
+                               std::string(py::str(py::type::of(sweep).attr("__name__"))) + ")");
+        }
+        return run(std::move(plan), std::move(text), threads, progress);
+      },
+      "sweep"_a, py::kw_only(), "jobs"_a = py::none(), "progress"_a = false,
+      "client"_a = py::none(), "batch"_a = py::none(), "resume_dir"_a = py::none(),
+      "Runs a sweep (a sweep file path or a dict in the sweep schema) on `jobs` threads (None: "
+      "all cores) with the GIL released, as `ntrailer sweep` does. progress: True for a line on "
+      "stderr, or a callable(done, total, seconds). client, batch, resume_dir: reserved (None). "
+      "Returns a SweepResult. Raises ScenarioError for a bad sweep; Ctrl-C stops the runs.");
+}
+
+}  // namespace ntrailer_python

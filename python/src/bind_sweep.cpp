@@ -5,7 +5,6 @@
 #include "bindings.hpp"
 
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
@@ -38,34 +37,27 @@ struct SweepResult {
   double seconds{0};
 };
 
-// A column of runs.csv as numpy: int64 when every cell is an integer (uint64 for a seed past
-// int64), float64 when every cell is a number or empty (NaN), else an object array of str.
-py::object column_array(const std::vector<std::string>& cells) {
-  bool integers = true, numbers = true;
+// Columns of runs.csv as numpy, typed by their role (not by the values a sweep happened to give):
+// run, group, draw int64; seed uint64; a varied parameter float64 when every value is a number,
+// else str; every metric float64 (flags 0/1; an empty cell, as for an invalid run, NaN); error
+// str.
+py::object float_column(const std::vector<std::string>& cells) {
+  py::array_t<double> a(py::ssize_t(cells.size()));
+  for (std::size_t k = 0; k < cells.size(); ++k)
+    a.mutable_data()[k] = cells[k].empty() ? std::nan("") : std::strtod(cells[k].c_str(), nullptr);
+  return std::move(a);
+}
+
+bool all_numbers(const std::vector<std::string>& cells) {
   for (const std::string& c : cells) {
-    long long i = 0;
-    const auto [p, ec] = std::from_chars(c.data(), c.data() + c.size(), i);
-    if (c.empty() || ec != std::errc() || p != c.data() + c.size()) integers = false;
-    if (!c.empty()) {
-      char* end = nullptr;
-      std::strtod(c.c_str(), &end);
-      if (end != c.c_str() + c.size()) numbers = false;
-    }
+    char* end = nullptr;
+    std::strtod(c.c_str(), &end);
+    if (c.empty() || end != c.c_str() + c.size()) return false;
   }
-  const py::ssize_t n = py::ssize_t(cells.size());
-  if (integers) {
-    py::array_t<long long> a(n);
-    for (py::ssize_t k = 0; k < n; ++k)
-      std::from_chars(cells[k].data(), cells[k].data() + cells[k].size(), a.mutable_data()[k]);
-    return std::move(a);
-  }
-  if (numbers) {
-    py::array_t<double> a(n);
-    for (py::ssize_t k = 0; k < n; ++k)
-      a.mutable_data()[k] =
-          cells[k].empty() ? std::nan("") : std::strtod(cells[k].c_str(), nullptr);
-    return std::move(a);
-  }
+  return true;
+}
+
+py::object str_column(const std::vector<std::string>& cells) {
   py::list l;
   for (const std::string& c : cells) l.append(c);
   return py::module_::import("numpy").attr("array")(l, "dtype"_a = "object");
@@ -87,12 +79,27 @@ void build_views(SweepResult& r) {
     for (std::size_t c = 0; c < cells.size() && c < row.size(); ++c)
       cells[c].push_back(row[c].cast<std::string>());
   }
+  const std::size_t parameters = r.plan.parameter_columns().size();
+  const std::size_t n = r.rows.size();
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    py::object a = header[c].cast<std::string>() == "seed" ? py::object() : column_array(cells[c]);
-    if (!a) {  // seeds are uint64
-      py::array_t<unsigned long long> s(py::ssize_t(cells[c].size()));
-      for (std::size_t k = 0; k < cells[c].size(); ++k) s.mutable_data()[k] = r.rows[k].seed;
-      a = std::move(s);
+    py::object a;
+    if (c < 3) {
+      py::array_t<long long> ids{py::ssize_t(n)};
+      for (std::size_t k = 0; k < n; ++k) {
+        const nt::SweepRow& row = r.rows[k];
+        ids.mutable_data()[k] = c == 0 ? row.run : c == 1 ? row.group : row.draw;
+      }
+      a = std::move(ids);
+    } else if (c == 3) {
+      py::array_t<unsigned long long> seeds{py::ssize_t(n)};
+      for (std::size_t k = 0; k < n; ++k) seeds.mutable_data()[k] = r.rows[k].seed;
+      a = std::move(seeds);
+    } else if (c < 4 + parameters) {
+      a = all_numbers(cells[c]) ? float_column(cells[c]) : str_column(cells[c]);
+    } else if (c + 1 < cells.size()) {
+      a = float_column(cells[c]);
+    } else {
+      a = str_column(cells[c]);
     }
     r.columns[header[c]] = a;
   }

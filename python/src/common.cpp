@@ -61,7 +61,9 @@ void require_initialised(py::handle src, const std::type_info& type) {
   if (!t || !src || !PyObject_TypeCheck(src.ptr(), t->type)) return;
   auto* inst = reinterpret_cast<py::detail::instance*>(src.ptr());
   const py::detail::value_and_holder vh = inst->get_value_and_holder(t, false);
-  if (vh && vh.holder_constructed()) return;
+  // Constructed objects own a holder; a view into another object (reference_internal) owns
+  // nothing but points at a live value. Anything else came from __new__ alone.
+  if (vh && (vh.holder_constructed() || !inst->owned)) return;
   const std::string name = py::str(py::type::of(src).attr("__name__"));
   throw py::type_error(name + ": this object was never initialised (made by " + name +
                        ".__new__ without __init__); create it by calling " + name + "(...)");

@@ -1,6 +1,8 @@
 // ntrailer._ntrailer: the core (vehicle, kinematics, scaling, the VFO law and the cascade).
 #include "bindings.hpp"
 
+#include <limits>
+
 namespace ntrailer_python {
 
 void bind_core(py::module_& m) {
@@ -114,8 +116,12 @@ void bind_core(py::module_& m) {
                              })
       .def(
           "trailer",
-          [](const Vehicle& v, int i) {
-            if (i < 0 || i >= v.trailer_count()) throw py::index_error("trailer index");
+          [](const Vehicle& v, const py::object& index) {
+            const int i = int(checked_integer(index, std::numeric_limits<int>::min(),
+                                              std::numeric_limits<int>::max(), "i"));
+            if (i < 0 || i >= v.trailer_count())
+              throw py::index_error("i: must be in [0, " + std::to_string(v.trailer_count()) +
+                                    ") (got " + std::to_string(i) + ")");
             return v.trailer(i);
           },
           "i"_a, "Trailer i, 0-based.")
@@ -183,13 +189,12 @@ void bind_core(py::module_& m) {
   m.def(
       "rk4_step",
       [](const Vehicle& v, const Eigen::Ref<const VectorX>& q, const Vec2& u0, double h,
-         int steps) {
+         const py::object& count) {
         require_size(q, v.trailer_count() + 3, "q");
-        if (steps < 1)
-          throw py::value_error("steps: must be >= 1 (got " + std::to_string(steps) + ")");
+        const long long steps = checked_integer(count, 1, std::numeric_limits<int>::max(), "steps");
         VectorX out = q;
         nt::Rk4Workspace<double, nt::kDynamic> w(v.trailer_count());
-        for (int s = 0; s < steps; ++s) nt::rk4_step(v, out, u0, h, w);
+        for (long long s = 0; s < steps; ++s) nt::rk4_step(v, out, u0, h, w);
         return out;
       },
       "vehicle"_a, "q"_a, "u0"_a, "h"_a, "steps"_a = 1,

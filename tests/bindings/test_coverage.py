@@ -195,39 +195,36 @@ def leaf_paths(value, prefix=""):
 
 def lookup(sc, key):
     """The Python value behind a scenario key path, or raises LookupError naming the key."""
-    generic = re.sub(r"\[\d+\]", "[]", key)
-    if generic in KEYS_WITHOUT_ATTRIBUTE:
+    if re.sub(r"\[\d+\]", "", key) in KEYS_WITHOUT_ATTRIBUTE:
         return None
-    parts = generic.split(".")
-    indices = [int(i) for i in re.findall(r"\[(\d+)\]", key)]
+    parts = [(m.group(1), m.group(2)) for m in re.finditer(r"(\w+)(?:\[(\d+)\])?", key)]
+    names = [name for name, _ in parts]
+    steps = parts
     # The longest prefix with a home decides where the rest is looked up.
     for n in range(len(parts), 0, -1):
-        home = KEY_HOMES.get(".".join(parts[:n]))
+        home = KEY_HOMES.get(".".join(names[:n]))
         if home is not None:
-            obj, rest = sc, home.split(".") + parts[n:]
+            steps = [(h, None) for h in home.split(".")]
+            steps[-1] = (steps[-1][0], parts[n - 1][1])
+            steps += parts[n:]
             break
-    else:
-        obj, rest = sc, parts
-    for part in rest:
-        index = None
-        m = re.fullmatch(r"(\w+)(\[\d*\])?", part)
-        name, bracket = m.group(1), m.group(2)
-        if re.fullmatch(r"\[\d+\]", bracket or ""):
-            index = int(bracket[1:-1])
+    obj = sc
+    for name, index in steps:
+        sub = re.fullmatch(r"(\w+)\[(\d+)\]", name)  # a home such as path[1]
+        if sub:
+            name = sub.group(1)
         if isinstance(obj, dict):
             if name not in obj:
                 raise LookupError(key)
             obj = obj[name]
-        elif isinstance(obj, tuple) and name.isdigit():
-            obj = obj[int(name)]
         else:
             if not hasattr(obj, name):
                 raise LookupError(key)
             obj = getattr(obj, name)
+        if sub:
+            obj = obj[int(sub.group(2))]
         if index is not None:
-            obj = obj[index]
-        elif bracket == "[]":
-            obj = obj[indices.pop(0)]
+            obj = obj[int(index)]
     return obj
 
 
@@ -346,3 +343,15 @@ def test_stub_members_and_parameter_names_match_the_module():
                     continue
                 checked += check_callable(f"{name}.{member}", getattr(obj, member), defs)
     assert checked > 100, f"only {checked} signatures compared: the docstring parse broke"
+
+
+def test_the_key_lookup_finds_real_keys_and_refuses_others():
+    # The lookup itself, checked on the keys of a file (a subset of what the writer emits).
+    sc = nt.load_scenario(str(SOURCE / "scenarios" / "e2a-joint-limits.yaml"))
+    assert lookup(sc, "vehicle.trailers[2].joint_limit") == sc.trailers[2].joint_limit
+    assert lookup(sc, "initial.theta") == sc.initial_posture.theta
+    assert lookup(sc, "controller.k_a") == sc.controller.k_a
+    for bogus in ("controller.no_such_key", "vehicle.tractor.wheels", "nothing",
+                  "vehicle.trailers[0].hitch"):
+        with pytest.raises(LookupError):
+            lookup(sc, bogus)

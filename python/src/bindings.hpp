@@ -78,10 +78,6 @@ void require_initialised(py::handle src, const std::type_info& type);
 /// TypeError, an int out of range a ValueError naming `what`.
 long long checked_integer(py::handle value, long long lo, long long hi, const std::string& what);
 
-/// A finite double that is a whole number in [lo, hi] as an integer: for values that reach the
-/// bindings as floats (numpy, JSON). Raises ValueError naming `what` otherwise.
-long long checked_whole(double value, long long lo, long long hi, const std::string& what);
-
 /// The Python value as JSON text for the library's YAML/JSON parsers: dicts, lists, tuples,
 /// numbers, strings, bools, None, numpy scalars and arrays, os.PathLike (as its path). Non-finite
 /// floats become YAML's spellings (.nan, .inf) so the loader reports them as it does for a file.
@@ -190,7 +186,6 @@ NTRAILER_BOUND_CLASS(ntrailer::TractorParams<double>)
 NTRAILER_BOUND_CLASS(ntrailer::TrailerParams<double>)
 NTRAILER_BOUND_CLASS(ntrailer::Vehicle<double>)
 NTRAILER_BOUND_CLASS(ntrailer::SegmentPose<double>)
-NTRAILER_BOUND_CLASS(ntrailer::SteadyTurn<double, ntrailer::kDynamic>)
 NTRAILER_BOUND_CLASS(ntrailer::WheelSpeeds<double>)
 NTRAILER_BOUND_CLASS(ntrailer::ScaledCommand<double>)
 NTRAILER_BOUND_CLASS(ntrailer::VfoParams<double>)

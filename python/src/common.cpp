@@ -82,16 +82,6 @@ long long checked_integer(py::handle value, long long lo, long long hi, const st
   return v;
 }
 
-long long checked_whole(double value, long long lo, long long hi, const std::string& what) {
-  // The range test is done in double before any conversion (a cast of an out-of-range double
-  // to an integer is undefined behaviour).
-  if (!std::isfinite(value) || value != std::floor(value) || value < double(lo) ||
-      value > double(hi))
-    throw py::value_error(what + ": must be a whole number in [" + std::to_string(lo) + ", " +
-                          std::to_string(hi) + "] (got " + nt::format_number(value) + ")");
-  return static_cast<long long>(value);
-}
-
 namespace {
 
 // The walk behind python_to_json: a depth limit and the ids of the containers on the current

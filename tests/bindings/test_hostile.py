@@ -262,3 +262,16 @@ def test_integer_arguments_in_range_work():
     with pytest.raises(ValueError, match=r"^steps: must be an integer in \[1, "):
         nt.rk4_step(v, np.zeros(4), np.zeros(2), 0.01, 0)
     assert np.array_equal(nt.rk4_step(v, np.zeros(4), np.zeros(2), 0.01, 3), np.zeros(4))
+
+
+@pytest.mark.parametrize("value", [2.0, 2.5, np.float64(2), 2**70, -2**70, "2"])
+@pytest.mark.parametrize("cls,field", [
+    (nt.VisionParams, "period_steps"), (nt.JointEncoderParams, "bits"),
+    (nt.WheelEncoderParams, "pulses_per_revolution"), (nt.TestbedParams, "seed"),
+])
+def test_integer_fields_refuse_floats_and_overflow(cls, field, value):
+    obj = cls()
+    before = getattr(obj, field)
+    with pytest.raises(TypeError):
+        setattr(obj, field, value)
+    assert getattr(obj, field) == before

@@ -80,6 +80,7 @@ add_custom_command(
 # The library: scenario files, runs, outputs, on top of the core.
 add_library(ntrailer
   src/core/instantiations.cpp
+  src/io/input.cpp
   src/io/output.cpp
   src/io/plotting.cpp
   src/path/path_follower.cpp

@@ -32,7 +32,7 @@ add_custom_command(
           -P ${root}/cmake/embed_scenarios.cmake
   DEPENDS ${scenario_files} ${root}/cmake/embed_scenarios.cmake VERBATIM)
 
-add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/scenario.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
+add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/input.cpp ${root}/src/io/scenario.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
             ${builtin_cpp})
 target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
 target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target})

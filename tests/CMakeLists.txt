@@ -174,3 +174,4 @@ ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_coun
 ntrailer_add_gtest(test_path unit/test_path.cpp)
 ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
                    unit/allocation_counter.cpp)
+ntrailer_add_gtest(test_input unit/test_input.cpp)

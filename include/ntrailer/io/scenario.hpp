@@ -7,6 +7,7 @@
 #include <ntrailer/core/simulation.hpp>
 #include <ntrailer/core/vehicle.hpp>
 #include <ntrailer/guard/joint_guard.hpp>
+#include <ntrailer/io/input.hpp>
 #include <ntrailer/path/path_follower.hpp>
 #include <ntrailer/reference/reference.hpp>
 #include <ntrailer/testbed/testbed.hpp>
@@ -17,14 +18,6 @@
 #include <vector>
 
 namespace ntrailer {
-
-/// `s` with every control character (newlines, tabs, ESC, DEL) replaced by '?', so that a
-/// message quoting keys, values, file names or parser text stays one printable line.
-inline std::string one_line(std::string s) {
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return s;
-}
 
 /// A scenario that cannot be used. what() = "<key path>: <rule> (got <value>)", or
 /// "<file>: <reason>" for a file that cannot be read or parsed; always one line, whatever the

@@ -1,6 +1,7 @@
 // ntrailer: the command-line shell over the library. It parses, calls and prints; nothing else.
 //
-// Exit codes: 0 success, 2 bad input (scenario, usage, run directory), 1 anything else (I/O);
+// Exit codes: 0 success, 2 bad input (scenario, usage, run directory, an output directory holding
+// an earlier run without --force), 1 anything else (I/O);
 // `plot` passes on the renderer's exit status.
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/plotting.hpp>
@@ -13,11 +14,11 @@
 
 #include <unistd.h>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,34 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
+/// Bounds of the numeric options: a value outside them is refused, never clamped.
+constexpr int kMaxJobs = 1024;
+constexpr double kMaxCheckpointSeconds = 86400;
+
+// "%g" of v, for ranges in messages.
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A CLI11 check that the option is a finite number within [lo, hi] ((lo, hi] with open_below),
+// and a whole number with `integer`: NaN, inf, out-of-range values and non-numbers are refused
+// with one line naming the option, never clamped.
+CLI::Validator finite_range(double lo, double hi, bool open_below, bool integer) {
+  const std::string range =
+      std::string(open_below ? "(" : "[") + shortest(lo) + ", " + shortest(hi) + "]";
+  const std::string what = integer ? "a whole number" : "a finite number";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v <= hi &&
+                        (open_below ? v > lo : v >= lo) && (!integer || v == std::trunc(v));
+        if (ok) return "";
+        return "must be " + what + " in " + range + " (got '" + ntrailer::shorten(text) + "')";
+      },
+      "NUMBER in " + range);
+}
 
 std::string fixed(double v, int digits) {
   char buf[64];
@@ -107,11 +136,15 @@ void draw_progress(long done, long total, double elapsed) {
 
 int run_sweep_command(const std::string& file, const std::string& dir, int jobs, bool force,
                       bool resume, bool quiet, double checkpoint) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ntrailer::SweepError(file + ": cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
-  const ntrailer::SweepPlan plan = ntrailer::load_sweep_file(file);
+  // Read once, bounded: the plan and the text it is fingerprinted by are the same bytes.
+  std::string text;
+  try {
+    text = ntrailer::read_bounded_file(file, ntrailer::kMaxScenarioBytes, "");
+  } catch (const ntrailer::ScenarioError& e) {
+    throw ntrailer::SweepError(e.what());
+  }
+  const std::string parent = std::filesystem::path(file).parent_path().string();
+  const ntrailer::SweepPlan plan = ntrailer::parse_sweep(text, file, parent.empty() ? "." : parent);
   ntrailer::SweepOptions opt;
   opt.jobs = jobs;
   opt.force = force;
@@ -126,7 +159,7 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  const ntrailer::SweepReport r = ntrailer::run_sweep(plan, text.str(), dir, opt);
+  const ntrailer::SweepReport r = ntrailer::run_sweep(plan, text, dir, opt);
   if (tty) std::fprintf(stderr, "\n");
   if (!r.complete) {
     std::cerr << "ntrailer: sweep stopped: " << r.finished << " of " << r.total << " runs kept in "
@@ -193,19 +226,25 @@ int main(int argc, char** argv) {
   sweep->add_option("-o,--output", sweep_dir, "Directory for runs.csv and aggregate.json")
       ->required();
   sweep->add_option("-j,--jobs", jobs, "Threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_range(0, kMaxJobs, false, true));
   sweep->add_flag("-f,--force", sweep_force, "Replace the results of an earlier sweep");
   sweep->add_flag("-r,--resume", resume, "Continue an interrupted sweep in the same directory");
   sweep->add_flag("-q,--quiet", sweep_quiet, "No progress bar, nothing printed on success");
   sweep->add_option("--checkpoint", checkpoint, "Seconds between writes of the finished runs")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0, kMaxCheckpointSeconds, true, false));
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    // One line, whatever the argument held.
+    std::cerr << "ntrailer: " << ntrailer::one_line(ntrailer::shorten(e.what(), 300)) << "\n";
+    return kExitBadInput;
   }
+  // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like any write
+  // error, instead of killing the process and leaving a temporary file behind.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   try {
     if (*list) {
@@ -273,8 +312,8 @@ int main(int argc, char** argv) {
     std::cerr << "ntrailer: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const ntrailer::OutputError& e) {
-    std::cerr << "ntrailer: " << e.what() << "\n";
-    return kExitBadInput;
+    std::cerr << "ntrailer: " << ntrailer::one_line(e.what()) << "\n";
+    return e.kind() == ntrailer::OutputError::Kind::earlier_run ? kExitBadInput : kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "ntrailer: " << e.what() << "\n";
     return kExitFailure;

@@ -4,7 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,7 +17,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <vector>
 
 namespace ntrailer {
 namespace fs = std::filesystem;
@@ -299,80 +306,173 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
 
 namespace {
 
-// Writes `text` to a temporary file next to `target`, flushed and synced; returns its path.
+// The lock file of an output directory: held while a run's files are committed.
+constexpr const char* kLockFile = ".ntrailer.lock";
+
+std::string error_text(int err) {
+  return std::strerror(err);
+}
+
+// Distinguishes the temporary files of two writers in one process (two threads, one directory).
+std::atomic<unsigned long> g_temporary_serial{0};
+
+// Writes `text` to a new temporary file next to `target`, synced; returns its path. A write
+// error (EFBIG under a file-size limit, ENOSPC, EIO) removes the temporary file again.
 fs::path write_temporary(const fs::path& target, const std::string& text) {
   const fs::path tmp = target.parent_path() /
-                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw OutputError(tmp.string() + ": cannot be created: " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                  std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw OutputError(tmp.string() + ": cannot be written: " + std::strerror(err));
+                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()) +
+                        "-" + std::to_string(g_temporary_serial.fetch_add(1)));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw OutputError(target.string() + ": cannot be created: " + error_text(errno));
+  int err = 0;
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : EIO;
+      break;
+    }
+    done += std::size_t(n);
+  }
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    throw OutputError(target.string() + ": cannot be written: " + error_text(err));
   }
   return tmp;
 }
 
-// Gives the temporary file its final name. Without `overwrite` this is link(2), which fails
-// atomically if the target appeared meanwhile (another run into the same directory).
-void commit(const fs::path& tmp, const fs::path& target, bool overwrite, const std::string& dir) {
-  const bool done = overwrite ? std::rename(tmp.c_str(), target.c_str()) == 0
-                              : ::link(tmp.c_str(), target.c_str()) == 0;
-  const int err = errno;
-  std::remove(tmp.c_str());  // after a link, the temporary name; after a failure, the file
-  if (done) return;
-  if (!overwrite && err == EEXIST)
-    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
-  throw OutputError(target.string() + ": cannot be written: " + std::strerror(err));
-}
+// Removes the temporary files still under their temporary names, on every way out.
+struct Temporaries {
+  std::vector<fs::path> paths;
+  ~Temporaries() {
+    for (const fs::path& p : paths) ::unlink(p.c_str());
+  }
+};
+
+// flock(2) on DIR/.ntrailer.lock, released by the destructor (closing the descriptor). Two
+// writers, in two processes or two threads, commit into one directory one after the other.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    const fs::path path = dir / kLockFile;
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (fd_ < 0) throw OutputError(dir.string() + ": cannot be written: " + error_text(errno));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd_);
+      throw OutputError(path.string() + ": cannot be locked: " + error_text(err));
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_{-1};
+};
 
 // Makes the renames themselves durable.
 void sync_directory(const fs::path& dir) {
-  std::FILE* d = std::fopen(dir.c_str(), "r");
-  if (!d) return;
-  fsync(fileno(d));
-  std::fclose(d);
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+// Takes away a directory that write_run made and then could not fill, unless another writer
+// uses it meanwhile (its temporary files are there, or its run). Holds the lock meanwhile, so
+// that the lock file is never removed under a writer that waits for it.
+void remove_if_unused(const fs::path& dir) noexcept {
+  try {
+    const DirectoryLock lock(dir);
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+      if (e.path().filename() != kLockFile) return;
+    ::unlink((dir / kLockFile).c_str());
+    ::rmdir(dir.c_str());
+  } catch (...) {  // best effort: the failure being reported matters more
+  }
+}
+
+OutputError earlier_run(const std::string& dir) {
+  return OutputError(dir + ": holds the files of an earlier run; pass --force to replace them",
+                     OutputError::Kind::earlier_run);
+}
+
+bool exists_no_follow(const fs::path& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0;
 }
 
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const fs::path target(path);
-  commit(write_temporary(target, text), target, true, target.parent_path().string());
+  Temporaries tmp;
+  tmp.paths.push_back(write_temporary(target, text));
+  if (std::rename(tmp.paths[0].c_str(), target.c_str()) != 0)
+    throw OutputError(path + ": cannot be written: " + error_text(errno));
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
                bool overwrite) {
   const fs::path d(dir);
-  const fs::path csv = d / "trajectory.csv", json = d / "summary.json";
-  std::error_code ec;
-  if (!overwrite && (fs::exists(csv, ec) || fs::exists(json, ec)))
-    throw OutputError(dir + ": holds the files of an earlier run; pass --force to replace them");
-  fs::create_directories(d, ec);
-  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
+  // summary.json last: a directory holding it holds the rest of the same run.
+  const fs::path targets[] = {d / "trajectory.csv", d / "scenario.yaml", d / "summary.json"};
+  const auto holds_a_run = [&] {
+    for (const fs::path& t : targets)
+      if (exists_no_follow(t)) return true;
+    return false;
+  };
+  if (!overwrite && holds_a_run()) throw earlier_run(dir);
 
-  // Both texts are complete in memory, then both files are complete on disk under temporary
-  // names, before either final name is touched: a failure leaves the earlier run as it was.
-  const std::string csv_text = trajectory_csv(result.trajectory);
-  const std::string json_text = summary_json(sc, result.summary);
-  const fs::path csv_tmp = write_temporary(csv, csv_text);
-  fs::path json_tmp;
+  // Every text is complete in memory before anything is created on disk, so a failure to
+  // build one leaves no directory behind.
+  const std::string texts[] = {trajectory_csv(result.trajectory), scenario_to_yaml(sc),
+                               summary_json(sc, result.summary)};
+  std::error_code ec;
+  const bool created = fs::create_directories(d, ec);
+  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
   try {
-    json_tmp = write_temporary(json, json_text);
+    // All three files are complete on disk under temporary names before any final name is
+    // touched: a write error leaves the earlier run as it was.
+    Temporaries tmp;
+    for (std::size_t i = 0; i < std::size(targets); ++i)
+      tmp.paths.push_back(write_temporary(targets[i], texts[i]));
+
+    const DirectoryLock lock(d);
+    for (const fs::path& t : targets) {
+      const fs::file_status st = fs::symlink_status(t, ec);
+      if (fs::exists(st) && fs::is_directory(st))
+        throw OutputError(t.string() + ": is a directory; cannot be replaced");
+    }
+    if (overwrite) {
+      // The earlier summary.json goes first: a crash between the renames leaves an incomplete
+      // run (no summary.json), never one run's trajectory beside the other's summary.
+      if (::unlink(targets[2].c_str()) != 0 && errno != ENOENT)
+        throw OutputError(targets[2].string() + ": cannot be replaced: " + error_text(errno));
+      for (std::size_t i = 0; i < std::size(targets); ++i)
+        if (std::rename(tmp.paths[i].c_str(), targets[i].c_str()) != 0)
+          throw OutputError(targets[i].string() + ": cannot be written: " + error_text(errno));
+    } else {
+      // Checked again under the lock; link(2) still refuses a file made by a writer that does
+      // not take the lock, and what was linked before such a refusal is taken back.
+      if (holds_a_run()) throw earlier_run(dir);
+      for (std::size_t i = 0; i < std::size(targets); ++i) {
+        if (::link(tmp.paths[i].c_str(), targets[i].c_str()) == 0) continue;
+        const int err = errno;
+        for (std::size_t k = 0; k < i; ++k) ::unlink(targets[k].c_str());
+        if (err == EEXIST) throw earlier_run(dir);
+        throw OutputError(targets[i].string() + ": cannot be written: " + error_text(err));
+      }
+    }
+    sync_directory(d);
   } catch (...) {
-    std::remove(csv_tmp.c_str());
+    if (created) remove_if_unused(d);
     throw;
   }
-  try {
-    commit(csv_tmp, csv, overwrite, dir);
-  } catch (...) {
-    std::remove(json_tmp.c_str());
-    throw;
-  }
-  commit(json_tmp, json, overwrite, dir);
-  sync_directory(d);
 }
 
 }  // namespace ntrailer

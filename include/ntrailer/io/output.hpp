@@ -1,5 +1,7 @@
-// The files a run writes: DIR/trajectory.csv and DIR/summary.json. Each is written under a
-// temporary name in DIR and renamed when complete, so a reader never sees half a file.
+// The files a run writes: DIR/trajectory.csv, DIR/scenario.yaml and DIR/summary.json. Each is
+// written under a temporary name in DIR and renamed when complete, so a reader never sees half a
+// file, and the three are committed together under a lock on DIR, so a directory never holds
+// one run's file beside another's.
 #pragma once
 
 #include <ntrailer/io/run.hpp>
@@ -11,10 +13,19 @@
 
 namespace ntrailer {
 
-/// An output that cannot be written (permissions, disk full, would clobber a previous run).
+/// An output that cannot be written. what() is one line naming the path.
 class OutputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  enum class Kind {
+    io,           ///< the file system refused: permissions, disk full, file-size limit, ...
+    earlier_run,  ///< the directory holds an earlier run's files and overwriting was not asked
+  };
+  explicit OutputError(const std::string& what, Kind kind = Kind::io)
+      : std::runtime_error(what), kind_(kind) {}
+  Kind kind() const noexcept { return kind_; }
+
+ private:
+  Kind kind_;
 };
 
 /// trajectory.csv: a header line, then one line per control instant; numbers in their shortest
@@ -32,8 +43,12 @@ std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 /// summary.json echoes for a run with joint limits).
 std::string joint_guard_json(const JointGuardParams<double>& guard);
 
-/// Writes trajectory.csv and summary.json into `dir` (created if missing). Refuses, with an
-/// OutputError and nothing touched, to replace the files of an earlier run unless `overwrite`.
+/// Writes trajectory.csv, scenario.yaml (scenario_to_yaml) and summary.json into `dir` (created
+/// if missing), all or nothing: the three are written and synced under temporary names, then,
+/// holding flock(2) on DIR/.ntrailer.lock, renamed (summary.json last). Concurrent writers into
+/// one directory commit one after the other. Refuses, with an OutputError of Kind::earlier_run
+/// and nothing touched, to replace the files of an earlier run unless `overwrite`; a write error
+/// (Kind::io) leaves the earlier run as it was, no temporary file, and no directory it created.
 void write_run(const std::string& dir, const Scenario& scenario, const RunResult& result,
                bool overwrite);
 

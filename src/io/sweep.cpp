@@ -1,5 +1,6 @@
 #include <ntrailer/io/sweep.hpp>
 
+#include <ntrailer/io/input.hpp>
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/testbed/random.hpp>
@@ -275,11 +276,11 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   } else {
     fs::path p(plan.base);
     if (p.is_relative()) p = fs::path(directory) / p;
-    std::ifstream in(p, std::ios::binary);
-    if (!in) bad("base", "must be a built-in scenario or a readable file", "'" + p.string() + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    plan.base_text = ss.str();
+    try {
+      plan.base_text = read_bounded_file(p.string(), kMaxScenarioBytes, "base");
+    } catch (const ScenarioError& e) {
+      throw SweepError(e.what());
+    }
   }
   YAML::Node base_root;
   try {
@@ -399,12 +400,14 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
 }  // namespace
 
 SweepPlan load_sweep_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SweepError(path + ": cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = read_bounded_file(path, kMaxScenarioBytes, "");
+  } catch (const ScenarioError& e) {
+    throw SweepError(e.what());
+  }
   const std::string dir = fs::path(path).parent_path().string();
-  return parse_sweep(ss.str(), path, dir.empty() ? "." : dir);
+  return parse_sweep(text, path, dir.empty() ? "." : dir);
 }
 
 Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string>* values) {
@@ -691,9 +694,11 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec);
   if (earlier && !options.force && !options.resume)
     throw OutputError(dir +
-                      ": holds the results of an earlier sweep; pass --resume to continue it or "
-                      "--force to replace it");
-  if (options.force && options.resume) throw OutputError("--force and --resume exclude each other");
+                          ": holds the results of an earlier sweep; pass --resume to continue it "
+                          "or --force to replace it",
+                      OutputError::Kind::earlier_run);
+  if (options.force && options.resume)
+    throw std::invalid_argument("--force and --resume exclude each other");
   const long total = plan.total_runs();
   std::vector<std::optional<SweepRow>> slots(static_cast<std::size_t>(total));
   SweepReport report;

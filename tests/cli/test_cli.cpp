@@ -111,6 +111,49 @@ TEST_F(Cli, MissingFileAndUnknownNameAreBadInput) {
   EXPECT_EQ(run("simulate").code, 2);  // usage error
 }
 
+// Every numeric option refuses what is not a finite number within its range, with exit 2 and
+// one line naming the option, before any file is read: NaN and infinity in their spellings,
+// values beyond the range or beyond a double, fractions where a count is asked, non-numbers.
+TEST_F(Cli, NumericOptionsRefuseNonFiniteAndOutOfRangeValues) {
+  const std::string sweep = "sweep no-such-sweep.yaml -o " + (dir_ / "s").string() + " ";
+  struct Case {
+    const char* option;
+    const char* value;
+    const char* rule;
+  };
+  const Case cases[] = {
+      {"--checkpoint", "nan", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "NaN", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "inf", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "-inf", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "1e400", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "0", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "-1", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "1e300", "must be a finite number in (0, 86400]"},
+      {"--checkpoint", "ten", "must be a finite number in (0, 86400]"},
+      {"--jobs", "nan", "must be a whole number in [0, 1024]"},
+      {"--jobs", "-1", "must be a whole number in [0, 1024]"},
+      {"--jobs", "1.5", "must be a whole number in [0, 1024]"},
+      {"--jobs", "1e300", "must be a whole number in [0, 1024]"},
+      {"--jobs", "99999999999999999999", "must be a whole number in [0, 1024]"},
+      {"--jobs", "100000", "must be a whole number in [0, 1024]"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(sweep + c.option + " " + c.value);
+    EXPECT_EQ(r.code, 2) << c.option << " " << c.value;
+    EXPECT_EQ(r.err,
+              "ntrailer: " + std::string(c.option) + ": " + c.rule + " (got '" + c.value + "')\n")
+        << c.option << " " << c.value;
+    EXPECT_FALSE(fs::exists(dir_ / "s"));
+  }
+  // The bounds themselves are accepted (the sweep file is then the first thing missing).
+  for (const char* ok : {"--checkpoint 86400", "--checkpoint 1e-3", "--jobs 0", "--jobs 1024"}) {
+    const Result r = run(sweep + ok);
+    EXPECT_EQ(r.code, 2) << ok;
+    EXPECT_EQ(r.err, "no-such-sweep.yaml: does not exist\n") << ok;
+  }
+}
+
 TEST_F(Cli, ScenariosListsThePaperExperiments) {
   const Result r = run("scenarios");
   ASSERT_EQ(r.code, 0);

@@ -64,10 +64,14 @@ void check_run_dir(const std::string& run_dir) {
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec))
     throw RunDirError(run_dir + ": not a run directory (no such directory)");
-  for (const char* f : {"trajectory.csv", "summary.json"})
-    if (!fs::is_regular_file(fs::path(run_dir) / f, ec))
-      throw RunDirError((fs::path(run_dir) / f).string() +
-                        ": missing (run `ntrailer simulate SCENARIO -o DIR` first)");
+  for (const char* f : {"trajectory.csv", "summary.json"}) {
+    const fs::path p = fs::path(run_dir) / f;
+    if (fs::is_regular_file(p, ec)) continue;
+    // The renderer names what else it is (a directory, a FIFO, a device); here only "missing".
+    if (!fs::exists(fs::symlink_status(p, ec)))
+      throw RunDirError(p.string() + ": missing (run `ntrailer simulate SCENARIO -o DIR` first)");
+    throw RunDirError(p.string() + ": is not a regular file");
+  }
 }
 
 std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,

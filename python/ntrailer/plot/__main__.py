@@ -1,18 +1,25 @@
 """python -m ntrailer.plot RUN_DIR [--no-animation | --no-figures] [--format png,svg] [-o OUT_DIR]
 
 Renders a run directory's figures (task_space.*, time_plots.*) and animation.html.
-Exit codes: 0 done, 2 the run directory lacks its files (one line on stderr) or bad usage.
+Exit codes: 0 done; 2 bad input: the run directory lacks its files or holds files the plots cannot
+use (binary, truncated, NaN, broken JSON...), or bad usage; 1 the output cannot be written. Every
+error is one line on stderr, "error: <file>: <reason>".
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from .figures import DEFAULT_SNAPSHOTS, DPI, FORMATS
 from .run_data import RunDirError
 
 EXIT_BAD_INPUT = 2
+EXIT_FAILURE = 1
+#: Bounds of the numeric options (a 1e6-dpi raster would need terabytes).
+MAX_SNAPSHOTS = 100
+MIN_DPI, MAX_DPI = 10.0, 1200.0
 
 
 def _formats(text: str) -> list[str]:
@@ -22,6 +29,34 @@ def _formats(text: str) -> list[str]:
         raise argparse.ArgumentTypeError(
             f"'{text}': formats are a comma-separated list of {', '.join(FORMATS)}")
     return out
+
+
+def _bounded(kind, lo, hi):
+    """An argparse type: a finite `kind` number within [lo, hi], else a one-line usage error."""
+    def parse(text: str):
+        try:
+            v = kind(text)
+        except ValueError:
+            v = None
+        if v is None or not math.isfinite(v) or not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(
+                f"must be a {'whole' if kind is int else 'finite'} number in [{lo}, {hi}] "
+                f"(got '{text[:60]}')")
+        return v
+    return parse
+
+
+def render(run, out: str, args) -> list[str]:
+    """The figures and the animation asked for; returns the paths written."""
+    from .figures import render_figures
+
+    paths = [] if args.no_figures else render_figures(run, out, args.format, args.snapshots,
+                                                      args.dpi)
+    if not args.no_animation:
+        from .animation import write_animation
+
+        paths.append(write_animation(run, out))
+    return paths
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -34,9 +69,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="figure formats, comma-separated (default png,svg)")
     ap.add_argument("--no-animation", action="store_true", help="skip animation.html")
     ap.add_argument("--no-figures", action="store_true", help="only animation.html")
-    ap.add_argument("--snapshots", type=int, default=DEFAULT_SNAPSHOTS,
+    ap.add_argument("--snapshots", type=_bounded(int, 0, MAX_SNAPSHOTS), default=DEFAULT_SNAPSHOTS,
                     help=f"later instants drawn on the task-space plot (default {DEFAULT_SNAPSHOTS})")
-    ap.add_argument("--dpi", type=float, default=DPI,
+    ap.add_argument("--dpi", type=_bounded(float, MIN_DPI, MAX_DPI), default=DPI,
                     help=f"resolution of raster figures (default {DPI:g})")
     ap.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     try:
@@ -44,21 +79,25 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as e:
         return EXIT_BAD_INPUT if e.code else 0
 
-    from .run_data import load_run  # after parsing: --help stays fast
+    from .run_data import load_run, quote  # after parsing: --help stays fast
 
     try:
         run = load_run(args.run_dir)
     except RunDirError as e:
-        print(f"ntrailer plot: {e}", file=sys.stderr)
+        print(f"error: {quote(e, 2000)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    from .figures import render_figures
-
     out = args.output or args.run_dir
-    paths = [] if args.no_figures else render_figures(run, out, args.format, args.snapshots, args.dpi)
-    if not args.no_animation:
-        from .animation import write_animation
-
-        paths.append(write_animation(run, out))
+    try:
+        paths = render(run, out, args)
+    except OSError as e:  # the output cannot be written: I/O, not bad input
+        where = e.filename if e.filename is not None else out
+        print(f"error: {quote(where, 240)}: cannot be written: {quote(e.strerror or e, 200)}",
+              file=sys.stderr)
+        return EXIT_FAILURE
+    except Exception as e:  # noqa: BLE001 - a bug of ours: still one line, and exit 1
+        print(f"error: {quote(args.run_dir, 240)}: cannot be plotted: "
+              f"{type(e).__name__}: {quote(e, 200)}", file=sys.stderr)
+        return EXIT_FAILURE
     if not args.quiet:
         for p in paths:
             print(f"  wrote {p}")

@@ -7,6 +7,7 @@ matplotlib with the Agg backend; nothing compiled. Every function takes a loaded
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import textwrap
@@ -22,7 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 from .geometry import place, segment_templates, vehicle_extent  # noqa: E402
-from .run_data import Run  # noqa: E402
+from .run_data import Run, printable  # noqa: E402
 
 #: Colours as in the paper: initial configuration magenta, reference green, guidance path blue.
 INITIAL_COLOR = "#d400d4"
@@ -48,7 +49,10 @@ TIME_PLOTS = "time_plots"
 def _title(run: Run, width: int = 70) -> str:
     """'name: description', wrapped to lines of at most `width` characters."""
     desc = run.summary.get("description") or ""
-    return textwrap.fill(f"{run.name}: {desc}" if desc else run.name, width)
+    text = textwrap.fill(f"{run.name}: {desc}" if desc else run.name, width)
+    # The run's own text, shown as it is: no control characters, and a '$' is a dollar sign,
+    # never the start of mathtext (which would fail to parse or draw something else).
+    return printable(text, keep="\n").replace("$", r"\$")
 
 
 def draw_vehicle(ax, run: Run, poses: np.ndarray, color: str, *, fill_alpha: float = 0.25,
@@ -367,8 +371,15 @@ def save(fig: Figure, stem: str, formats=("png", "svg"), dpi: float = DPI) -> li
         if fmt not in FORMATS:
             raise ValueError(f"format '{fmt}': must be one of {', '.join(FORMATS)}")
         path = f"{stem}.{fmt}"
-        with plt.rc_context({"svg.hashsalt": "ntrailer"}):  # stable ids: same run, same SVG
-            fig.savefig(path, format=fmt, dpi=dpi, metadata=_metadata(fmt))
+        tmp = f"{path}.partial"  # renamed when complete: a reader never sees half a figure
+        try:
+            with plt.rc_context({"svg.hashsalt": "ntrailer"}):  # stable ids: same run, same SVG
+                fig.savefig(tmp, format=fmt, dpi=dpi, metadata=_metadata(fmt))
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.remove(tmp)
+            raise
         paths.append(path)
     return paths
 

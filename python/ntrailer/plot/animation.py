@@ -9,6 +9,7 @@ instants of the vehicle (fewer as N grows, so the file stays a few MB at N = 20)
 
 from __future__ import annotations
 
+import contextlib
 import html
 import json
 import math
@@ -21,7 +22,7 @@ import numpy as np
 from .figures import (FINAL_COLOR, INITIAL_COLOR, LIMIT_COLOR, PATH_COLOR, REFERENCE_COLOR,
                       TRACTOR_PATH_COLOR, dock_mark, reversal_rows)
 from .geometry import segment_templates, vehicle_extent
-from .run_data import Run
+from .run_data import Run, printable
 
 ANIMATION_FILE = "animation.html"
 #: Numbers of vehicle postures the file may carry in total (frames x 3 (N + 1)).
@@ -186,11 +187,25 @@ def _asset(name: str) -> str:
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
+#: Characters escaped in the embedded JSON. None of them can then end the script element or
+#: move the HTML tokenizer into another state ("</script", "<!--", "<script" in a name), and
+#: U+2028/U+2029 stay escaped for any consumer that reads the block as JavaScript source.
+_SCRIPT_ESCAPES = {ord("<"): "\\u003c", ord(">"): "\\u003e", ord("&"): "\\u0026",
+                   0x2028: "\\u2028", 0x2029: "\\u2029"}
+
+
+def script_safe_json(value) -> str:
+    """`value` as JSON text that is inert inside <script type="application/json">: the same
+    JSON (json.loads gives `value` back) with <, >, & and U+2028/U+2029 as \\u escapes."""
+    text = json.dumps(value, separators=(",", ":"), allow_nan=False)  # ASCII only
+    # Outside strings JSON has none of these characters, so only string contents change.
+    return text.translate(_SCRIPT_ESCAPES)
+
+
 def animation_html(run: Run, max_frames: int | None = None) -> str:
     """The page as text."""
-    data = json.dumps(animation_data(run, max_frames), separators=(",", ":"), allow_nan=False)
-    data = data.replace("</", "<\\/")  # never closes the script element
-    title = html.escape(f"ntrailer: {run.name}")
+    data = script_safe_json(animation_data(run, max_frames))
+    title = html.escape(printable(f"ntrailer: {run.name}"))
     parts = {"TITLE": title, "STYLE": _asset("animation.css"), "DATA": data,
              "SCRIPT": _asset("animation.js")}
     # one pass, so that nothing substituted is searched again
@@ -202,8 +217,14 @@ def write_animation(run: Run, out_dir: str, max_frames: int | None = None) -> st
     """Writes out_dir/animation.html; returns its path."""
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, ANIMATION_FILE)
+    text = animation_html(run, max_frames)
     tmp = path + ".partial"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(animation_html(run, max_frames))
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.remove(tmp)
+        raise
     return path

@@ -1,7 +1,9 @@
 """animation.html: self-contained, its data consistent with the run, decimated within budget."""
 
+import copy
 import json
 import re
+from html.parser import HTMLParser
 
 import numpy as np
 import pytest
@@ -97,3 +99,68 @@ def test_write_animation_replaces_the_file(load, tmp_path):
     assert len(page_data(open(path, encoding="utf-8").read())["t"]) <= 700
     assert len(first) > 50_000
     assert not list(tmp_path.glob("*.partial"))
+
+
+class _Scripts(HTMLParser):
+    """The page's script elements as Python's HTML parser tokenizes them: [(attrs, body)], plus
+    every start tag seen outside a script."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=False)
+        self.scripts, self.tags, self._open = [], [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "script":
+            self._open = (dict(attrs), [])
+        else:
+            self.tags.append(tag)
+
+    def handle_data(self, data):
+        if self._open is not None:
+            self._open[1].append(data)
+
+    def handle_endtag(self, tag):
+        if tag == "script" and self._open is not None:
+            self.scripts.append((self._open[0], "".join(self._open[1])))
+            self._open = None
+
+
+HOSTILE_NAMES = [
+    "<!--", "<!-- <script>", "<!--<script></script>-->", "</script>", "</SCRIPT >",
+    "</script><script>alert(1)</script>", "<script", "<script>", "-->", "<![CDATA[", "]]>",
+    "a\u2028b\u2029c", "&lt;&amp;", "\\u003c/script>", "'\"`", "\x00\x1b[31m\x85", "\ud800",
+    "<!--" * 1000 + "<script>" * 1000,
+]
+
+
+@pytest.mark.parametrize("name", HOSTILE_NAMES, ids=range(len(HOSTILE_NAMES)))
+def test_hostile_names_leave_the_page_intact(load, name):
+    """A name or description from the scenario can hold anything: whatever it holds, the page has
+    exactly its two scripts, the data block decodes to the original text, and the player's script
+    is the asset byte for byte. The data block holds no '<' at all, so no state of the HTML5
+    tokenizer (script data, escaped, double escaped) can be entered from it - a stricter test
+    than html.parser, which does not model those states."""
+    run = copy.copy(load("e1a"))
+    run.summary = dict(run.summary, name=name, description=name)
+    text = animation.animation_html(run)
+    p = _Scripts()
+    p.feed(text)
+    p.close()
+    assert [a.get("id") for a, _ in p.scripts] == ["ntrailer-data", None]
+    data_attrs, data = p.scripts[0]
+    assert data_attrs.get("type") == "application/json"
+    assert not set("<>&\u2028\u2029") & set(data)
+    info = json.loads(data)["info"]
+    assert info["name"] == name and info["description"] == name
+    assert p.scripts[1][1] == "\n" + animation._asset("animation.js") + "\n"
+    assert "script" not in p.tags
+    # the title is text, escaped, one line
+    title = text[text.index("<title>") + 7:text.index("</title>")]
+    assert "<" not in title and "\n" not in title
+
+
+def test_script_safe_json_round_trips_every_escaped_character():
+    value = {"s": "<>&\u2028\u2029</script><!--", "n": [1, 2.5, None, True]}
+    text = animation.script_safe_json(value)
+    assert json.loads(text) == value
+    assert not set("<>&\u2028\u2029") & set(text)

@@ -158,6 +158,9 @@ std::string read_bounded_file(const std::string& path, std::size_t max_bytes,
   if (!S_ISREG(st.st_mode)) fail_kind(st.st_mode);
 
   const std::string too_large = "larger than " + std::to_string(max_bytes) + " bytes";
+  // A regular file's size is known: a sparse one is refused without reading its zeros.
+  if (st.st_size > 0 && std::uintmax_t(st.st_size) > max_bytes)
+    fail("names a file " + too_large, "is " + too_large);
   std::string text;
   // st_size is a hint only (the file may grow or shrink while it is read).
   if (st.st_size > 0) text.reserve(std::min<std::size_t>(std::size_t(st.st_size), max_bytes) + 1);

@@ -88,6 +88,14 @@ TEST(ReadBoundedFile, RefusesAFileOneByteOverTheCap) {
             (d / "a.csv").string() + ": is larger than 8 bytes");
 }
 
+TEST(ReadBoundedFile, ASparseHugeFileIsRefusedBySizeWithoutReadingIt) {
+  const fs::path d = fresh_dir("sparse");
+  write_file(d / "big", "");
+  fs::resize_file(d / "big", std::uintmax_t(1) << 40);  // 1 TiB of holes
+  EXPECT_EQ(read_error((d / "big").string(), 1u << 20, ""),
+            (d / "big").string() + ": is larger than 1048576 bytes");
+}
+
 TEST(ReadBoundedFile, DevZeroIsRefusedWithoutReadingIt) {
   // A character device is refused by its type before it is opened, so this returns at once.
   EXPECT_EQ(read_error("/dev/zero", 1u << 20, "base"),

@@ -308,6 +308,12 @@ namespace {
 
 // The lock file of an output directory: held while a run's files are committed.
 constexpr const char* kLockFile = ".ntrailer.lock";
+// Paths longer than this are shortened in messages (PATH_MAX is 4096).
+constexpr std::size_t kMaxQuotedPath = 240;
+
+std::string shown(const fs::path& p) {
+  return shorten(p.string(), kMaxQuotedPath);
+}
 
 std::string error_text(int err) {
   return std::strerror(err);
@@ -323,7 +329,7 @@ fs::path write_temporary(const fs::path& target, const std::string& text) {
                        ("." + target.filename().string() + ".partial-" + std::to_string(getpid()) +
                         "-" + std::to_string(g_temporary_serial.fetch_add(1)));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw OutputError(target.string() + ": cannot be created: " + error_text(errno));
+  if (fd < 0) throw OutputError(shown(target) + ": cannot be created: " + error_text(errno));
   int err = 0;
   for (std::size_t done = 0; done < text.size();) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
@@ -338,7 +344,7 @@ fs::path write_temporary(const fs::path& target, const std::string& text) {
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err != 0) {
     ::unlink(tmp.c_str());
-    throw OutputError(target.string() + ": cannot be written: " + error_text(err));
+    throw OutputError(shown(target) + ": cannot be written: " + error_text(err));
   }
   return tmp;
 }
@@ -358,12 +364,12 @@ class DirectoryLock {
   explicit DirectoryLock(const fs::path& dir) {
     const fs::path path = dir / kLockFile;
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
-    if (fd_ < 0) throw OutputError(dir.string() + ": cannot be written: " + error_text(errno));
+    if (fd_ < 0) throw OutputError(shown(dir) + ": cannot be written: " + error_text(errno));
     while (::flock(fd_, LOCK_EX) != 0) {
       if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd_);
-      throw OutputError(path.string() + ": cannot be locked: " + error_text(err));
+      throw OutputError(shown(path) + ": cannot be locked: " + error_text(err));
     }
   }
   ~DirectoryLock() { ::close(fd_); }
@@ -397,8 +403,9 @@ void remove_if_unused(const fs::path& dir) noexcept {
 }
 
 OutputError earlier_run(const std::string& dir) {
-  return OutputError(dir + ": holds the files of an earlier run; pass --force to replace them",
-                     OutputError::Kind::earlier_run);
+  return OutputError(
+      shown(dir) + ": holds the files of an earlier run; pass --force to replace them",
+      OutputError::Kind::earlier_run);
 }
 
 bool exists_no_follow(const fs::path& p) {
@@ -413,7 +420,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   Temporaries tmp;
   tmp.paths.push_back(write_temporary(target, text));
   if (std::rename(tmp.paths[0].c_str(), target.c_str()) != 0)
-    throw OutputError(path + ": cannot be written: " + error_text(errno));
+    throw OutputError(shown(path) + ": cannot be written: " + error_text(errno));
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
@@ -434,7 +441,7 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
                                summary_json(sc, result.summary)};
   std::error_code ec;
   const bool created = fs::create_directories(d, ec);
-  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
+  if (ec) throw OutputError(shown(d) + ": cannot be created: " + ec.message());
   try {
     // All three files are complete on disk under temporary names before any final name is
     // touched: a write error leaves the earlier run as it was.
@@ -446,16 +453,16 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
     for (const fs::path& t : targets) {
       const fs::file_status st = fs::symlink_status(t, ec);
       if (fs::exists(st) && fs::is_directory(st))
-        throw OutputError(t.string() + ": is a directory; cannot be replaced");
+        throw OutputError(shown(t) + ": is a directory; cannot be replaced");
     }
     if (overwrite) {
       // The earlier summary.json goes first: a crash between the renames leaves an incomplete
       // run (no summary.json), never one run's trajectory beside the other's summary.
       if (::unlink(targets[2].c_str()) != 0 && errno != ENOENT)
-        throw OutputError(targets[2].string() + ": cannot be replaced: " + error_text(errno));
+        throw OutputError(shown(targets[2]) + ": cannot be replaced: " + error_text(errno));
       for (std::size_t i = 0; i < std::size(targets); ++i)
         if (std::rename(tmp.paths[i].c_str(), targets[i].c_str()) != 0)
-          throw OutputError(targets[i].string() + ": cannot be written: " + error_text(errno));
+          throw OutputError(shown(targets[i]) + ": cannot be written: " + error_text(errno));
     } else {
       // Checked again under the lock; link(2) still refuses a file made by a writer that does
       // not take the lock, and what was linked before such a refusal is taken back.
@@ -465,7 +472,7 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
         const int err = errno;
         for (std::size_t k = 0; k < i; ++k) ::unlink(targets[k].c_str());
         if (err == EEXIST) throw earlier_run(dir);
-        throw OutputError(targets[i].string() + ": cannot be written: " + error_text(err));
+        throw OutputError(shown(targets[i]) + ": cannot be written: " + error_text(err));
       }
     }
     sync_directory(d);

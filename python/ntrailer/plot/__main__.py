@@ -31,6 +31,17 @@ def _formats(text: str) -> list[str]:
     return out
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """Usage errors as one line on stderr, "error: <what>", exit 2 (argparse prints the usage
+    first, over several lines)."""
+
+    def error(self, message):
+        from .run_data import quote
+
+        print(f"error: {quote(message, 500)}", file=sys.stderr)
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
 def _bounded(kind, lo, hi):
     """An argparse type: a finite `kind` number within [lo, hi], else a one-line usage error."""
     def parse(text: str):
@@ -60,7 +71,7 @@ def render(run, out: str, args) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
+    ap = _OneLineParser(
         prog="python -m ntrailer.plot",
         description="Figures and an offline HTML animation of an ntrailer run directory.")
     ap.add_argument("run_dir", help="directory holding trajectory.csv and summary.json")

@@ -64,6 +64,19 @@ if(TARGET ntrailer_cli)
   set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
 
+  # Hostile inputs through the CLI, the plot entry points and (when built) the Python module:
+  # tests/adversarial states each case's outcome; xfail marks the classes still open.
+  if(NTRAILER_BUILD_PYTHON)
+    set(adversarial_env ${NTRAILER_PYTHON_TEST_ENV})
+  else()
+    set(adversarial_env "PYTHONPATH=${PROJECT_SOURCE_DIR}/python" "MPLBACKEND=Agg")
+  endif()
+  add_test(NAME adversarial
+           COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/adversarial)
+  set_tests_properties(adversarial PROPERTIES TIMEOUT 400
+    ENVIRONMENT "${adversarial_env};NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>")
+
   # An installed tree renders with its own copy of the package.
   add_test(NAME plot_install_tree
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}

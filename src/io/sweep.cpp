@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -240,6 +241,12 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
 
 SweepPlan parse_sweep(const std::string& text, const std::string& source,
                       const std::string& directory) {
+  // The same text rules as a scenario file: no binary data, strict UTF-8 (no surrogates).
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw SweepError(source + ": is binary (a NUL byte at offset " + std::to_string(nul) +
+                     "); expected a YAML text file");
+  if (const std::optional<std::size_t> at = check_utf8(text))
+    throw SweepError(source + ": is not UTF-8 text (byte offset " + std::to_string(*at) + ")");
   try {
     return parse_sweep_checked(text, source, directory);
   } catch (const YAML::Exception& e) {

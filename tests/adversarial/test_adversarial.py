@@ -448,6 +448,8 @@ CASES = [
     Case("unterminated-quote", validate(lambda t: scn_file(t, raw='name: "abc\n')), 2, ""),
     # -- sweeps ------------------------------------------------------------------------------------
     Case("sweep-integer-1e300", sweep(small_sweep(random=[
+        {"path": "simulation.substeps", "integer": [1, 1e300]}])), 2, "integer", xfail=CRASH),
+    Case("sweep-seed-integer-1e300", sweep(small_sweep(random=[
         {"path": "seed", "integer": [0, 1e300]}])), 2, "integer", xfail=CRASH),
     Case("sweep-index-huge", sweep(small_sweep(grid=[
         {"path": "vehicle.trailers[99999999999999999999999].length", "values": [0.2]}])), 2,
@@ -478,9 +480,8 @@ CASES = [
     Case("sweep-file-directory", lambda t: ["sweep", t, "-o", os.path.join(t, "sw")], 2,
          "directory"),
     Case("sweep-file-nul", sweep("base: e2a\x00\n"), 2, ""),
-    Case("sweep-file-invalid-utf8", sweep(b"base: e2a\nname: \xff\n"), 2, "", xfail=TEXT),
-    Case("sweep-file-surrogate", sweep(b"base: e2a\nname: \xed\xa0\x80\n"), 2, "",
-         xfail=TEXT),
+    Case("sweep-file-invalid-utf8", sweep(b"base: e2a\nname: \xff\n"), 2, "not UTF-8"),
+    Case("sweep-file-surrogate", sweep(b"base: e2a\nname: \xed\xa0\x80\n"), 2, "not UTF-8"),
     Case("sweep-base-dev-zero", sweep(small_sweep(base="/dev/zero")), 2, "base"),
     Case("sweep-base-fifo", sweep(lambda t: small_sweep(base=fifo(t, "b.yaml"))), 2, "base"),
     Case("sweep-base-directory", sweep(lambda t: small_sweep(base=t)), 2, "base"),

@@ -99,6 +99,28 @@ TEST(SweepPlan, BadFilesAreRefusedWithThePath) {
             "s.yaml: run 0: initial.beta[7]: index 7 is past the end of 'beta' (3 entries)");
 }
 
+// A sweep file follows the scenario file's text rules: NUL bytes and every ill-formed UTF-8
+// class (a stray byte, an overlong, an encoded surrogate, a truncated sequence) are refused with
+// the offset, before YAML or the JSON writer of runs.csv ever sees them.
+TEST(SweepPlan, BinaryAndNonUtf8TextIsRefusedWithTheOffset) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_sweep(text, "s.yaml");
+    } catch (const SweepError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(std::string("base: e2a\0\n", 11)),
+            "s.yaml: is binary (a NUL byte at offset 9); expected a YAML text file");
+  EXPECT_EQ(message("base: e2a\nname: \xff\n"), "s.yaml: is not UTF-8 text (byte offset 16)");
+  EXPECT_EQ(message("base: e2a\nname: \xc0\xaf\n"), "s.yaml: is not UTF-8 text (byte offset 16)");
+  EXPECT_EQ(message("base: e2a\nname: \xed\xa0\x80\n"),
+            "s.yaml: is not UTF-8 text (byte offset 16)");
+  EXPECT_EQ(message("base: e2a\nname: \xe2\x82"), "s.yaml: is not UTF-8 text (byte offset 16)");
+  EXPECT_EQ(message("base: e2a\nname: caf\xc3\xa9\n"), "accepted");
+}
+
 TEST(SweepPlan, InvalidDrawsBecomeRowsWithTheirError) {
   // L_h drawn around 0 can hit a forbidden value; the run is reported, not fatal.
   const SweepPlan p = parse_sweep(R"(

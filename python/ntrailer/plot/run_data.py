@@ -346,6 +346,10 @@ def load_run(directory: str) -> Run:
         raise RunDirError(f"{quote(directory, 240)}: not a run directory (no such directory)")
     csv_path = os.path.join(directory, TRAJECTORY_FILE)
     json_path = os.path.join(directory, SUMMARY_FILE)
+    for path in (csv_path, json_path):  # the CSV is named first when both are missing
+        if not os.path.lexists(path):
+            raise RunDirError(f"{quote(path, 240)}: missing (run `ntrailer simulate SCENARIO -o "
+                              "DIR` first)")
     summary = _read_summary(json_path)
     _check_summary(json_path, summary)
     wheel_radius, wheel_base, trailers = _vehicle(json_path, summary)

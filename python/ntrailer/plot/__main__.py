@@ -12,14 +12,11 @@ import argparse
 import math
 import sys
 
-from .figures import DEFAULT_SNAPSHOTS, DPI, FORMATS
+from .options import DEFAULT_SNAPSHOTS, DPI, FORMATS, MAX_DPI, MAX_SNAPSHOTS, MIN_DPI
 from .run_data import RunDirError
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILURE = 1
-#: Bounds of the numeric options (a 1e6-dpi raster would need terabytes).
-MAX_SNAPSHOTS = 100
-MIN_DPI, MAX_DPI = 10.0, 1200.0
 
 
 def _formats(text: str) -> list[str]:

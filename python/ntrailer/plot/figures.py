@@ -23,6 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 from .geometry import place, segment_templates, vehicle_extent  # noqa: E402
+from .options import DEFAULT_SNAPSHOTS, DPI, FORMATS  # noqa: E402,F401
 from .run_data import Run, printable  # noqa: E402
 
 #: Colours as in the paper: initial configuration magenta, reference green, guidance path blue.
@@ -33,14 +34,10 @@ TRACTOR_PATH_COLOR = "#8c8c8c"
 SNAPSHOT_COLOR = "#404040"
 FINAL_COLOR = "#000000"
 LIMIT_COLOR = "#d62728"
-#: Figure sizes [in] and resolution [dpi] of the raster files.
+#: Figure sizes [in] (the resolution, snapshots and formats are in options.py).
 TASK_SPACE_SIZE = (7.0, 7.0)
 TIME_PLOT_WIDTH = 11.0
 TIME_PLOT_ROW_HEIGHT = 2.2
-DPI = 150
-#: Later instants drawn on the task-space plot (besides the initial one).
-DEFAULT_SNAPSHOTS = 5
-FORMATS = ("png", "svg", "pdf")
 
 TASK_SPACE = "task_space"
 TIME_PLOTS = "time_plots"

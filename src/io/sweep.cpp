@@ -1,5 +1,6 @@
 #include <ntrailer/io/sweep.hpp>
 
+#include <ntrailer/io/input.hpp>
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/testbed/random.hpp>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -232,6 +234,12 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
 
 SweepPlan parse_sweep(const std::string& text, const std::string& source,
                       const std::string& directory) {
+  // The same text rules as a scenario file: no binary data, strict UTF-8 (no surrogates).
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw SweepError(source + ": is binary (a NUL byte at offset " + std::to_string(nul) +
+                     "); expected a YAML text file");
+  if (const std::optional<std::size_t> at = check_utf8(text))
+    throw SweepError(source + ": is not UTF-8 text (byte offset " + std::to_string(*at) + ")");
   try {
     return parse_sweep_checked(text, source, directory);
   } catch (const YAML::Exception& e) {
@@ -271,11 +279,11 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   } else {
     fs::path p(plan.base);
     if (p.is_relative()) p = fs::path(directory) / p;
-    std::ifstream in(p, std::ios::binary);
-    if (!in) bad("base", "must be a built-in scenario or a readable file", "'" + p.string() + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    plan.base_text = ss.str();
+    try {
+      plan.base_text = read_bounded_file(p.string(), kMaxScenarioBytes, "base");
+    } catch (const ScenarioError& e) {
+      throw SweepError(e.what());
+    }
     base_file = p.string();
   }
   // The base is loaded once, its relative files resolved against its own folder.
@@ -403,12 +411,14 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
 }  // namespace
 
 SweepPlan load_sweep_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SweepError(path + ": cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = read_bounded_file(path, kMaxScenarioBytes, "");
+  } catch (const ScenarioError& e) {
+    throw SweepError(e.what());
+  }
   const std::string dir = fs::path(path).parent_path().string();
-  return parse_sweep(ss.str(), path, dir.empty() ? "." : dir);
+  return parse_sweep(text, path, dir.empty() ? "." : dir);
 }
 
 Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string>* values) {

@@ -1,5 +1,7 @@
-// The files a run writes: DIR/trajectory.csv and DIR/summary.json. Each is written under a
-// temporary name in DIR and renamed when complete, so a reader never sees half a file.
+// The files a run writes: DIR/trajectory.csv, DIR/scenario.yaml and DIR/summary.json. Each is
+// written under a temporary name in DIR and renamed when complete, so a reader never sees half a
+// file, and the three are committed together under a lock on DIR, so a directory never holds
+// one run's file beside another's.
 #pragma once
 
 #include <ntrailer/core/error.hpp>
@@ -37,8 +39,12 @@ std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 /// summary.json echoes for a run with joint limits).
 std::string joint_guard_json(const JointGuardParams<double>& guard);
 
-/// Writes trajectory.csv and summary.json into `dir` (created if missing). Refuses, with an
-/// OutputError and nothing touched, to replace the files of an earlier run unless `overwrite`.
+/// Writes trajectory.csv, scenario.yaml (scenario_to_yaml) and summary.json into `dir` (created
+/// if missing), all or nothing: the three are written and synced under temporary names, then,
+/// holding flock(2) on DIR/.ntrailer.lock, renamed (summary.json last). Concurrent writers into
+/// one directory commit one after the other. Refuses, with an OutputError of ErrorKind::refused
+/// and nothing touched, to replace the files of an earlier run unless `overwrite`; a write error
+/// (Kind::io) leaves the earlier run as it was, no temporary file, and no directory it created.
 void write_run(const std::string& dir, const Scenario& scenario, const RunResult& result,
                bool overwrite);
 

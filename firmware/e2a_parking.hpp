@@ -110,9 +110,9 @@ E2aResult<Scalar> run_e2a(Hooks& hooks) noexcept {
   for (long k = 0; k <= periods; ++k) {
     const Scalar t = Scalar(k) * sim.control_period;
     const ReferenceSample<Scalar> ref = reference.sample(t);
-    // Perfect sensing, as in simulate_closed_loop. The posture estimator (being built in
-    // parallel) goes here: its update from the measured joint angles and odometry gives q_N, in
-    // its own bracket (hooks.*_begin / end) so that its instructions are counted apart.
+    // Perfect sensing, as in simulate_closed_loop. The posture estimator (core/estimation.hpp)
+    // goes here: its update from the measured joint angles and odometry gives q_N, in its own
+    // bracket (hooks.*_begin / end) so that its instructions are counted apart.
     const Posture<Scalar> q_N{q[kTrailers], q[kTrailers + 1], q[kTrailers + 2]};
 
     hooks.step_begin();

@@ -85,7 +85,10 @@ void bind_scenario(py::module_& m) {
                     "what the file asks for that the paper advises against, one line each")
       .def_property_readonly(
           "summary_options",
-          [](const nt::Scenario& s) { return json_loads(nt::scenario_to_json(s))["summary"]; },
+          [](const nt::Scenario& s) {
+            const py::object tree = json_loads(nt::scenario_to_json(s));
+            return py::object(tree["summary"]);  // a new reference, not an accessor into `tree`
+          },
           "the summary: section, as to_dict()['summary']")
       .def_property_readonly("has_joint_limits", &nt::Scenario::has_joint_limits)
       .def(

@@ -2,6 +2,10 @@
 
 #include "yaml_reader.hpp"
 
+#include <ntrailer/io/input.hpp>
+
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -13,8 +17,11 @@ namespace ntrailer::detail {
 std::map<std::string, std::vector<double>> read_csv_columns(
     const std::string& file, const std::string& key_path, const std::vector<std::string>& required,
     const std::vector<std::string>& optional) {
-  std::ifstream in(file);
-  if (!in) fail(key_path, "names a file that cannot be opened", "'" + file + "'");
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    fail(key_path, "names a file that cannot be opened", "'" + file + "'");
+  // Regular files only (no directory, FIFO or device), read up to the cap.
+  std::istringstream in(read_bounded_file(file, kMaxDataFileBytes, key_path));
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::string> header;

@@ -8,6 +8,10 @@
 #include "scenario_schema.hpp"
 #include "yaml_reader.hpp"
 
+#include <ntrailer/io/input.hpp>
+
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -109,6 +113,16 @@ std::string plan_key(const Scenario& sc) {
 
 void build_path_plan(Scenario& sc, PlanCache* cache) {
   PathScenario& ps = *sc.path;
+  // The speed profile samples the path every limits.resolution: bound its grid before building.
+  double length = 0;
+  for (std::size_t i = 1; i < ps.waypoints.size(); ++i)
+    length += std::hypot(ps.waypoints[i].x - ps.waypoints[i - 1].x,
+                         ps.waypoints[i].y - ps.waypoints[i - 1].y);
+  if (length / ps.follower.limits.resolution > kMaxPathGridPoints)
+    fail("reference.path.limits.resolution",
+         "must keep the speed profile within " + got_number(kMaxPathGridPoints) +
+             " grid points along the path's " + got_number(std::round(length)) + " m",
+         got_number(ps.follower.limits.resolution));
   ps.follower.controller = sc.controller;
   ps.follower.first_sigma = sc.controller.vfo.sigma;
   require(check_path_follower(ps.follower), "controller.");
@@ -147,6 +161,44 @@ void resolve_vision(Scenario& sc) {
     fail("sensors.vision.latency", "must be less than the vision period", got_number(v.latency));
   if (!(v.dropout_probability < 1))
     fail("sensors.vision.dropout", "must lie in [0, 1)", got_number(v.dropout_probability));
+}
+
+// Positions (initial, set-point, centres, amplitudes, waypoints) lie within kMaxCoordinate.
+void check_positions(const Tree& t, const std::string& path) {
+  static const char* const kPositions[] = {"x", "y", "cx", "cy", "x0", "y0", "ax", "ay", "radius"};
+  if (t.is_array()) {
+    for (std::size_t i = 0; i < t.size(); ++i)
+      check_positions(t[i], path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!t.is_object()) return;
+  for (const auto& item : t.items()) {
+    const std::string at = child_path(path, item.key());
+    const bool position =
+        std::find(std::begin(kPositions), std::end(kPositions), item.key()) != std::end(kPositions);
+    if (position && item.value().is_number()) {
+      const double v = item.value().get<double>();
+      if (!(std::abs(v) <= kMaxCoordinate))
+        fail(at, "must lie within " + got_number(kMaxCoordinate) + " m of the origin",
+             got_number(v));
+    }
+    check_positions(item.value(), at);
+  }
+}
+
+// Accepted input must not drive the run to non-finite numbers: positions stay within
+// kMaxCoordinate of the origin, and the drives' speed factors within a physical range.
+void check_plausible(const Scenario& sc) {
+  check_positions(scenario_tree(sc), "");
+  constexpr double kMaxSpeedFactor = 10;
+  const ActuatorParams<double>& a = sc.testbed.actuators;
+  for (const auto& [key, k] : {std::pair<const char*, double>{"right", a.right_speed_factor},
+                               std::pair<const char*, double>{"left", a.left_speed_factor}})
+    if (!(k <= kMaxSpeedFactor))
+      fail(std::string("actuators.speed_factor.") + key,
+           "must be at most " + got_number(kMaxSpeedFactor) +
+               " (a drive far faster than its command is a fault, not a model)",
+           got_number(k));
 }
 
 }  // namespace
@@ -208,6 +260,13 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
 
   // simulation, and the guard that runs at its period
   require(check_simulation(sc.simulation));
+  // K = duration / T_p periods, in floating point: lround() of a huge quotient is undefined.
+  const double periods = std::round(sc.simulation.duration / sc.simulation.control_period);
+  if (!(periods >= 1))
+    fail("simulation.duration",
+         "must be at least one simulation.control_period (" +
+             got_number(sc.simulation.control_period) + " s)",
+         got_number(sc.simulation.duration));
   sc.joint_guard.control_period = sc.simulation.control_period;
   require(check_joint_guard(sc.joint_guard), "controller.");
   for (std::size_t i = 0; i < sc.trailers.size(); ++i)
@@ -223,7 +282,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
          "task, a path has several",
          "true");
   // Bounded memory and time: run_scenario logs every instant, and integrates every substep.
-  const double instants = double(sc.simulation.periods()) + 1;
+  const double instants = periods + 1;
   // trajectory.csv's numeric columns, plus status (and mode with joint limits)
   const bool limited = sc.has_joint_limits();
   const double columns =
@@ -235,7 +294,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
              " values (instants x columns); this run would log " + got_number(instants) +
              " instants x " + got_number(columns) + " columns",
          got_number(sc.simulation.duration));
-  if (double(sc.simulation.periods()) * sc.simulation.substeps > kMaxIntegrationSteps)
+  if (periods * sc.simulation.substeps > kMaxIntegrationSteps)
     fail("simulation.substeps",
          "must keep control periods x substeps within " + got_number(kMaxIntegrationSteps) +
              " integration steps",
@@ -271,6 +330,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
       !tb.wheel_encoders.enabled)
     fail("estimation.odometry", "mbe needs sensors.wheel_encoders", "'mbe'");
   require(check_testbed(tb, sc.simulation.control_period));
+  check_plausible(sc);
   sc.warnings = scenario_warnings(sc);
 }
 
@@ -333,19 +393,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
 }
 
 Scenario load_scenario_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot be opened");
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) throw ScenarioError(path + ": cannot be read");
-  if (std::size_t(size) > kMaxScenarioBytes)
-    throw ScenarioError(path + ": is " + std::to_string(std::size_t(size)) +
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw ScenarioError(shorten(path, 200) + ": cannot be opened");
+  if (S_ISREG(st.st_mode) && std::uintmax_t(st.st_size) > kMaxScenarioBytes)
+    throw ScenarioError(path + ": is " + std::to_string(std::uintmax_t(st.st_size)) +
                         " bytes; a scenario file may have at most " +
                         std::to_string(kMaxScenarioBytes) + " bytes");
-  in.seekg(0);
-  std::string text(std::size_t(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw ScenarioError(path + ": cannot be read");
+  // Regular files only: a directory, FIFO or device is refused, never read or waited on.
+  const std::string text = read_bounded_file(path, kMaxScenarioBytes, "");
   std::string stem = path.substr(path.find_last_of('/') + 1);
   stem = stem.substr(0, stem.find_last_of('.'));
   return parse_scenario(text, path, stem);

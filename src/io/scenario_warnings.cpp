@@ -51,19 +51,26 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
                   "; the inner loop (Eq. 20) then turns that joint the wrong way");
 
   // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The minimum speed is
-  // exact for an ellipse and sampled for a Lissajous curve.
+  // exact for an ellipse and sampled over the run for every other kind.
   if (v.task == Task::tracking && !sc.path) {
     double min_speed = 0, max_speed = 0, at = 0;
     if (const auto* e = std::get_if<EllipseTrajectory<double>>(&sc.reference)) {
       min_speed = std::abs(e->omega) * std::min(e->ax, e->ay);
       max_speed = std::abs(e->omega) * std::max(e->ax, e->ay);
-    } else if (const auto* l = std::get_if<LissajousTrajectory<double>>(&sc.reference)) {
+    } else if (!std::holds_alternative<SetPoint<double>>(sc.reference)) {
       const double T = sc.simulation.duration;
       const long samples = std::min<long>(4096, std::max<long>(2, sc.simulation.periods() + 1));
       min_speed = HUGE_VAL;
       for (long k = 0; k < samples; ++k) {
         const double t = T * double(k) / double(samples - 1);
-        const double speed = l->evaluate(t).velocity.norm();
+        const double speed = std::visit(
+            [t](const auto& r) {
+              if constexpr (std::is_same_v<std::decay_t<decltype(r)>, SetPoint<double>>)
+                return 0.0;
+              else
+                return double(r.evaluate(t).velocity.norm());
+            },
+            sc.reference);
         if (speed < min_speed) min_speed = speed, at = t;
         max_speed = std::max(max_speed, speed);
       }

@@ -98,11 +98,12 @@ std::vector<PathPart> split_path(const std::string& path, const std::string& whe
       const std::string inside = seg.substr(br + 1, seg.size() - br - 2);
       if (inside == "*") {
         p.sub = PathPart::all;
-      } else if (!inside.empty() && std::all_of(inside.begin(), inside.end(), ::isdigit)) {
+      } else if (!inside.empty() && inside.size() <= 9 &&
+                 std::all_of(inside.begin(), inside.end(), ::isdigit)) {
         p.sub = PathPart::index;
         p.index_value = std::stoul(inside);
       } else {
-        bad(where, "index must be a number or *", "'" + path + "'");
+        bad(where, "index must be a number below 1e9 or *", "'" + path + "'");
       }
     }
     parts.push_back(p);
@@ -178,6 +179,12 @@ std::vector<std::string> csv_split(const std::string& line) {
   }
   out.push_back(cur);
   return out;
+}
+
+std::string got_runs(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", v);
+  return buf;
 }
 
 std::string num(double v) {
@@ -375,6 +382,11 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
         if (d.kind == SweepDraw::Kind::integer &&
             (d.a != std::floor(d.a) || d.b != std::floor(d.b)))
           bad(where + "." + k, "needs integer bounds", node_text(ab));
+        // Every integer of [a, b] must be exact in a double, and b - a + 1 must not overflow.
+        constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+        if (d.kind == SweepDraw::Kind::integer &&
+            !(std::abs(d.a) <= kMaxExactInteger && std::abs(d.b) <= kMaxExactInteger))
+          bad(where + "." + k, "needs integer bounds within [-2^53, 2^53]", node_text(ab));
       }
       if (kinds != 1) bad(where, "needs exactly one of uniform, normal, integer", node_text(a));
       const std::vector<PathPart> parts = split_path(d.path, where + ".path");
@@ -396,8 +408,12 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
       }
     }
   }
-  if (plan.total_runs() > 100'000'000)
-    bad("draws", "the sweep must not exceed 1e8 runs", std::to_string(plan.total_runs()));
+  // Counted in floating point: the grid's product could overflow an integer.
+  double runs = double(plan.draws_per_point);
+  for (const SweepAxis& a : plan.grid) runs *= double(a.values.size());
+  constexpr double kMaxSweepRuns = 1e6;  // rows held in memory: about 300 MB at the limit
+  if (runs > kMaxSweepRuns)
+    bad("draws", "the sweep must not exceed 1e6 runs (grid points x draws)", got_runs(runs));
   plan.fingerprint = fnv1a_hex(text, plan.base_text);
   plan.data = data;
   // Run 0 must be a valid scenario: catches wrong paths before any work.
@@ -721,7 +737,9 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   if (options.force && options.resume)
     throw OutputError(ErrorKind::refused, "--force and --resume exclude each other");
   const long total = plan.total_runs();
-  std::vector<std::optional<SweepRow>> slots(static_cast<std::size_t>(total));
+  // One pointer per run (8 bytes), a row only once it is finished: a sweep near its run limit
+  // does not allocate every row before the first run.
+  std::vector<std::unique_ptr<SweepRow>> slots(static_cast<std::size_t>(total));
   SweepReport report;
   report.total = total;
   if (earlier && options.resume) {
@@ -755,7 +773,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       }
       if (r.run < 0 || r.run >= total)
         throw SweepError(csv.string() + ":" + std::to_string(lineno) + ": run out of range");
-      slots[std::size_t(r.run)] = std::move(r);
+      slots[std::size_t(r.run)] = std::make_unique<SweepRow>(std::move(r));
       ++report.resumed;
     }
   }
@@ -806,7 +824,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
         if (i >= todo.size()) break;
         SweepRow row = run_sweep_run(plan, todo[i]);
         std::lock_guard<std::mutex> lock(mutex);
-        slots[std::size_t(todo[i])] = std::move(row);
+        slots[std::size_t(todo[i])] = std::make_unique<SweepRow>(std::move(row));
         ++done;
         cv.notify_one();
       }

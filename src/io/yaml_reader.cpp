@@ -1,5 +1,7 @@
 #include "yaml_reader.hpp"
 
+#include <ntrailer/io/input.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -37,6 +39,8 @@ void check_scenario_text(const std::string& text, const std::string& source) {
       for (int k = 1; valid && k <= extra; ++k)
         valid = (static_cast<unsigned char>(text[i + std::size_t(k)]) & 0xc0) == 0x80;
       if (valid && extra == 2 && c == 0xe0) valid = static_cast<unsigned char>(text[i + 1]) >= 0xa0;
+      // no UTF-16 surrogates (U+D800..U+DFFF): ED A0..BF
+      if (valid && extra == 2 && c == 0xed) valid = static_cast<unsigned char>(text[i + 1]) < 0xa0;
       if (valid && extra == 3 && c == 0xf0) valid = static_cast<unsigned char>(text[i + 1]) >= 0x90;
       if (valid && extra == 3 && c == 0xf4) valid = static_cast<unsigned char>(text[i + 1]) < 0x90;
       if (!valid) {
@@ -109,7 +113,12 @@ std::string shown(const YAML::Node& n) {
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& rule, const std::string& got) {
-  throw ScenarioError(path + ": " + rule + " (got " + got + ")");
+  // A key path or a value may be as long as the file that holds it: messages quote a bounded
+  // part of each.
+  constexpr std::size_t kMaxPathBytes = 200;
+  constexpr std::size_t kMaxValueBytes = 200;
+  throw ScenarioError(shorten(path, kMaxPathBytes) + ": " + rule + " (got " +
+                      shorten(got, kMaxValueBytes) + ")");
 }
 
 void require(const CheckResult& c, const std::string& prefix) {

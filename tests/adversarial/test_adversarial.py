@@ -6,9 +6,9 @@
   exit 1 + one line            an I/O failure,
 
 and never a crash, a signal, a traceback, a hang (every case runs under a timeout and a memory
-limit) or a half-written output directory. Cases that still fail because their fix belongs to
-another part of issue 13 are marked xfail(strict=True) with the class they belong to, so that the
-fix turns them into an unexpected pass until the marker is removed.
+limit) or a half-written output directory. A case whose fix is still to come may be marked
+xfail(strict=True) with its reason, so that the fix turns it into an unexpected pass until the
+marker is removed; none is today.
 
 Environment: NTRAILER_BIN (the CLI), PYTHONPATH with the ntrailer package (ctest sets both).
 """
@@ -37,13 +37,6 @@ SANITIZED = os.environ.get("NTRAILER_SANITIZED") == "1"
 
 pytestmark = pytest.mark.skipif(not (BIN and os.access(BIN, os.X_OK)),
                                 reason="NTRAILER_BIN does not name the built ntrailer tool")
-
-# ---- the classes of issue 13 (the xfail reasons name them) -----------------------------------
-CRASH = "class 1 (crashes: depth/cycle limits in the bindings, checked conversions in the sweep)"
-PERIODS = "class 2 (validate accepts, simulate fails: checked periods and indices)"
-BOUNDED = "class 3 (unbounded reads/allocations: loader files through read_bounded_file)"
-TEXT = "class 4 (text: surrogates, shortened values in the loader's messages)"
-PLAUSIBLE = "class 5 (plausibility bounds so that accepted input stays finite)"
 
 BASE = {
     "name": "adv",
@@ -299,8 +292,8 @@ SURROGATE = b"\xed\xa0\x80"
 
 CASES = [
     # -- scenario files that are not files ---------------------------------------------------------
-    Case("scenario-directory", validate(lambda t: t), 2, "directory", xfail=BOUNDED),
-    Case("scenario-fifo", validate(lambda t: fifo(t, "f.yaml")), 2, "FIFO", xfail=BOUNDED),
+    Case("scenario-directory", validate(lambda t: t), 2, "directory"),
+    Case("scenario-fifo", validate(lambda t: fifo(t, "f.yaml")), 2, "FIFO"),
     Case("scenario-dev-zero", validate(lambda t: "/dev/zero"), 2, "/dev/zero"),
     Case("scenario-dev-null", validate(lambda t: "/dev/null"), 2, "/dev/null"),
     Case("scenario-symlink-loop", validate(lambda t: symlink(t, "loop.yaml", "loop.yaml")), 2,
@@ -314,15 +307,14 @@ CASES = [
     Case("scenario-only-comment", validate(lambda t: scn_file(t, raw="# nothing\n")), 2, "s.yaml"),
     Case("scenario-top-level-list", validate(lambda t: scn_file(t, raw="- 1\n- 2\n")), 2, ""),
     Case("scenario-scalar", validate(lambda t: scn_file(t, raw="42\n")), 2, ""),
-    Case("scenario-long-path", validate(lambda t: os.path.join(t, "x" * 5000 + ".yaml")), 2, "",
-         xfail=TEXT),
+    Case("scenario-long-path", validate(lambda t: os.path.join(t, "x" * 5000 + ".yaml")), 2, ""),
     # -- files named inside a scenario -------------------------------------------------------------
     Case("samples-file-dev-zero", validate(lambda t: scn_file(t, tracking({
             "type": "samples", "file": "/dev/zero", "smoothing": 1.0}))), 2,
-         "reference.trajectory.file", xfail=BOUNDED),
+         "reference.trajectory.file"),
     Case("samples-file-fifo", validate(lambda t: scn_file(t, tracking({
             "type": "samples", "file": fifo(t, "s.csv"), "smoothing": 1.0}))), 2,
-         "reference.trajectory.file", xfail=BOUNDED),
+         "reference.trajectory.file"),
     Case("samples-file-directory", validate(lambda t: scn_file(t, tracking({
             "type": "samples", "file": t, "smoothing": 1.0}))), 2,
          "reference.trajectory.file"),
@@ -332,7 +324,7 @@ CASES = [
     Case("samples-file-10MB-cell", validate(lambda t: scn_file(t, tracking({
             "type": "samples", "smoothing": 1.0,
             "file": write(t, "big.csv", "t,x,y\n0,0,0\n1," + "9" * (10 << 20) + "x,0\n")}))),
-         2, "reference.trajectory.file", xfail=TEXT),
+         2, "big.csv:3.x: must be a finite number"),
     Case("samples-file-nan", validate(lambda t: scn_file(t, tracking({
             "type": "samples", "smoothing": 1.0,
             "file": write(t, "nan.csv", "t,x,y\n0,0,0\n1,nan,0\n2,1,1\n")}))), 2,
@@ -343,11 +335,10 @@ CASES = [
          "reference.trajectory"),
     Case("waypoints-file-dev-zero", validate(lambda t: scn_file(t, scenario(**{
         "controller.task": "path", "reference": {"path": {"file": "/dev/zero"}}}))), 2,
-         "reference.path", xfail=BOUNDED),
+         "reference.path"),
     # -- numbers: validate must agree with simulate ------------------------------------------------
     Case("duration-1e300", simulate(lambda t: scn_file(t, scenario(**{
-        "simulation.duration": 1e300}))), 2, "simulation.duration", check=no_output,
-         xfail=PERIODS),
+        "simulation.duration": 1e300}))), 2, "simulation.duration", check=no_output),
     Case("duration-inf", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
         '"duration": 0.5', '"duration": .inf'))), 2, "simulation.duration"),
     Case("duration-nan", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
@@ -355,8 +346,7 @@ CASES = [
     Case("duration-below-period", simulate(lambda t: scn_file(t, scenario(**{
         "simulation.duration": 1e-6}))), 2, "simulation.duration"),
     Case("period-1e-300", simulate(lambda t: scn_file(t, scenario(**{
-        "simulation.control_period": 1e-300}))), 2, "simulation", check=no_output,
-         xfail=PERIODS),
+        "simulation.control_period": 1e-300}))), 2, "simulation", check=no_output),
     Case("period-negative", validate(lambda t: scn_file(t, scenario(**{
         "simulation.control_period": -0.01}))), 2, "simulation.control_period"),
     Case("substeps-1e300", validate(lambda t: scn_file(t, scenario(**{
@@ -372,7 +362,7 @@ CASES = [
     Case("k_a-hex", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
         '"k_a": 2.0', '"k_a": 0x2'))), (0, 2), ""),
     Case("k_a-900KB-digits", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
-        '"k_a": 2.0', '"k_a": "' + "9" * 900_000 + 'x"'))), 2, "controller.k_a", xfail=TEXT),
+        '"k_a": 2.0', '"k_a": "' + "9" * 900_000 + 'x"'))), 2, "controller.k_a"),
     Case("trailers-1001", validate(lambda t: scn_file(t, scenario(**{
         "vehicle.trailers": [{"length": 0.2, "hitch_offset": 0.01}] * 1001,
         "initial.beta": [0.0] * 1001}))), 2, "vehicle.trailers"),
@@ -387,22 +377,21 @@ CASES = [
         "vehicle.trailers": [{"length": 1e300, "hitch_offset": -0.008}] * 3}))), (0, 2),
          "vehicle.trailers", out="out"),
     Case("initial-x-1e300", simulate(lambda t: scn_file(t, scenario(**{
-        "initial.x": 1e300}))), (0, 2), "initial", out="out", xfail=PLAUSIBLE),
+        "initial.x": 1e300}))), (0, 2), "initial", out="out"),
     Case("k_p-1e300", simulate(lambda t: scn_file(t, scenario(**{
         "controller.k_p": 1e300}))), (0, 2), "controller", out="out"),
     Case("speed-factor-near-dbl-max", simulate(lambda t: scn_file(t, scenario(**{
         "actuators": {"speed_factor": 1.7e308}}))), 2, "actuators.speed_factor",
-         check=no_output, xfail=PLAUSIBLE),
+         check=no_output),
     Case("path-500km", validate(lambda t: scn_file(t, scenario(**{
         "controller.task": "path", "controller.eta": 0.8,
         "reference": {"path": {"waypoints": [[0, 0, 0], [500000, 0]]}},
-        "simulation.duration": 1.0}))), 2, "reference.path", xfail=BOUNDED),
+        "simulation.duration": 1.0}))), 2, "reference.path"),
     # -- text --------------------------------------------------------------------------------------
     Case("name-surrogate-validate", validate(lambda t: scn_file(t, raw=yaml_text(scenario(
-        name="SURR")).encode().replace(b"SURR", SURROGATE))), 2, "name", xfail=TEXT),
+        name="SURR")).encode().replace(b"SURR", SURROGATE))), 2, "name"),
     Case("name-surrogate-simulate", simulate(lambda t: scn_file(t, raw=yaml_text(scenario(
-        name="SURR")).encode().replace(b"SURR", SURROGATE))), 2, "name", check=no_output,
-         xfail=TEXT),
+        name="SURR")).encode().replace(b"SURR", SURROGATE))), 2, "name", check=no_output),
     Case("nul-byte", validate(lambda t: scn_file(t, raw=b"name: a\x00b\n")), 2, "binary"),
     Case("byte-ff", validate(lambda t: scn_file(t, raw=b"name: a\xffb\n")), 2, "UTF-8"),
     Case("overlong-slash", validate(lambda t: scn_file(t, raw=b"name: a\xc0\xafb\n")), 2,
@@ -421,11 +410,12 @@ CASES = [
     Case("crlf", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
         "\n", "\r\n"))), 0),
     Case("long-unknown-key", validate(lambda t: scn_file(t, raw=yaml_text(scenario()).replace(
-        '"name": "adv"', '"name": "adv", "' + "k" * 100_000 + '": 1'))), 2, "is not a known key",
-         xfail=TEXT),
+        '"name": "adv"', '"name": "adv", "' + "k" * 100_000 + '": 1'))), 2,
+         # YAML 1.2 caps implicit keys at 1024 characters: the parser refuses, on one line.
+         "not valid YAML"),
     Case("long-key-path-nested", validate(lambda t: scn_file(t, scenario(**{
         "controller": dict(BASE["controller"], **{"x" * 20000: {"y" * 20000: 1}})}))), 2,
-         "controller", xfail=TEXT),
+         "not valid YAML"),
     Case("name-html", simulate(lambda t: scn_file(t, scenario(
         name="<!--<script></script>\u2028\u2029&"))), 0, check=complete_output, out="out"),
     Case("name-c1-and-controls", simulate(lambda t: scn_file(t, scenario(
@@ -448,12 +438,12 @@ CASES = [
     Case("unterminated-quote", validate(lambda t: scn_file(t, raw='name: "abc\n')), 2, ""),
     # -- sweeps ------------------------------------------------------------------------------------
     Case("sweep-integer-1e300", sweep(small_sweep(random=[
-        {"path": "simulation.substeps", "integer": [1, 1e300]}])), 2, "integer", xfail=CRASH),
+        {"path": "simulation.substeps", "integer": [1, 1e300]}])), 2, "integer"),
     Case("sweep-seed-integer-1e300", sweep(small_sweep(random=[
-        {"path": "seed", "integer": [0, 1e300]}])), 2, "integer", xfail=CRASH),
+        {"path": "seed", "integer": [0, 1e300]}])), 2, "integer"),
     Case("sweep-index-huge", sweep(small_sweep(grid=[
         {"path": "vehicle.trailers[99999999999999999999999].length", "values": [0.2]}])), 2,
-         "vehicle.trailers", xfail=PERIODS),
+         "vehicle.trailers"),
     Case("sweep-draws-1e300", sweep(small_sweep(draws=1e300)), 2, "draws"),
     Case("sweep-draws-negative", sweep(small_sweep(draws=-1)), 2, "draws"),
     Case("sweep-draws-fraction", sweep(small_sweep(draws=2.5)), 2, "draws"),
@@ -472,7 +462,7 @@ CASES = [
         {"path": "controller.k_a", "values": list(range(1, 1001))},
         {"path": "controller.k_p", "values": list(range(1, 1001))},
         {"path": "controller.eta", "values": [0.1 * i for i in range(1, 1001)]}])), 2, ""),
-    Case("sweep-draws-huge", sweep(small_sweep(draws=10_000_000)), 2, "draws", xfail=BOUNDED),
+    Case("sweep-draws-huge", sweep(small_sweep(draws=10_000_000)), 2, "draws"),
     Case("sweep-file-dev-zero", lambda t: ["sweep", "/dev/zero", "-o", os.path.join(t, "sw")], 2,
          "/dev/zero"),
     Case("sweep-file-fifo", lambda t: ["sweep", fifo(t, "sw.yaml"), "-o", os.path.join(t, "sw")],
@@ -555,20 +545,18 @@ if HAVE_MODULE:
     CASES += [
         Case("py-self-referencing-dict", python_module(
             "d = nt.load_scenario('e1a').to_dict(); d['controller']['me'] = d\n"
-            "nt.load_scenario(d)"), 2, xfail=CRASH),
+            "nt.load_scenario(d)"), 2),
         Case("py-deep-list", python_module(
             "x = []\nfor _ in range(50000):\n    x = [x]\n"
             "d = nt.load_scenario('e1a').to_dict(); d['initial']['beta'] = x\n"
-            "nt.load_scenario(d)"), 2, xfail=CRASH),
+            "nt.load_scenario(d)"), 2),
         Case("py-vehicle-new", python_module(
-            "v = nt.Vehicle.__new__(nt.Vehicle)\nprint(v.trailer_count)"), 2, xfail=CRASH),
+            "v = nt.Vehicle.__new__(nt.Vehicle)\nprint(v.trailer_count)"), 2),
         Case("py-parse-surrogate-str", python_module("nt.parse_scenario('name: a\\ud800')"), 2),
         Case("py-load-dev-zero", python_module("nt.load_scenario('/dev/zero')"), 2, "/dev/zero"),
-        Case("py-load-directory", python_module("nt.load_scenario('TMP')"), 2, "directory",
-             xfail=BOUNDED),
+        Case("py-load-directory", python_module("nt.load_scenario('TMP')"), 2, "directory"),
         Case("py-load-fifo", python_module(
-            "import os\nos.mkfifo('TMP/f.yaml')\nnt.load_scenario('TMP/f.yaml')"), 2, "FIFO",
-             xfail=BOUNDED),
+            "import os\nos.mkfifo('TMP/f.yaml')\nnt.load_scenario('TMP/f.yaml')"), 2, "FIFO"),
         Case("py-parse-nul", python_module("nt.parse_scenario('name: a\\x00')"), 2, "binary"),
         Case("py-parse-deep-yaml", python_module("nt.parse_scenario('a: ' + '[' * 100000)"), 2,
              ""),

@@ -110,8 +110,8 @@ TEST(ExitCodes, AnUnknownOptionIsTwo) {
   ScratchDir dir("exit-usage");
   const CliResult r = run_cli(dir, {"validate", "e2a", "--bogus"});
   EXPECT_EQ(r.exit_code, 2);
-  ASSERT_FALSE(r.err_lines().empty()) << r.err;
-  EXPECT_EQ(r.err_lines()[0], "The following argument was not expected: --bogus");
+  ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_EQ(r.err_lines()[0], "ntrailer: The following argument was not expected: --bogus");
 }
 
 TEST(ExitCodes, AnOutputThatCannotBeCreatedIsOne) {

@@ -31,8 +31,9 @@ void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table);
 /// The text write_trajectory_csv() writes, built in one pre-sized string.
 std::string trajectory_csv(const TrajectoryTable& table);
 
-/// summary.json: the summary, plus the scenario's vehicle, controller and reference so that the
-/// run directory is self-describing (the plotting tools need nothing else).
+/// summary.json: the summary, plus the whole resolved scenario under "scenario" (what
+/// scenario.yaml holds) so that the run directory is self-describing (the plotting tools need
+/// nothing else), and for a path run its plan's segments under "path.plan".
 std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 
 /// The joint guard's parameters as the JSON object of a scenario's controller.joint_guard (what

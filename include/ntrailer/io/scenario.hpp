@@ -52,6 +52,13 @@ inline constexpr int kMaxScenarioTrailers = 1000;           ///< N
 inline constexpr double kMaxTrajectoryValues = 5e7;
 /// RK4 steps of a run (control periods x substeps).
 inline constexpr double kMaxIntegrationSteps = 1e9;
+/// A data file a scenario names (trajectory inputs or samples, waypoints) [bytes].
+inline constexpr std::size_t kMaxDataFileBytes = 64u << 20;
+/// Grid points of a path's speed profile (its length over limits.resolution).
+inline constexpr double kMaxPathGridPoints = 1e7;
+/// Positions (initial, set-points, centres, waypoints) lie within this of the origin [m]: far
+/// enough for any site, near enough that no product of them overflows.
+inline constexpr double kMaxCoordinate = 1e6;
 /// A waypoint path to follow (controller.task: path, reference.path): the follower's parameters
 /// and the plan, built and checked at load time with the controller's model.
 struct PathScenario {

@@ -126,15 +126,19 @@ JSON_DAMAGE = [
     ("reversals-negative", lambda d: _edit_json(d, lambda s: s.update(tractor_reversals=-1)),
      JSON, "tractor_reversals"),
     ("set-point-partial", lambda d: _edit_json(
-        d, lambda s: s.update(reference={"set_point": {"x": 1}})), JSON, "reference.set_point"),
-    ("no-vehicle", lambda d: _edit_json(d, lambda s: s.pop("vehicle")), JSON,
+        d, lambda s: s["scenario"].update(reference={"set_point": {"x": 1}})), JSON,
+     "scenario.reference.set_point"),
+    ("no-vehicle", lambda d: _edit_json(d, lambda s: s["scenario"].pop("vehicle")), JSON,
      "lacks the vehicle parameters"),
     ("wheel-radius-zero", lambda d: _edit_json(
-        d, lambda s: s["vehicle"]["tractor"].update(wheel_radius=0)), JSON, "must be > 0"),
+        d, lambda s: s["scenario"]["vehicle"]["tractor"].update(wheel_radius=0)), JSON,
+     "must be > 0"),
     ("trailer-length-string", lambda d: _edit_json(
-        d, lambda s: s["vehicle"]["trailers"][0].update(length="1")), JSON, "finite numbers"),
+        d, lambda s: s["scenario"]["vehicle"]["trailers"][0].update(length="1")), JSON,
+     "finite numbers"),
     ("more-trailers-than-columns", lambda d: _edit_json(
-        d, lambda s: s["vehicle"]["trailers"].extend(s["vehicle"]["trailers"] * 3)), CSV,
+        d, lambda s: s["scenario"]["vehicle"]["trailers"].extend(
+            s["scenario"]["vehicle"]["trailers"] * 3)), CSV,
      "lacks the column"),
     ("directory", lambda d: _replace(d, JSON, os.mkdir), JSON, "is a directory"),
     ("fifo", lambda d: _replace(d, JSON, os.mkfifo), JSON, "is a FIFO"),

@@ -68,6 +68,22 @@ NOT_BOUND = {
     "SweepReport": "SweepResult.jobs / seconds / len()",
     "PlotOptions": "ntrailer.plot",
     "Plotter": "ntrailer.plot",
+    # the one error type: each Python exception maps the kinds (ValueError for bad input,
+    # OSError for I/O), see common.cpp
+    "Error": "ScenarioError / ParameterError / OutputError by kind",
+    "ErrorKind": "the Python exception class says the kind",
+    # the run loop's ingredients: Python runs the one loop through simulate()
+    "CascadeLoopController": "simulate() (the cascade in the run loop)",
+    "GuardedCascadeLoopController": "simulate() with joint limits",
+    "PathLoopController": "simulate() with controller.task: path",
+    "ReferenceTracker": "a C++ template for embedding a controller in the loop",
+    "LoopStep": "SimulationResult.trajectory",
+    "RunStep": "SimulationResult.trajectory",
+    "PathReport": "SimulationResult.trajectory (the path columns)",
+    "RunRecorder": "SimulationResult (what the recorder produces)",
+    # the reference as the scenario gives it: Scenario.to_dict()['reference']
+    "UnicycleSpec": "Scenario.to_dict()['reference']['trajectory']",
+    "SamplesSpec": "Scenario.to_dict()['reference']['trajectory']",
 }
 
 # Public free functions and where Python has them (a maintained list: free functions are not
@@ -87,7 +103,7 @@ FUNCTIONS = {
     "load_scenario_file": "load_scenario", "parse_scenario": "parse_scenario",
     "scenario_to_yaml": "scenario_to_yaml", "scenario_to_json": "scenario_to_json",
     "builtin_scenarios": "builtin_scenarios", "run_scenario": "simulate",
-    "run_path_scenario": "simulate", "write_run": "SimulationResult.write",
+    "write_run": "SimulationResult.write",
     "write_trajectory_csv": "SimulationResult.trajectory_csv",
     "summary_json": "SimulationResult.summary_json",
     "parse_sweep": "load_sweep", "load_sweep_file": "load_sweep", "run_sweep": "sweep",
@@ -178,6 +194,7 @@ KEYS_WITHOUT_ATTRIBUTE = {
     "reference.trajectory.type",  # the variant's alternative is the Python class
     "reference.trajectory.start", "reference.trajectory.inputs", "reference.trajectory.segments",
     "reference.trajectory.blend", "reference.trajectory.file", "reference.trajectory.smoothing",
+    "reference.trajectory.samples",  # a sampled reference, written inline (not bound)
     "reference.path.file",  # read at load time; the waypoints are written inline
 }
 

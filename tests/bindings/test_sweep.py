@@ -130,3 +130,19 @@ def test_bad_sweeps_raise_scenario_errors(tmp_path):
         nt.sweep(tmp_path / "missing.yaml")
     with pytest.raises(TypeError, match="sweep: must be a sweep file path or a dict"):
         nt.sweep(3)
+
+
+def test_a_shipped_sweep_of_a_path_on_the_testbed_gives_the_cli_bytes(cli, tmp_path):
+    """The path with a cusp, camera noise, the estimator, drive lag and joint limits, swept over
+    noise seeds: the module and the CLI write the same files."""
+    source = os.environ["NTRAILER_SOURCE_DIR"]
+    sweep_file = os.path.join(source, "scenarios", "sweeps", "bay-parking-testbed-seeds.yaml")
+    csv, agg = cli_outputs(cli, sweep_file, tmp_path / "cli")
+    result = nt.sweep(sweep_file, jobs=2)
+    result.write(tmp_path / "py")
+    assert (tmp_path / "py" / "runs.csv").read_bytes() == csv
+    assert (tmp_path / "py" / "aggregate.json").read_bytes() == agg
+    rows = result.rows
+    assert len(rows["run"]) == 8 and len(set(rows["seed"].tolist())) == 8
+    assert all(e == "" for e in rows["error"])
+    assert np.isfinite(rows["final_error_norm"]).all() and (rows["max_abs_beta"] < 0.45).all()

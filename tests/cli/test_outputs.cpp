@@ -315,3 +315,21 @@ TEST(Commit, ConcurrentNewWritersLeaveExactlyOneRun) {
 }
 
 }  // namespace
+
+// `ntrailer simulate DIR/scenario.yaml -o DIR2` reproduces DIR's trajectory.csv byte for byte, for
+// a built-in and for a scenario that reads a data file (written inline, so DIR2 needs no file).
+TEST(SelfDescribing, SimulatingTheSavedScenarioReproducesTheTrajectory) {
+  ScratchDir dir("self");
+  const std::string recorded = std::string(NTRAILER_SCENARIO_DIR) + "/recorded-trajectory.yaml";
+  for (const std::string& scenario : {std::string("e2a"), recorded}) {
+    const auto a = dir / "a", b = dir / "b";
+    std::filesystem::remove_all(a);
+    std::filesystem::remove_all(b);
+    ASSERT_EQ(run_cli(dir, {"simulate", scenario, "-o", a.string(), "-q"}).exit_code, 0);
+    const CliResult r =
+        run_cli(dir, {"simulate", (a / "scenario.yaml").string(), "-o", b.string(), "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_text(b / "trajectory.csv"), read_text(a / "trajectory.csv")) << scenario;
+    EXPECT_EQ(read_text(b / "scenario.yaml"), read_text(a / "scenario.yaml")) << scenario;
+  }
+}

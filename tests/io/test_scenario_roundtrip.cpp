@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -168,6 +170,34 @@ TEST(ScenarioRoundTrip, SeededRandomScenarios) {
     ++made;
   }
   EXPECT_EQ(made, 60);
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A run directory reproduces itself: its scenario.yaml, run again, gives its trajectory.csv byte
+// for byte, for every shipped scenario at its full length (no data file needed: they are inline).
+TEST(SelfDescribingRuns, ScenarioYamlReproducesTheTrajectory) {
+  for (const std::string& f : shipped_scenarios()) {
+    SCOPED_TRACE(f);
+    const Scenario sc = load_scenario_file(f);
+    const fs::path dir = fs::path(testing::TempDir()) / ("self-" + fs::path(f).stem().string());
+    fs::remove_all(dir);
+    write_run(dir.string(), sc, run_scenario(sc), false);
+    const Scenario again = load_scenario_file((dir / "scenario.yaml").string());
+    EXPECT_EQ(trajectory_csv(run_scenario(again).trajectory), slurp(dir / "trajectory.csv"));
+    EXPECT_EQ(scenario_to_yaml(again), slurp(dir / "scenario.yaml"));
+  }
 }
 
 }  // namespace

@@ -199,3 +199,11 @@ ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp unit/allocation_counter.cp
 ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
                    unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_input unit/test_input.cpp)
+# validate <=> simulate: seeded random scenarios and sweep files near every limit of the schema.
+if(TARGET ntrailer_cli)
+  ntrailer_add_gtest(test_validate_simulate io/test_validate_simulate.cpp)
+  target_link_libraries(test_validate_simulate PRIVATE ${NTRAILER_YAML_TARGET})
+  target_compile_definitions(test_validate_simulate PRIVATE
+                             NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+  add_dependencies(test_validate_simulate ntrailer_cli)
+endif()

@@ -1,7 +1,7 @@
-# libFuzzer targets for the scenario loader and the control step. A project of its own, built
-# with clang (-fsanitize=fuzzer,address,undefined) by the top-level build as an external project
-# when clang++ is available (NTRAILER_BUILD_FUZZERS); ctest runs each for a bounded time over
-# the seed corpus in fuzz/corpus/.
+# libFuzzer targets for the scenario loader, the control step and validate <=> simulate. A
+# project of its own, built with clang (-fsanitize=fuzzer,address,undefined) by the top-level
+# build as an external project when clang++ is available (NTRAILER_BUILD_FUZZERS); ctest runs
+# each for a bounded time over the seed corpus in fuzz/corpus/.
 cmake_minimum_required(VERSION 3.18)
 project(ntrailer_fuzz LANGUAGES CXX)
 
@@ -34,6 +34,8 @@ add_custom_command(
   DEPENDS ${scenario_files} ${root}/cmake/embed_scenarios.cmake VERBATIM)
 
 add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/input.cpp ${root}/src/io/scenario.cpp ${root}/src/io/scenario_schema.cpp ${root}/src/io/scenario_warnings.cpp ${root}/src/io/yaml_reader.cpp ${root}/src/io/csv_input.cpp ${root}/src/io/recorder.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
+            ${root}/src/io/run.cpp ${root}/src/io/run_controllers.cpp
+            ${root}/src/core/instantiations.cpp ${root}/src/testbed/testbed_instantiations.cpp
             ${builtin_cpp})
 target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
 target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target}
@@ -41,7 +43,7 @@ target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml
 target_compile_options(ntrailer_fuzz_scenario PUBLIC ${sanitize} -fsanitize=fuzzer-no-link)
 target_link_options(ntrailer_fuzz_scenario PUBLIC ${sanitize})
 
-foreach(target fuzz_scenario_loader fuzz_control_step)
+foreach(target fuzz_scenario_loader fuzz_control_step fuzz_validate_simulate)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE ntrailer_fuzz_scenario)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer -Wall -Wextra -Wpedantic)

@@ -157,7 +157,7 @@ gtest_discover_tests(test_long_run DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "relea
 # sanitizer report or a broken invariant fails the test and leaves its reproducer in
 # build/<preset>/fuzz-runs/<target>/artifacts/.
 if(NTRAILER_BUILD_FUZZERS)
-  foreach(target scenario_loader control_step)
+  foreach(target scenario_loader control_step validate_simulate)
     string(REGEX REPLACE "_.*" "" corpus ${target})
     if(corpus STREQUAL "control")
       set(corpus step)

@@ -18,11 +18,17 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -409,6 +415,86 @@ std::string check_accepted(const Scenario& sc, bool& ran_full) {
   return "";
 }
 
+/// What one case gave: whether the loader accepted it, whether it ran at full length, and what
+/// broke the property.
+struct Outcome {
+  bool accepted{false}, full{false};
+  std::vector<std::string> failures;
+};
+
+/// Runs one case in a child process, so that a crash (SIGFPE, SIGSEGV, an abort) or a hang is
+/// reported as that case's failure and the remaining cases still run (the sweep cases: sweeps
+/// have crashed; scenario cases run in this process under a CrashNote).
+template <typename Fn>
+Outcome isolated(Fn&& fn) {
+  constexpr unsigned kCaseSeconds = 60;
+  int fds[2];
+  if (pipe(fds) != 0) return {false, false, {"pipe failed"}};
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    alarm(kCaseSeconds);
+    const Outcome o = fn();
+    std::string bytes{o.accepted ? 'A' : 'R', o.full ? 'F' : 'S'};
+    for (const std::string& f : o.failures) bytes += f + '\0';
+    for (std::size_t done = 0; done < bytes.size();) {
+      const ssize_t n = write(fds[1], bytes.data() + done, bytes.size() - done);
+      if (n <= 0) break;
+      done += std::size_t(n);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string bytes;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) bytes.append(buf, std::size_t(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  Outcome o;
+  if (WIFSIGNALED(status) || bytes.size() < 2) {
+    const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    o.failures.push_back("crashed: signal " + std::to_string(sig) + " (" + strsignal(sig) + ")" +
+                         (sig == SIGALRM ? ", over " + std::to_string(kCaseSeconds) + " s" : ""));
+    return o;
+  }
+  o.accepted = bytes[0] == 'A';
+  o.full = bytes[1] == 'F';
+  for (std::size_t at = 2; at < bytes.size();) {
+    const std::size_t end = bytes.find('\0', at);
+    o.failures.push_back(bytes.substr(at, end - at));
+    at = end + 1;
+  }
+  return o;
+}
+
+/// While alive, a crash of this process (outside isolated()) prints the case first.
+class CrashNote {
+ public:
+  CrashNote(std::uint64_t seed, int i, const std::string& what) {
+    text_ = "\ncrashed in seed " + std::to_string(seed) + " case " + std::to_string(i) + ": " +
+            what + "\n";
+    current_ = &text_;
+    for (const int sig : {SIGSEGV, SIGFPE, SIGABRT, SIGBUS}) std::signal(sig, &CrashNote::on_crash);
+  }
+  ~CrashNote() { current_ = nullptr; }
+  CrashNote(const CrashNote&) = delete;
+  CrashNote& operator=(const CrashNote&) = delete;
+
+ private:
+  static void on_crash(int sig) {
+    if (current_ != nullptr) {
+      const ssize_t ignored = write(2, current_->data(), current_->size());
+      (void)ignored;
+    }
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+  static inline const std::string* current_ = nullptr;
+  std::string text_;
+};
+
 struct Tally {
   std::vector<std::string> failures;
   int accepted{0}, refused{0}, full{0};
@@ -416,9 +502,15 @@ struct Tally {
     failures.push_back("seed " + std::to_string(seed) + " case " + std::to_string(i) + ": " + what +
                        "\n    -> " + why);
   }
+  void add(std::uint64_t seed, int i, const std::string& what, const Outcome& o) {
+    (o.accepted ? accepted : refused) += 1;
+    full += o.full ? 1 : 0;
+    for (const std::string& f : o.failures) fail(seed, i, what, f);
+  }
   void report(const char* what) const {
-    std::printf("%s: %d accepted (%d run at full length), %d refused, %zu failures\n", what,
-                accepted, full, refused, failures.size());
+    std::printf("%s: %d accepted, %d refused, %zu failures\n", what, accepted, refused,
+                failures.size());
+    if (full > 0) std::printf("%s: %d accepted cases run at their full length\n", what, full);
     for (const std::string& f : failures) ADD_FAILURE() << f;
   }
 };
@@ -428,27 +520,27 @@ TEST(ValidateSimulate, AcceptedScenariosRunFiniteAndRefusalsNameAKey) {
   std::printf("NTRAILER_PROPERTY_SEED=%llu\n", static_cast<unsigned long long>(seed));
   CaseMaker maker(seed);
   Tally tally;
-  constexpr int kCases = 1500;
+  constexpr int kCases = 1200;
   for (int i = 0; i < kCases; ++i) {
     const CaseMaker::Case c = maker.make(false);
+    const CrashNote note(seed, i, c.describe());
+    Outcome o;
     Scenario sc;
     try {
       sc = parse_scenario(c.text, kSource);
+      o.accepted = true;
     } catch (const ScenarioError& e) {
-      ++tally.refused;
       const std::string bad = bad_refusal(e.what(), &c.tree, kSource);
-      if (!bad.empty()) tally.fail(seed, i, c.describe(), bad + ": " + e.what());
-      continue;
+      if (!bad.empty()) o.failures.push_back(bad + ": " + e.what());
     } catch (const std::exception& e) {
-      tally.fail(seed, i, c.describe(),
-                 std::string("parse_scenario threw a non-ScenarioError: ") + e.what());
-      continue;
+      o.failures.push_back(std::string("parse_scenario threw a non-ScenarioError: ") + e.what());
     }
-    ++tally.accepted;
-    bool full = false;
-    const std::string bad = check_accepted(sc, full);
-    tally.full += full ? 1 : 0;
-    if (!bad.empty()) tally.fail(seed, i, c.describe(), bad);
+    // In this process (a fork per case costs more than the runs): a crash prints the case.
+    if (o.accepted) {
+      const std::string bad = check_accepted(sc, o.full);
+      if (!bad.empty()) o.failures.push_back(bad);
+    }
+    tally.add(seed, i, c.describe(), o);
   }
   tally.report("scenarios");
 }
@@ -461,7 +553,7 @@ TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
   CaseMaker maker(seed);
   Tally tally;
   test::ScratchDir scratch("validate-simulate");
-  constexpr int kCases = 40;
+  constexpr int kCases = 60;
   for (int i = 0; i < kCases; ++i) {
     const CaseMaker::Case c = maker.make(true);
     const fs::path file = scratch / ("case-" + std::to_string(i) + ".yaml");
@@ -511,71 +603,96 @@ class SweepMaker {
  public:
   explicit SweepMaker(std::uint64_t seed) : rng_(seed) {}
 
-  std::string make(std::string& describe) {
+  /// A sweep file: each field either ordinary (so that most files load and the runs are
+  /// reached) or at a limit, chosen at random.
+  std::string make() {
     std::ostringstream y;
     y << "name: prop\n";
-    static const char* sweep_bases[] = {"e2a",
-                                        "e1a",
-                                        "e4",
-                                        "../testbed/e2a-testbed.yaml",
-                                        "../bay-parking.yaml",
-                                        "../e2a-joint-limits.yaml"};
+    static const char* const sweep_bases[] = {"e2a",
+                                              "e1a",
+                                              "e4",
+                                              "../testbed/e2a-testbed.yaml",
+                                              "../bay-parking.yaml",
+                                              "../e2a-joint-limits.yaml"};
     y << "base: " << one_of(sweep_bases) << "\n";
-    static const char* draws[] = {"0",          "1",     "2",   "3",
-                                  "-1",         "1e300", "1e6", "1000001",
-                                  "2147483648", "1.5",   "x",   "9223372036854775807"};
-    if (pick(4) != 0) y << "draws: " << one_of(draws) << "\n";
-    static const char* seeds[] = {
-        "0", "-1", "18446744073709551615", "18446744073709551616", "1e300", "1.5", "7"};
-    if (pick(2) == 0) y << "seed: " << one_of(seeds) << "\n";
-    static const char* paths[] = {"controller.k_a",
-                                  "vehicle.trailers[*].hitch_offset",
-                                  "vehicle.trailers[2].length",
-                                  "vehicle.trailers[3].length",
-                                  "vehicle.trailers[99999999999999999999].length",
-                                  "vehicle.trailers[-1].length",
-                                  "initial.beta[2]",
-                                  "initial.beta[3]",
-                                  "initial.beta[*]",
-                                  "initial.x",
-                                  "no.such.key",
-                                  "simulation.control_period",
-                                  "simulation.substeps",
-                                  "seed",
-                                  "sensors.vision.position_noise",
-                                  "summary.folding_angle",
-                                  "vehicle.trailers"};
-    static const char* values[] = {"0",    "1e-300", "1e300", "-1",     "0.5", "1e-9",
-                                   ".nan", "2",      "0.048", "-0.032", "[]",  "2147483648"};
+    static const char* const draws_ok[] = {"1", "2", "3"};
+    static const char* const draws_limit[] = {"0",
+                                              "-1",
+                                              "1e300",
+                                              "1e6",
+                                              "1000000",
+                                              "1000001",
+                                              "2147483648",
+                                              "1.5",
+                                              "x",
+                                              "9223372036854775807",
+                                              "9223372036854775808",
+                                              "[]",
+                                              "~"};
+    if (pick(4) != 0) y << "draws: " << either(draws_ok, draws_limit) << "\n";
+    static const char* const seeds_ok[] = {"7", "0"};
+    static const char* const seeds_limit[] = {
+        "-1", "18446744073709551615", "18446744073709551616", "1e300", "1.5", ".nan"};
+    if (pick(2) == 0) y << "seed: " << either(seeds_ok, seeds_limit) << "\n";
+    static const char* const paths_ok[] = {"controller.k_a",
+                                           "vehicle.trailers[*].hitch_offset",
+                                           "vehicle.trailers[2].length",
+                                           "initial.beta[2]",
+                                           "initial.beta[*]",
+                                           "initial.x",
+                                           "summary.folding_angle"};
+    static const char* const paths_limit[] = {"vehicle.trailers[3].length",
+                                              "vehicle.trailers[99999999999999999999].length",
+                                              "vehicle.trailers[18446744073709551615].length",
+                                              "vehicle.trailers[-1].length",
+                                              "vehicle.trailers[].length",
+                                              "initial.beta[3]",
+                                              "no.such.key",
+                                              "",
+                                              "simulation.control_period",
+                                              "simulation.duration",
+                                              "simulation.substeps",
+                                              "seed",
+                                              "sensors.vision.position_noise",
+                                              "vehicle.trailers",
+                                              "controller.task"};
+    static const char* const values_ok[] = {"0.5", "1", "2", "0.048", "-0.032", "0.1", "-0.1"};
+    static const char* const values_limit[] = {
+        "0", "1e-300", "1e300", "-1", "1e-9", ".nan", ".inf", "[]", "{}", "2147483648", "x", "~"};
     const int axes = int(pick(4));
     if (axes > 0) {
       y << "grid:\n";
       for (int a = 0; a < axes; ++a) {
-        y << "  - paths: [\"" << one_of(paths) << "\"]\n    values: [";
-        const std::size_t nv = pick(5) == 0 ? 1000 + pick(2) : pick(4);
-        for (std::size_t v = 0; v < nv; ++v) y << (v ? ", " : "") << one_of(values);
+        y << "  - paths: [\"" << either(paths_ok, paths_limit) << "\"]\n    values: [";
+        const std::size_t nv = pick(6) == 0 ? (pick(2) == 0 ? 0 : 1000 + pick(2)) : 1 + pick(3);
+        for (std::size_t v = 0; v < nv; ++v)
+          y << (v ? ", " : "") << either(values_ok, values_limit);
         y << "]\n";
       }
     }
-    static const char* kinds[] = {"uniform", "normal", "integer"};
-    static const char* bounds[] = {"0",      "1",          "-1",         "1e300",  "-1e300",
-                                   "0.5",    "0.7",        "2",          "1e-300", ".inf",
-                                   "9.3e18", "2147483648", "-2147483649"};
+    static const char* const kinds[] = {"uniform", "normal", "integer"};
+    static const char* const bounds_ok[] = {"0", "0.1", "0.2", "1", "2", "-0.1"};
+    static const char* const bounds_limit[] = {"-1",   "1e300",  "-1e300",     "1e-300",
+                                               ".inf", "9.3e18", "2147483648", "-2147483649",
+                                               ".nan", "0.5",    "0.7"};
     const int randoms = int(pick(3));
     if (randoms > 0) {
       y << "random:\n";
       for (int r = 0; r < randoms; ++r)
-        y << "  - {path: \"" << one_of(paths) << "\", " << one_of(kinds) << ": [" << one_of(bounds)
-          << ", " << one_of(bounds) << "]}\n";
+        y << "  - {path: \"" << either(paths_ok, paths_limit) << "\", " << one_of(kinds) << ": ["
+          << either(bounds_ok, bounds_limit) << ", " << either(bounds_ok, bounds_limit) << "]}\n";
     }
-    describe = y.str();
-    return describe;
+    return y.str();
   }
 
  private:
   template <std::size_t N>
   const char* one_of(const char* const (&list)[N]) {
     return list[pick(N)];
+  }
+  template <std::size_t N, std::size_t M>
+  const char* either(const char* const (&ok)[N], const char* const (&limit)[M]) {
+    return pick(10) < 8 ? one_of(ok) : one_of(limit);
   }
   std::size_t pick(std::size_t n) {
     return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
@@ -588,14 +705,25 @@ std::string bad_sweep_row(const SweepRow& r) {
     if (r.error.find('\n') != std::string::npos) return "row error not one line: " + r.error;
     return "";
   }
-  for (const double v :
-       {r.final_error_norm, r.final_e_theta, r.final_e_x, r.final_e_y, r.max_abs_beta,
-        r.saturation_fraction, r.max_abs_omega_0, r.omega_0_variation})
-    if (!std::isfinite(v)) return "row metric = " + fmt(v);
-  for (const auto& o : {r.convergence_time, r.rms_position_error, r.rms_estimation_position_error,
-                        r.rms_estimation_orientation_error, r.rms_omega_0_feedback_error,
-                        r.rms_omega_0c_feedback_error})
-    if (o && !std::isfinite(*o)) return "row metric = " + fmt(*o);
+  const std::pair<const char*, double> metrics[] = {{"final_error_norm", r.final_error_norm},
+                                                    {"final_e_theta", r.final_e_theta},
+                                                    {"final_e_x", r.final_e_x},
+                                                    {"final_e_y", r.final_e_y},
+                                                    {"max_abs_beta", r.max_abs_beta},
+                                                    {"saturation_fraction", r.saturation_fraction},
+                                                    {"max_abs_omega_0", r.max_abs_omega_0},
+                                                    {"omega_0_variation", r.omega_0_variation}};
+  for (const auto& [name, v] : metrics)
+    if (!std::isfinite(v)) return std::string("row ") + name + " = " + fmt(v);
+  const std::pair<const char*, std::optional<double>> optional_metrics[] = {
+      {"convergence_time", r.convergence_time},
+      {"rms_position_error", r.rms_position_error},
+      {"rms_estimation_position_error", r.rms_estimation_position_error},
+      {"rms_estimation_orientation_error", r.rms_estimation_orientation_error},
+      {"rms_omega_0_feedback_error", r.rms_omega_0_feedback_error},
+      {"rms_omega_0c_feedback_error", r.rms_omega_0c_feedback_error}};
+  for (const auto& [name, v] : optional_metrics)
+    if (v && !std::isfinite(*v)) return std::string("row ") + name + " = " + fmt(*v);
   return "";
 }
 
@@ -606,51 +734,58 @@ TEST(ValidateSimulate, AcceptedSweepsRunAndRefusalsNameAKey) {
   SweepMaker maker(seed);
   Tally tally;
   const std::string dir = (fs::path(NTRAILER_SCENARIO_DIR) / "sweeps").string();
-  constexpr int kCases = 150;
+  constexpr int kCases = 200;
   for (int i = 0; i < kCases; ++i) {
-    std::string text;
-    maker.make(text);
+    const std::string text = maker.make();
     std::string describe = text;
     std::replace(describe.begin(), describe.end(), '\n', ' ');
-    describe = describe.size() > 600 ? describe.substr(0, 600) + "..." : describe;
-    SweepPlan plan;
-    try {
-      plan = parse_sweep(text, kSource, dir);
-    } catch (const Error& e) {
-      ++tally.refused;
-      const YAML::Node root = YAML::Load(text);
-      std::string bad = bad_refusal(e.what(), &root, kSource);
-      // A refusal about the base scenario names the base's key, after the sweep's "base".
-      if (!bad.empty() && std::string(e.what()).rfind("base", 0) == 0) bad.clear();
-      if (!bad.empty()) tally.fail(seed, i, describe, bad + ": " + e.what());
-      continue;
-    } catch (const std::exception& e) {
-      tally.fail(seed, i, describe, std::string("parse_sweep threw a non-Error: ") + e.what());
-      continue;
-    }
-    ++tally.accepted;
-    const long total = plan.total_runs();
-    if (total < 1 || plan.grid_points() < 1 || plan.draws_per_point < 1) {
-      tally.fail(seed, i, describe,
-                 "accepted with total_runs() = " + std::to_string(total) +
-                     ", grid_points() = " + std::to_string(plan.grid_points()));
-      continue;
-    }
-    for (const long run : {0L, total / 2, total - 1}) {
-      try {
-        // A drawn run too long for this test is left to the scenario property.
-        try {
-          const Scenario sc = sweep_scenario(plan, run);
-          if (run_cost(sc) > 20 * kFullRunBudget) continue;
-        } catch (const ScenarioError&) {
-        }
-        const SweepRow row = run_sweep_run(plan, run);
-        const std::string bad = bad_sweep_row(row);
-        if (!bad.empty()) tally.fail(seed, i, describe, "run " + std::to_string(run) + ": " + bad);
-      } catch (const std::exception& e) {
-        tally.fail(seed, i, describe, "run " + std::to_string(run) + " threw: " + e.what());
-      }
-    }
+    // parse_sweep is isolated too: it has crashed on integer draw bounds.
+    tally.add(
+        seed, i, describe, isolated([&text, &dir] {
+          Outcome runs;
+          SweepPlan plan;
+          try {
+            plan = parse_sweep(text, kSource, dir);
+            runs.accepted = true;
+          } catch (const Error& e) {
+            YAML::Node root;
+            try {
+              root = YAML::Load(text);
+            } catch (const YAML::Exception&) {
+            }
+            std::string bad = bad_refusal(e.what(), root ? &root : nullptr, kSource);
+            // A refusal of the base scenario names the base's key after the sweep's "base".
+            if (!bad.empty() && std::string(e.what()).rfind("base", 0) == 0) bad.clear();
+            if (!bad.empty()) runs.failures.push_back(bad + ": " + e.what());
+            return runs;
+          } catch (const std::exception& e) {
+            runs.failures.push_back(std::string("parse_sweep threw a non-Error: ") + e.what());
+            return runs;
+          }
+          const long total = plan.total_runs();
+          if (total < 1 || plan.grid_points() < 1 || plan.draws_per_point < 1) {
+            runs.failures.push_back("accepted with total_runs() = " + std::to_string(total) +
+                                    ", grid_points() = " + std::to_string(plan.grid_points()));
+            return runs;
+          }
+          for (const long run : {0L, total / 2, total - 1}) {
+            const std::string at =
+                "run " + std::to_string(run) + " of " + std::to_string(total) + ": ";
+            try {
+              // A drawn run too long for this test is left to the scenario property.
+              try {
+                const Scenario sc = sweep_scenario(plan, run);
+                if (run_cost(sc) > 20 * kFullRunBudget) continue;
+              } catch (const ScenarioError&) {
+              }
+              const std::string bad = bad_sweep_row(run_sweep_run(plan, run));
+              if (!bad.empty()) runs.failures.push_back(at + bad);
+            } catch (const std::exception& e) {
+              runs.failures.push_back(at + "threw: " + e.what());
+            }
+          }
+          return runs;
+        }));
   }
   tally.report("sweeps");
 }

@@ -206,4 +206,7 @@ if(TARGET ntrailer_cli)
   target_compile_definitions(test_validate_simulate PRIVATE
                              NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
   add_dependencies(test_validate_simulate ntrailer_cli)
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+    target_compile_definitions(test_validate_simulate PRIVATE NTRAILER_PROPERTY_SANITIZED)
+  endif()
 endif()

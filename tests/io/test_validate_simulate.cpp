@@ -41,9 +41,14 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kSource = "case";
+#ifdef NTRAILER_PROPERTY_SANITIZED
+constexpr int kCaseDivisor = 6;  // the sanitizer build runs a sixth of the cases, shorter
+#else
+constexpr int kCaseDivisor = 1;
+#endif
 /// RK4 steps x (N + 3) up to which a run goes at its full requested length; longer ones are cut
 /// to kShortPeriods control periods.
-constexpr double kFullRunBudget = 4e5;
+constexpr double kFullRunBudget = 4e5 / kCaseDivisor;
 constexpr long kShortPeriods = 5;
 
 std::uint64_t property_seed() {
@@ -520,7 +525,7 @@ TEST(ValidateSimulate, AcceptedScenariosRunFiniteAndRefusalsNameAKey) {
   std::printf("NTRAILER_PROPERTY_SEED=%llu\n", static_cast<unsigned long long>(seed));
   CaseMaker maker(seed);
   Tally tally;
-  constexpr int kCases = 1200;
+  constexpr int kCases = 1200 / kCaseDivisor;
   for (int i = 0; i < kCases; ++i) {
     const CaseMaker::Case c = maker.make(false);
     const CrashNote note(seed, i, c.describe());
@@ -553,7 +558,7 @@ TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
   CaseMaker maker(seed);
   Tally tally;
   test::ScratchDir scratch("validate-simulate");
-  constexpr int kCases = 60;
+  constexpr int kCases = 60 / kCaseDivisor;
   for (int i = 0; i < kCases; ++i) {
     const CaseMaker::Case c = maker.make(true);
     const fs::path file = scratch / ("case-" + std::to_string(i) + ".yaml");
@@ -734,7 +739,7 @@ TEST(ValidateSimulate, AcceptedSweepsRunAndRefusalsNameAKey) {
   SweepMaker maker(seed);
   Tally tally;
   const std::string dir = (fs::path(NTRAILER_SCENARIO_DIR) / "sweeps").string();
-  constexpr int kCases = 200;
+  constexpr int kCases = 200 / kCaseDivisor;
   for (int i = 0; i < kCases; ++i) {
     const std::string text = maker.make();
     std::string describe = text;

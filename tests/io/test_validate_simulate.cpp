@@ -740,8 +740,20 @@ TEST(ValidateSimulate, AcceptedSweepsRunAndRefusalsNameAKey) {
   Tally tally;
   const std::string dir = (fs::path(NTRAILER_SCENARIO_DIR) / "sweeps").string();
   constexpr int kCases = 200 / kCaseDivisor;
-  for (int i = 0; i < kCases; ++i) {
-    const std::string text = maker.make();
+  // Issue 13's sweep inputs first, then the random ones.
+  const std::vector<std::string> fixed = {
+      "base: e2a\nrandom:\n  - {path: initial.x, integer: [0, 1e300]}\n",
+      "base: e2a\nrandom:\n  - {path: initial.x, integer: [2, 1e300]}\n",
+      "base: e2a\nrandom:\n  - {path: initial.x, integer: [-1e300, 1e300]}\n",
+      "base: e2a\nrandom:\n  - {path: simulation.substeps, integer: [1, 9.3e18]}\n",
+      "base: e2a\ndraws: 1000000\n",
+      "base: e2a\ndraws: 1000001\n",
+      "base: e2a\ngrid:\n  - paths: [\"vehicle.trailers[99999999999999999999].length\"]\n"
+      "    values: [0.3]\n",
+      "base: e2a\ngrid:\n  - paths: [\"initial.beta[18446744073709551615]\"]\n    values: [0.1]\n",
+      "base: e2a\ngrid:\n  - paths: [\"initial.beta[3]\"]\n    values: [0.1]\n"};
+  for (int i = 0; i < int(fixed.size()) + kCases; ++i) {
+    const std::string text = i < int(fixed.size()) ? fixed[std::size_t(i)] : maker.make();
     std::string describe = text;
     std::replace(describe.begin(), describe.end(), '\n', ' ');
     // parse_sweep is isolated too: it has crashed on integer draw bounds.

@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -550,6 +551,28 @@ TEST(ValidateSimulate, AcceptedScenariosRunFiniteAndRefusalsNameAKey) {
   tally.report("scenarios");
 }
 
+/// "row R column C = text" for the first cell of a trajectory.csv that is not a finite number
+/// (the status and mode columns aside), else "".
+std::string non_finite_cell(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row == 0) continue;
+    std::istringstream cells(line);
+    std::string cell;
+    for (int col = 0; std::getline(cells, cell, ','); ++col) {
+      const bool word = !cell.empty() && std::isalpha(static_cast<unsigned char>(cell[0])) &&
+                        cell.find_first_of("0123456789") == std::string::npos;
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      const bool number = !cell.empty() && *end == '\0';
+      if ((number && !std::isfinite(v)) || (!number && !word) || cell == "nan" || cell == "inf")
+        return "row " + std::to_string(row) + " column " + std::to_string(col) + " = " + cell;
+    }
+  }
+  return "";
+}
+
 // Through the CLI: the same cases, cut to a few periods in the file itself.
 TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
   const std::uint64_t seed = property_seed() + 1000;
@@ -559,8 +582,40 @@ TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
   Tally tally;
   test::ScratchDir scratch("validate-simulate");
   constexpr int kCases = 60 / kCaseDivisor;
-  for (int i = 0; i < kCases; ++i) {
-    const CaseMaker::Case c = maker.make(true);
+  // First the accepted inputs at the limits of the fuzz corpus and a 999-trailer path, then the
+  // random ones.
+  std::vector<CaseMaker::Case> fixed;
+  const fs::path corpus = fs::path(NTRAILER_SCENARIO_DIR).parent_path() / "fuzz/corpus/validate";
+  for (const auto& e : fs::directory_iterator(corpus))
+    if (e.path().filename().string().rfind("limit-", 0) == 0) {
+      CaseMaker::Case c;
+      c.base = "fuzz/corpus/validate/" + e.path().filename().string();
+      c.text = test::read_text(e.path());
+      c.tree = YAML::Load(c.text);
+      fixed.push_back(c);
+    }
+  std::sort(fixed.begin(), fixed.end(),
+            [](const CaseMaker::Case& a, const CaseMaker::Case& b) { return a.base < b.base; });
+  {
+    CaseMaker::Case c;
+    c.base = "bay-parking.yaml";
+    c.edits = {"999 trailers", "simulation.duration = 5 control periods"};
+    c.tree = YAML::Clone(base_named(c.base).tree);
+    YAML::Node trailers(YAML::NodeType::Sequence), beta(YAML::NodeType::Sequence);
+    for (int k = 0; k < 999; ++k) {
+      trailers.push_back(YAML::Clone(c.tree["vehicle"]["trailers"][0]));
+      beta.push_back(0.0);
+    }
+    c.tree["vehicle"]["trailers"] = trailers;
+    c.tree["initial"]["beta"] = beta;
+    c.tree["simulation"]["duration"] = 0.05;
+    YAML::Emitter out;
+    out << c.tree;
+    c.text = out.c_str();
+    fixed.push_back(c);
+  }
+  for (int i = 0; i < int(fixed.size()) + kCases; ++i) {
+    const CaseMaker::Case c = i < int(fixed.size()) ? fixed[std::size_t(i)] : maker.make(true);
     const fs::path file = scratch / ("case-" + std::to_string(i) + ".yaml");
     test::write_text(file, c.text);
     // Long accepted runs are the library test's business; the CLI would write them whole.
@@ -573,8 +628,15 @@ TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
     const test::CliResult s = test::run_cli(
         scratch,
         {"simulate", file.string(), "-o", (scratch / ("run-" + std::to_string(i))).string(), "-q"});
-    const auto first = [](const test::CliResult& r) {
-      const auto lines = r.err_lines();
+    // The first line that is not a warning (warnings come before a refusal).
+    const auto errors = [](const test::CliResult& r) {
+      std::vector<std::string> lines;
+      for (const std::string& l : r.err_lines())
+        if (l.rfind("warning: ", 0) != 0) lines.push_back(l);
+      return lines;
+    };
+    const auto first = [&errors](const test::CliResult& r) {
+      const auto lines = errors(r);
       return lines.empty() ? std::string() : lines.front();
     };
     if (v.exit_code == 0) {
@@ -583,13 +645,17 @@ TEST(ValidateSimulate, CliSimulateAgreesWithValidate) {
         tally.fail(
             seed, i, c.describe(),
             "validate exit 0, simulate exit " + std::to_string(s.exit_code) + ": " + first(s));
+      else if (const std::string bad = non_finite_cell(
+                   test::read_text(scratch / ("run-" + std::to_string(i)) / "trajectory.csv"));
+               !bad.empty())
+        tally.fail(seed, i, c.describe(), "simulate wrote " + bad + " in trajectory.csv");
     } else if (v.exit_code == 2) {
       ++tally.refused;
       if (s.exit_code != 2 || first(s) != first(v))
         tally.fail(seed, i, c.describe(),
                    "validate exit 2 '" + first(v) + "', simulate exit " +
                        std::to_string(s.exit_code) + " '" + first(s) + "'");
-      if (v.err_lines().size() != 1)
+      if (errors(v).size() != 1)
         tally.fail(seed, i, c.describe(), "validate's refusal is not one line: " + v.err);
     } else {
       tally.fail(seed, i, c.describe(),

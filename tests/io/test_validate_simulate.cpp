@@ -87,7 +87,8 @@ void collect(const YAML::Node& n, const std::string& path, std::vector<Site>& sc
   }
 }
 
-/// The node at a key path, or an invalid node. `parent_only` resolves all but the last key.
+/// Whether a key path resolves in the tree; `parent_only` resolves all but the last key (a
+/// required key that is missing).
 bool key_path_exists(const YAML::Node& root, const std::string& path, bool parent_only) {
   std::vector<std::string> parts;  // keys and "[i]"
   std::string cur;

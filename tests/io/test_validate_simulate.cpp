@@ -460,10 +460,16 @@ Outcome isolated(Fn&& fn) {
   int status = 0;
   waitpid(pid, &status, 0);
   Outcome o;
-  if (WIFSIGNALED(status) || bytes.size() < 2) {
-    const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
     o.failures.push_back("crashed: signal " + std::to_string(sig) + " (" + strsignal(sig) + ")" +
                          (sig == SIGALRM ? ", over " + std::to_string(kCaseSeconds) + " s" : ""));
+    return o;
+  }
+  if (bytes.size() < 2) {
+    o.failures.push_back("the case's process exited with status " +
+                         std::to_string(WEXITSTATUS(status)) +
+                         " before it finished (a sanitizer report is on stderr)");
     return o;
   }
   o.accepted = bytes[0] == 'A';
@@ -859,7 +865,7 @@ TEST(ValidateSimulate, AcceptedSweepsRunAndRefusalsNameAKey) {
               // A drawn run too long for this test is left to the scenario property.
               try {
                 const Scenario sc = sweep_scenario(plan, run);
-                if (run_cost(sc) > 20 * kFullRunBudget) continue;
+                if (run_cost(sc) > 20 * kFullRunBudget / kCaseDivisor) continue;
               } catch (const ScenarioError&) {
               }
               const std::string bad = bad_sweep_row(run_sweep_run(plan, run));

@@ -125,7 +125,7 @@ void build_path_plan(Scenario& sc, PlanCache* cache) {
          got_number(ps.follower.limits.resolution));
   ps.follower.controller = sc.controller;
   ps.follower.first_sigma = sc.controller.vfo.sigma;
-  require(check_path_follower(ps.follower), "controller.");
+  require(check_path_follower(ps.follower));  // its messages name controller.*
   const std::string key = cache ? plan_key(sc) : std::string();
   if (cache)
     if (auto plan = cache->find(key)) {
@@ -136,7 +136,22 @@ void build_path_plan(Scenario& sc, PlanCache* cache) {
     ps.plan = build_path(ps.waypoints, ps.follower.first_sigma, ps.follower.limits,
                          sc.controller_model());
   } catch (const PathError& e) {
-    throw ScenarioError(std::string("reference.path.") + e.what());
+    // A message about a key (waypoints[3].theta, limits.min_speed) gets its full path; one about a
+    // segment the planner cut is about the path as a whole.
+    const std::string what = e.what();
+    throw ScenarioError(what.rfind("segments[", 0) == 0 ? "reference.path: " + what
+                                                        : "reference.path." + what);
+  }
+  // What the run does first with the plan: the follower builds its references (the tractor's,
+  // on pulling segments) from it. A chain whose references overflow is refused here.
+  try {
+    PathFollower follower(sc.controller_model(), ps.follower);
+    follower.set_plan(ps.plan);
+  } catch (const Error& e) {
+    fail("vehicle.trailers",
+         std::string("must form a chain the path follower can guide along reference.path (") +
+             e.what() + ")",
+         std::to_string(sc.trailer_count()) + " trailers");
   }
   if (cache) cache->insert(key, std::make_shared<const PathPlan<double>>(ps.plan));
 }
@@ -163,9 +178,22 @@ void resolve_vision(Scenario& sc) {
     fail("sensors.vision.dropout", "must lie in [0, 1)", got_number(v.dropout_probability));
 }
 
-// Positions (initial, set-point, centres, amplitudes, waypoints) lie within kMaxCoordinate.
+// Magnitudes a scenario may give, by key, so that no product in the run overflows: positions
+// (initial, set-points, centres, amplitudes, waypoints) [m], the reference's rates [rad/s, m/s]
+// and the controller's gains [1/s].
+struct Bound {
+  const char* keys[9];
+  double max;
+  const char* unit;
+};
+constexpr double kMaxRate = 1e3, kMaxGain = 1e6;
+const Bound kBounds[] = {
+    {{"x", "y", "cx", "cy", "x0", "y0", "ax", "ay", "radius"}, kMaxCoordinate, " m"},
+    {{"omega", "wx", "wy", "speed"}, kMaxRate, ""},
+    {{"k_a", "k_p", "eta", "epsilon"}, kMaxGain, ""},
+};
+
 void check_positions(const Tree& t, const std::string& path) {
-  static const char* const kPositions[] = {"x", "y", "cx", "cy", "x0", "y0", "ax", "ay", "radius"};
   if (t.is_array()) {
     for (std::size_t i = 0; i < t.size(); ++i)
       check_positions(t[i], path + "[" + std::to_string(i) + "]");
@@ -174,14 +202,12 @@ void check_positions(const Tree& t, const std::string& path) {
   if (!t.is_object()) return;
   for (const auto& item : t.items()) {
     const std::string at = child_path(path, item.key());
-    const bool position =
-        std::find(std::begin(kPositions), std::end(kPositions), item.key()) != std::end(kPositions);
-    if (position && item.value().is_number()) {
-      const double v = item.value().get<double>();
-      if (!(std::abs(v) <= kMaxCoordinate))
-        fail(at, "must lie within " + got_number(kMaxCoordinate) + " m of the origin",
-             got_number(v));
-    }
+    if (item.value().is_number())
+      for (const Bound& b : kBounds)
+        for (const char* k : b.keys)
+          if (k && item.key() == k && !(std::abs(item.value().get<double>()) <= b.max))
+            fail(at, "must be at most " + got_number(b.max) + b.unit + " in magnitude",
+                 got_number(item.value().get<double>()));
     check_positions(item.value(), at);
   }
 }
@@ -189,7 +215,26 @@ void check_positions(const Tree& t, const std::string& path) {
 // Accepted input must not drive the run to non-finite numbers: positions stay within
 // kMaxCoordinate of the origin, and the drives' speed factors within a physical range.
 void check_plausible(const Scenario& sc) {
-  check_positions(scenario_tree(sc), "");
+  const Tree tree = scenario_tree(sc);
+  check_positions(tree, "");
+  // The vehicle's lengths: a chain of 100 m links is not a trailer.
+  constexpr double kMaxLength = 100;
+  const Tree& vehicle = tree["vehicle"];
+  for (const auto& item : vehicle["tractor"].items())
+    if (item.key() != "max_wheel_speed" && !(item.value().get<double>() <= kMaxLength))
+      fail("vehicle.tractor." + item.key(), "must be at most " + got_number(kMaxLength) + " m",
+           got_number(item.value().get<double>()));
+  for (std::size_t i = 0; i < vehicle["trailers"].size(); ++i)
+    for (const char* key : {"length", "hitch_offset"}) {
+      const double v = vehicle["trailers"][i][key].get<double>();
+      if (!(std::abs(v) <= kMaxLength))
+        fail("vehicle.trailers[" + std::to_string(i) + "]." + key,
+             "must be at most " + got_number(kMaxLength) + " m in magnitude", got_number(v));
+    }
+  for (std::size_t i = 0; i < sc.initial_beta.size(); ++i)
+    if (!(std::abs(sc.initial_beta[i]) <= Constants<double>::pi()))
+      fail("initial.beta[" + std::to_string(i) + "]", "must lie in [-pi, pi]",
+           got_number(sc.initial_beta[i]));
   constexpr double kMaxSpeedFactor = 10;
   const ActuatorParams<double>& a = sc.testbed.actuators;
   for (const auto& [key, k] : {std::pair<const char*, double>{"right", a.right_speed_factor},
@@ -209,6 +254,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
   for (std::size_t i = 0; i < sc.trailers.size(); ++i)
     require(check_trailer(sc.trailers[i], int(i)), "vehicle.");
   const int n = sc.trailer_count();
+  check_plausible(sc);
 
   // controller and its model
   require(check_controller(sc.controller));
@@ -330,7 +376,6 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
       !tb.wheel_encoders.enabled)
     fail("estimation.odometry", "mbe needs sensors.wheel_encoders", "'mbe'");
   require(check_testbed(tb, sc.simulation.control_period));
-  check_plausible(sc);
   sc.warnings = scenario_warnings(sc);
 }
 

@@ -204,7 +204,9 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "Run a scenario in closed loop");
   simulate->add_option("scenario", scenario_arg, "Built-in scenario name (see `scenarios`) or file")
       ->required();
-  simulate->add_option("-o,--output", out_dir, "Directory for trajectory.csv, summary.json and scenario.yaml")
+  simulate
+      ->add_option("-o,--output", out_dir,
+                   "Directory for trajectory.csv, summary.json and scenario.yaml")
       ->required();
   simulate->add_flag("-f,--force", force, "Replace the files of an earlier run in the directory");
   simulate->add_flag("-q,--quiet", quiet, "Print nothing on success");

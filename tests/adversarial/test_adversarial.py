@@ -230,6 +230,16 @@ def as_nobody():
         os.setuid(pw.pw_uid)
 
 
+def nobody_can_run(tmp: str) -> bool:
+    """Whether the CLI runs as `nobody` from `tmp`: not when a parent of the build tree or of the
+    temporary folder is closed to other users (a clone under a 0700 mktemp folder)."""
+    try:
+        return subprocess.run([BIN, "--version"], stdin=subprocess.DEVNULL, capture_output=True,
+                              preexec_fn=as_nobody, cwd=tmp, timeout=TIMEOUT).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
 def fsize_limit():
     resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
 
@@ -589,6 +599,8 @@ def test_hostile_input(case: Case, tmp_path):
     built = case.setup(tmp)
     cmd = list(built) if isinstance(built, tuple) else [BIN, *built]
     env = dict(os.environ, **case.env)
+    if case.preexec is as_nobody and os.getuid() == 0 and not nobody_can_run(tmp):
+        pytest.skip("user nobody cannot run the CLI here (a parent folder is closed to others)")
     try:
         r = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, env=env,
                            timeout=XFAIL_TIMEOUT if case.xfail else TIMEOUT,

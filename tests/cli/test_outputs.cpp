@@ -228,6 +228,9 @@ TEST(WriteErrors, PermissionDeniedIsExitOne) {
   const auto as_user = [uid, gid] {
     if (getuid() == 0 && (setgid(gid) != 0 || setuid(uid) != 0)) _exit(125);
   };
+  // Another user reaches the CLI only when no parent of the build tree is closed to others.
+  if (geteuid() == 0 && run_cli_with(dir, {"--version"}, as_user).exit_code != 0)
+    GTEST_SKIP() << "user 'nobody' cannot run the CLI here (a parent folder is closed to others)";
   for (const auto& out : {locked / "run", locked}) {
     const CliResult r =
         run_cli_with(dir, {"simulate", scenario, "-o", out.string(), "-q"}, as_user);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Installs, with apt-get, what building and testing ntrailer needs on Debian 12 and that is not
-# already installed. Idempotent: a machine that has everything is left untouched.
+# Installs, with apt-get, what ntrailer needs on Debian 12 and that is not already installed.
+# Idempotent: a machine that has everything is left untouched.
 #
-#   scripts/install-deps.sh            # build + test dependencies
-#   scripts/install-deps.sh --dry-run  # list what would be installed
+#   scripts/install-deps.sh            # build and run: library, CLI, Python module, figures
+#   scripts/install-deps.sh --test     # also what the whole test suite needs (what CI runs)
+#   scripts/install-deps.sh --dry-run  # list what would be installed (with or without --test)
 set -euo pipefail
 
 packages=(
@@ -11,11 +12,19 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # C++ libraries
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  # Python module, plots and their tests (Debian's /usr/bin/python3)
-  python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
+  # Python module and figures (Debian's /usr/bin/python3)
+  python3 python3-dev python3-numpy python3-matplotlib pybind11-dev
   # `pip install .` into a venv, offline (README, Python)
   python3-venv python3-setuptools python3-wheel
+  # sweeps on a Dask cluster, with a progress bar
+  python3-distributed python3-tqdm
+)
+
+test_packages=(
+  # C++ tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # Python tests
+  python3-pytest
   # tree hygiene
   clang-format
   # browser test of animation.html: Debian's Chromium, driven by playwright-core from npm
@@ -24,14 +33,18 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   # guarantees: libFuzzer targets (clang), memcheck of the CLI
   clang libclang-rt-14-dev valgrind
+  # a one-node batch scheduler for the sharded-sweep test
+  slurm-wlm munge
 )
 
 dry_run=0
+with_tests=0
 for arg in "$@"; do
   case "$arg" in
     --dry-run) dry_run=1 ;;
+    --test) with_tests=1 ;;
     -h | --help)
-      sed -n '2,7p' "$0"
+      sed -n '2,8p' "$0"
       exit 0
       ;;
     *)
@@ -40,6 +53,8 @@ for arg in "$@"; do
       ;;
   esac
 done
+
+if [ "$with_tests" -eq 1 ]; then packages+=("${test_packages[@]}"); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -62,6 +77,8 @@ else
     echo "install-deps.sh: installed ${#missing[@]} packages"
   fi
 fi
+
+[ "$with_tests" -eq 1 ] || exit 0
 
 # The browser test's node modules, exactly as tests/browser/package-lock.json pins them.
 # playwright-core drives /usr/bin/chromium and never downloads a browser of its own.

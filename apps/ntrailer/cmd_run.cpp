@@ -1,0 +1,136 @@
+// ntrailer simulate, scenarios, show, validate.
+#include "commands.hpp"
+
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/plotting.hpp>
+#include <ntrailer/io/run.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace ntrailer::cli {
+
+namespace {
+
+void print_summary(const Scenario& sc, const RunSummary& s) {
+  const bool tracking = s.task == Task::tracking;
+  std::cout << s.name << ": "
+            << (s.path     ? "path"
+                : tracking ? "tracking"
+                           : "set-point")
+            << ", " << s.trailers << (s.trailers == 1 ? " trailer" : " trailers") << ", "
+            << (s.sigma < 0 ? "backward" : "forward") << ", " << fixed(s.duration, 1) << " s at "
+            << fixed(1.0 / sc.simulation.control_period, 0) << " Hz (" << s.samples
+            << " instants)\n";
+  if (s.converged)
+    std::cout << "  converged at t = " << fixed(*s.convergence_time, 2) << " s";
+  else
+    std::cout << "  NOT converged";
+  if (s.path)
+    std::cout << " (goal's ||We|| <= delta = " << sc.controller.delta << ")";
+  else if (tracking)
+    std::cout << " (position error <= " << sc.summary.tracking_tolerance << " m)";
+  else
+    std::cout << " (||We|| <= delta = " << sc.controller.delta << ")";
+  std::cout << "; final ||We|| = " << fixed(s.final_error_norm, 4) << "\n";
+  if (tracking && s.rms_position_error && !s.path)
+    std::cout << "  after " << fixed(*s.settling_time, 1) << " s: RMS position error "
+              << fixed(*s.rms_position_error * 1000, 2) << " mm, RMS orientation error "
+              << fixed(*s.rms_orientation_error, 4) << " rad\n";
+  if (s.path) {
+    const PathRunSummary& p = *s.path;
+    std::cout << "  path: " << p.segments << (p.segments == 1 ? " segment" : " segments") << ", "
+              << fixed(p.length, 2) << " m, " << p.cusps_passed << " cusps passed ("
+              << p.cusp_timeouts << " on timeout), goal "
+              << (p.goal_reached ? "reached at t = " + fixed(*p.goal_time, 2) + " s"
+                                 : "NOT reached")
+              << "\n  tracking: RMS position error " << fixed(p.rms_tracking_error * 1000, 2)
+              << " mm, max " << fixed(p.max_tracking_error * 1000, 2) << " mm; max |v_Nr| "
+              << fixed(p.max_reference_speed, 3) << " m/s\n";
+  }
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < s.max_abs_beta.size(); ++i)
+    if (s.max_abs_beta[i] > s.max_abs_beta[worst]) worst = i;
+  std::cout << "  max |beta| " << fixed(s.max_abs_beta[worst], 3) << " rad (joint " << worst + 1
+            << ")" << (s.folded ? ", FOLDED" : ", no folding") << "; max |omega_0| "
+            << fixed(s.max_abs_omega_0, 3) << " rad/s, max |v_0| " << fixed(s.max_abs_v_0, 3)
+            << " m/s; saturated " << fixed(100 * s.saturation_fraction, 1) << " %; "
+            << s.tractor_reversals << " tractor reversals\n";
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app, std::vector<Command>& out) {
+  struct Options {
+    std::string scenario, dir;
+    bool force = false, quiet = false, plot = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* simulate = app.add_subcommand("simulate", "Run a scenario in closed loop");
+  simulate->add_option("scenario", o->scenario, "Built-in scenario name (see `scenarios`) or file")
+      ->required();
+  simulate
+      ->add_option("-o,--output", o->dir,
+                   "Directory for trajectory.csv, summary.json and scenario.yaml")
+      ->required();
+  simulate->add_flag("-f,--force", o->force,
+                     "Replace the files of an earlier run in the directory");
+  simulate->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+  simulate->add_flag("--plot", o->plot,
+                     "Then render the figures and animation.html into the directory");
+  out.push_back({simulate, [o] {
+                   const Scenario sc = load_scenario(o->scenario);
+                   print_warnings(sc);
+                   const RunResult result = run_scenario(sc);
+                   write_run(o->dir, sc, result, o->force);
+                   if (!o->quiet) {
+                     print_summary(sc, result.summary);
+                     std::cout << "  wrote " << o->dir << "/trajectory.csv ("
+                               << result.trajectory.rows() << " rows), " << o->dir
+                               << "/summary.json, " << o->dir << "/scenario.yaml\n";
+                   }
+                   if (!o->plot) return 0;
+                   PlotOptions opt;
+                   opt.quiet = o->quiet;
+                   std::cout << std::flush;
+                   return render_run(o->dir, opt);
+                 }});
+
+  CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
+  out.push_back({list, [] {
+                   for (const auto& b : builtin_scenarios())
+                     std::cout << b.name
+                               << std::string(
+                                      6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
+                               << b.description << "\n";
+                   return 0;
+                 }});
+
+  auto name = std::make_shared<std::string>();
+  CLI::App* show = app.add_subcommand("show", "Print a built-in scenario's file");
+  show->add_option("name", *name, "Built-in scenario name")->required();
+  out.push_back({show, [name] {
+                   const BuiltinScenario* b = find_builtin_scenario(*name);
+                   if (!b) {
+                     std::cerr << "ntrailer: no built-in scenario '" << *name
+                               << "' (`ntrailer scenarios` lists them)\n";
+                     return kExitBadInput;
+                   }
+                   std::cout << b->yaml;
+                   return 0;
+                 }});
+
+  auto file = std::make_shared<std::string>();
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario without running it");
+  validate->add_option("scenario", *file, "Built-in scenario name or file")->required();
+  out.push_back({validate, [file] {
+                   const Scenario sc = load_scenario(*file);
+                   print_warnings(sc);
+                   std::cout << sc.name << ": valid (" << sc.trailer_count() << " trailers)\n";
+                   return 0;
+                 }});
+}
+
+}  // namespace ntrailer::cli

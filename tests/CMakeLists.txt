@@ -67,7 +67,9 @@ if(TARGET ntrailer_cli)
   add_test(NAME python_figures
            COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/plot)
+  # Tests that read the shared runs and write next to them take turns (ctest -j).
   set_tests_properties(python_figures PROPERTIES FIXTURES_REQUIRED plot_runs TIMEOUT 300
+    RESOURCE_LOCK plot_runs
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>;NTRAILER_PLOT_RUNS=${plot_runs_dir}")
 
   # Hostile inputs through the CLI, the plot entry points and (when built) the Python module:
@@ -101,7 +103,7 @@ if(TARGET ntrailer_cli)
   endforeach()
   foreach(run e2a e4 n20-set-point)
     set_tests_properties(browser_animation_setup_${run} PROPERTIES FIXTURES_SETUP browser_runs
-                         FIXTURES_REQUIRED plot_runs)
+                         FIXTURES_REQUIRED plot_runs RESOURCE_LOCK plot_runs)
   endforeach()
   find_program(NTRAILER_NODE node)
   add_test(NAME browser_animation

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -191,7 +193,8 @@ TEST(SelfDescribingRuns, ScenarioYamlReproducesTheTrajectory) {
   for (const std::string& f : shipped_scenarios()) {
     SCOPED_TRACE(f);
     const Scenario sc = load_scenario_file(f);
-    const fs::path dir = fs::path(testing::TempDir()) / ("self-" + fs::path(f).stem().string());
+    const fs::path dir = fs::path(testing::TempDir()) /
+                         ("self-" + std::to_string(::getpid()) + "-" + fs::path(f).stem().string());
     fs::remove_all(dir);
     write_run(dir.string(), sc, run_scenario(sc), false);
     const Scenario again = load_scenario_file((dir / "scenario.yaml").string());

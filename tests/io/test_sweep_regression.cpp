@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -39,7 +41,8 @@ TEST_P(WholeSweep, SameBytes) {
   const std::string name = GetParam();
   const fs::path sweep = kSweeps / (name + ".yaml");
   const SweepPlan plan = load_sweep_file(sweep.string());
-  const fs::path dir = fs::path(testing::TempDir()) / ("sweep-regression-" + name);
+  const fs::path dir = fs::path(testing::TempDir()) /
+                       ("sweep-regression-" + std::to_string(::getpid()) + "-" + name);
   fs::remove_all(dir);
   SweepOptions opt;
   opt.jobs = 2;

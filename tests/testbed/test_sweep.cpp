@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -41,7 +43,8 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ntrailer-test-sweep-" + name);
+  const fs::path d = fs::temp_directory_path() /
+                     ("ntrailer-test-sweep-" + std::to_string(::getpid()) + "-" + name);
   fs::remove_all(d);
   return d;
 }

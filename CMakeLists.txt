@@ -151,6 +151,17 @@ if(NTRAILER_BUILD_FUZZERS)
     INSTALL_COMMAND "")
 endif()
 
+# The test suite and the benchmarks need the test-only packages (GoogleTest, Google Benchmark,
+# pytest, ...); without them the library, the CLI and the Python module still build, and the
+# test suite is switched off with one line saying how to get it.
+if(NTRAILER_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    message(STATUS "ntrailer: tests off (GoogleTest not found); "
+                   "scripts/install-deps.sh --test installs what the test suite needs")
+    set(NTRAILER_BUILD_TESTS OFF)
+  endif()
+endif()
 if(NTRAILER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -161,7 +172,13 @@ if(NTRAILER_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.
 endif()
 
 if(NTRAILER_BUILD_BENCHMARKS AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "ntrailer: benchmarks off (Google Benchmark not found); "
+                   "scripts/install-deps.sh --test installs it")
+  endif()
 endif()
 
 # Installation: headers, library, CMake package (find_package(ntrailer)).

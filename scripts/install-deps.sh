@@ -35,6 +35,9 @@ test_packages=(
   clang libclang-rt-14-dev valgrind
   # a one-node batch scheduler for the sharded-sweep test
   slurm-wlm munge
+  # the documentation tests: the site (mkdocs, offline), the API reference, the notebook
+  mkdocs mkdocs-material python3-pymdownx doxygen jupyter-nbconvert python3-ipykernel
+  python3-nbformat
 )
 
 dry_run=0

@@ -210,3 +210,10 @@ if(TARGET ntrailer_cli)
     target_compile_definitions(test_validate_simulate PRIVATE NTRAILER_PROPERTY_SANITIZED)
   endif()
 endif()
+
+# The documentation as tests: README and docs/ code blocks, links, the site, the API reference
+# and the notebook (label docs; the release stage only: they exercise no compiled code of ours
+# that the other tests do not run under the sanitizers).
+if(TARGET ntrailer_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_subdirectory(docs)
+endif()

@@ -1,0 +1,48 @@
+# The documentation site: mkdocs build --strict (offline; ctest -L docs builds it).
+site_name: ntrailer
+site_description: Cascaded VFO control of non-standard N-trailer robots
+docs_dir: docs
+strict: true
+use_directory_urls: false
+theme:
+  name: material
+  font: false          # no web fonts: the site builds and reads offline
+  features:
+    - navigation.sections
+    - content.code.annotate
+markdown_extensions:
+  - toc:
+      permalink: true
+  - tables
+  - admonition
+  - attr_list
+  - pymdownx.highlight
+  - pymdownx.superfences
+plugins:
+  - search
+nav:
+  - Home: index.md
+  - Getting started:
+      - Install, build, test: install.md
+      - The command-line tool: cli.md
+      - Scenario files: scenarios.md
+      - Outputs: outputs.md
+      - Figures and animation: figures.md
+  - Using the library:
+      - The C++ library: library.md
+      - Python: python.md
+      - References and paths: paths.md
+      - Joint limits: joint-guard.md
+      - Testbed: testbed.md
+      - Sweeps: sweeps.md
+      # Sweeps on a cluster (Dask, Slurm): distributed.md
+      # Posture estimation: estimation.md
+  - Deploying:
+      - Microcontroller: embedded.md
+      - ROS 2 and Nav2: ros2.md
+  - Quality:
+      - Guarantees and numerical contract: guarantees.md
+      - Performance: performance.md
+      - Tests: testing.md
+      - Documentation tests: docs-tests.md
+  - Architecture: architecture.md

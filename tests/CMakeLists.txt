@@ -196,6 +196,10 @@ ntrailer_add_gtest(test_findings testbed/test_findings.cpp)
 ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_path unit/test_path.cpp)
 ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp unit/allocation_counter.cpp)
+# Truthful outputs: warnings that hold, and summary.json's table of trajectory.csv's columns.
+ntrailer_add_gtest(test_truthful_outputs io/test_scenario_warnings.cpp
+                   io/test_trajectory_columns.cpp)
+target_link_libraries(test_truthful_outputs PRIVATE nlohmann_json::nlohmann_json)
 ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
                    unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_input unit/test_input.cpp)

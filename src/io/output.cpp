@@ -1,5 +1,7 @@
 #include <ntrailer/io/output.hpp>
 
+#include <ntrailer/io/recorder.hpp>
+
 #include <ntrailer/version.hpp>
 
 #include <nlohmann/json.hpp>
@@ -46,11 +48,9 @@ nlohmann::json plan_json(const PathScenario& path, const Vehicle<double>& model)
   using nlohmann::json;
   json segs = json::array();
   for (const PathSegment<double>& s : path.plan.segments) {
-    // The same rule as PathFollower: pulling segments (sigma = sgn(L_hi) for all i) guide the
-    // tractor.
-    bool pulling = path.follower.tractor_guidance;
-    for (int i = 0; i < model.trailer_count(); ++i)
-      pulling = pulling && s.sigma * model.hitch_offsets()[i] > 0;
+    // PathFollower's rule: pulling segments (sigma = sgn(L_hi) for all i) guide the tractor.
+    const bool pulling =
+        segment_guidance(s.sigma, model, path.follower.tractor_guidance) == Guidance::tractor;
     segs.push_back({{"sigma", s.sigma},
                     {"guidance", pulling ? "tractor" : "last_trailer"},
                     {"first_waypoint", s.first_waypoint},
@@ -170,6 +170,12 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                         {"numerical_failure", s.status_counts[3]}};
   j["final_state"] = s.final_state;
   j["warnings"] = sc.warnings;
+  // trajectory.csv's header, each column with its unit and meaning, in the file's order.
+  json columns = json::array();
+  for (const ColumnInfo& c : trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(),
+                                                    bool(sc.path), sc.has_joint_limits()))
+    columns.push_back({{"name", c.name}, {"unit", c.unit}, {"meaning", c.meaning}});
+  j["columns"] = columns;
 
   // The whole resolved scenario, as scenario.yaml holds it: the run directory describes itself.
   const json scenario = json::parse(scenario_to_json(sc));

@@ -7,28 +7,76 @@
 
 namespace ntrailer {
 
-std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool joint_limited) {
-  std::vector<std::string> c{"t"};
-  for (int i = 1; i <= n; ++i) c.push_back("beta_" + std::to_string(i));
-  for (const char* s :
-       {"theta_N", "x_N",     "y_N",     "omega_0",  "v_0",     "e_theta", "e_x", "e_y",
-        "theta_r", "x_r",     "y_r",     "omega_Nr", "v_Nr",    "omega_N", "v_N", "omega_0c",
-        "v_0c",    "omega_R", "omega_L", "k_s",      "We_norm", "theta_a"})
-    c.emplace_back(s);
-  for (int i = 0; i < n; ++i)
-    for (const char* s : {"theta_", "x_", "y_"}) c.push_back(s + std::to_string(i));
-  if (testbed) {
-    for (const char* s : {"theta_N_hat", "x_N_hat", "y_N_hat"}) c.emplace_back(s);
-    for (int i = 1; i <= n; ++i) c.push_back("beta_m_" + std::to_string(i));
-    for (const char* s :
-         {"omega_R_actual", "omega_L_actual", "vision", "e_theta_true", "e_x_true", "e_y_true"})
-      c.emplace_back(s);
+std::vector<ColumnInfo> trajectory_column_info(int n, bool testbed, bool path, bool joint_limited) {
+  std::vector<ColumnInfo> c;
+  const auto add = [&c](std::string name, const char* unit, std::string meaning) {
+    c.push_back({std::move(name), unit, std::move(meaning)});
+  };
+  const auto i_th = [](int i) { return std::to_string(i); };
+  add("t", "s", "time of the control instant t_k = k T_p");
+  for (int i = 1; i <= n; ++i)
+    add("beta_" + i_th(i), "rad", "joint angle " + i_th(i) + " (Eq. 6), continuous");
+  add("theta_N", "rad", "last trailer's orientation (guidance point P), continuous");
+  add("x_N", "m", "last trailer's position x (guidance point P)");
+  add("y_N", "m", "last trailer's position y (guidance point P)");
+  add("omega_0", "rad/s", "tractor's angular velocity command after scaling, u_0s (Eq. 40)");
+  add("v_0", "m/s", "tractor's linear velocity command after scaling, u_0s (Eq. 40)");
+  add("e_theta", "rad", "orientation error (Eq. 16), wrapped onto [-pi, pi)");
+  add("e_x", "m", "position error x (Eq. 16)");
+  add("e_y", "m", "position error y (Eq. 16)");
+  add("theta_r", "rad", "reference orientation, continuous");
+  add("x_r", "m", "reference position x");
+  add("y_r", "m", "reference position y");
+  add("omega_Nr", "rad/s", "reference angular velocity (Eq. 15); 0 for a set-point");
+  add("v_Nr", "m/s", "reference linear velocity (Eq. 15); 0 for a set-point");
+  add("omega_N", "rad/s", "last trailer's angular velocity under the command (Eq. 11)");
+  add("v_N", "m/s", "last trailer's linear velocity under the command (Eq. 11)");
+  add("omega_0c", "rad/s", "tractor's angular velocity command before scaling, u_0c (Eq. 20)");
+  add("v_0c", "m/s", "tractor's linear velocity command before scaling, u_0c (Eq. 20)");
+  add("omega_R", "rad/s", "right wheel speed after scaling (Eq. 37)");
+  add("omega_L", "rad/s", "left wheel speed after scaling (Eq. 37)");
+  add("k_s", "1", "velocity scaling factor in (0, 1] (Eq. 38)");
+  add("We_norm", "m",
+      "||W e|| (Eq. 17), w from controller.w (set-point) or summary.w (tracking) [m/rad]");
+  add("theta_a", "rad", "VFO auxiliary orientation (Eq. 27)");
+  for (int i = 0; i < n; ++i) {
+    const std::string seg = i == 0 ? "tractor's (segment 0)" : "trailer " + i_th(i) + "'s";
+    add("theta_" + i_th(i), "rad", seg + " orientation, for drawing");
+    add("x_" + i_th(i), "m", seg + " position x, for drawing");
+    add("y_" + i_th(i), "m", seg + " position y, for drawing");
   }
-  if (path)
-    for (const char* s : {"segment", "settling", "sigma", "s_r", "tractor_guided"})
-      c.emplace_back(s);
-  if (joint_limited) c.emplace_back("k_g");
+  if (testbed) {
+    add("theta_N_hat", "rad", "estimated orientation of the last trailer (Eq. 42), outer loop");
+    add("x_N_hat", "m", "estimated position x of the last trailer (Eq. 42), outer loop");
+    add("y_N_hat", "m", "estimated position y of the last trailer (Eq. 42), outer loop");
+    for (int i = 1; i <= n; ++i)
+      add("beta_m_" + i_th(i), "rad", "measured joint angle " + i_th(i) + " (encoder), inner loop");
+    add("omega_R_actual", "rad/s", "right wheel's actual speed (drive model)");
+    add("omega_L_actual", "rad/s", "left wheel's actual speed (drive model)");
+    add("vision", "1", "1 where a camera frame was fused at this instant, else 0");
+    add("e_theta_true", "rad", "true orientation error (reference - true posture), wrapped");
+    add("e_x_true", "m", "true position error x (reference - true posture)");
+    add("e_y_true", "m", "true position error y (reference - true posture)");
+  }
+  if (path) {
+    add("segment", "1", "index of the path segment in use, 0-based");
+    add("settling", "1", "1 while holding a cusp's or the goal's set-point, else 0");
+    add("sigma", "1", "motion strategy in use: -1 backward, +1 forward (Eq. 27)");
+    add("s_r", "m", "reference arc length behind along the path");
+    add("tractor_guided", "1", "1 on pulling segments, where the tractor is guided, else 0");
+  }
+  if (joint_limited) add("k_g", "1", "joint guard's factor in [0, 1] on the command");
+  add("status", "",
+      "control status: ok, goal_reached (Eq. 43 stop), invalid_input, numerical_failure");
+  if (joint_limited) add("mode", "", "joint guard's mode: task, guarded, pull_up or resumed");
   return c;
+}
+
+std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool joint_limited) {
+  std::vector<std::string> names;
+  for (ColumnInfo& c : trajectory_column_info(n, testbed, path, joint_limited))
+    if (!c.unit.empty()) names.push_back(std::move(c.name));
+  return names;
 }
 
 RunRecorder::RunRecorder(const Scenario& sc)

@@ -1,10 +1,58 @@
 // The paper's tuning advice, checked on a scenario that is otherwise valid.
 #include "scenario_schema.hpp"
 
+#include <ntrailer/path/path_follower.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace ntrailer::detail {
+namespace {
+
+// The reference's speed ||p_r'|| over [0, duration]: its least value, where, and its peak.
+struct SpeedRange {
+  double min{0}, max{0}, at{0};
+};
+
+struct SpeedOf {
+  double duration;
+  long samples;
+
+  std::optional<SpeedRange> operator()(const SetPoint<double>&) const { return std::nullopt; }
+  std::optional<SpeedRange> operator()(const PathTrajectory<double>&) const { return std::nullopt; }
+  std::optional<SpeedRange> operator()(const EllipseTrajectory<double>& e) const {
+    // ||p'|| = |omega| sqrt(ax^2 sin^2 + ay^2 cos^2): between |omega| min(ax, ay) and max.
+    return SpeedRange{std::abs(e.omega) * std::min(e.ax, e.ay),
+                      std::abs(e.omega) * std::max(e.ax, e.ay), 0};
+  }
+  std::optional<SpeedRange> operator()(const LineTrajectory<double>& l) const {
+    return SpeedRange{std::abs(l.speed), std::abs(l.speed), 0};
+  }
+  std::optional<SpeedRange> operator()(const CircleTrajectory<double>& c) const {
+    const double speed = std::abs(c.omega) * c.radius;
+    return SpeedRange{speed, speed, 0};
+  }
+  template <typename Curve>
+  std::optional<SpeedRange> operator()(const Curve& curve) const {
+    SpeedRange r{HUGE_VAL, 0, 0};
+    for (long k = 0; k < samples; ++k) {
+      const double t = duration * double(k) / double(samples - 1);
+      const double speed = curve.evaluate(t).velocity.norm();
+      if (speed < r.min) r.min = speed, r.at = t;
+      r.max = std::max(r.max, speed);
+    }
+    return r;
+  }
+};
+
+std::optional<SpeedRange> reference_speed_range(const Scenario& sc) {
+  if (sc.controller.vfo.task != Task::tracking || sc.path) return std::nullopt;
+  const long samples = std::min<long>(4096, std::max<long>(2, sc.simulation.periods() + 1));
+  return std::visit(SpeedOf{sc.simulation.duration, samples}, sc.reference);
+}
+
+}  // namespace
 
 // Never an error: a user may have reasons (folding admissible, footnote 3; a deliberate model
 // mismatch).
@@ -27,19 +75,36 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
   // sigma = -sgn(L_hi) to avoid folding.
   int positive = 0, negative = 0;
   for (const TrailerParams<double>& t : sc.trailers) (t.hitch_offset > 0 ? positive : negative)++;
+  const auto against_eq36 = [&](double sigma) {
+    const double wanted = positive > 0 ? -1 : 1;
+    return std::string(sigma > 0 ? "forward" : "backward") + " with " +
+           (positive > 0 ? "positive" : "negative") +
+           " hitch offsets; Eq. 36 asks sigma = " + num(wanted) +
+           " (-sgn(L_h)), otherwise the vehicle may fold";
+  };
   if (positive > 0 && negative > 0) {
     w.push_back("vehicle.trailers: hitch offsets of both signs (" + std::to_string(positive) +
                 " positive, " + std::to_string(negative) +
                 " negative): heterogeneous hitching, no sigma satisfies Eq. 36 for every joint and "
                 "the vehicle may fold (Remark 3)");
-  } else {
-    const double wanted = positive > 0 ? -1 : 1;
-    if (v.sigma != wanted)
-      w.push_back(std::string("controller.sigma: ") + num(v.sigma) + " drives " +
-                  (v.sigma > 0 ? "forward" : "backward") + " with " +
-                  (positive > 0 ? "positive" : "negative") +
-                  " hitch offsets; Eq. 36 asks sigma = " + num(wanted) +
-                  " (-sgn(L_h)), otherwise the vehicle may fold");
+  } else if (sc.path) {
+    // A path has segments of both strategies; the follower guides the tractor on the pulling
+    // ones (PathFollower, Guidance): only a pulling segment left to the cascade runs against
+    // Eq. 36.
+    const Vehicle<double> model = sc.controller_model();
+    const std::vector<PathSegment<double>>& segments = sc.path->plan.segments;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const PathSegment<double>& seg = segments[k];
+      const bool pulling = seg.sigma * (positive > 0 ? 1 : -1) > 0;
+      if (pulling && segment_guidance(seg.sigma, model, sc.path->follower.tractor_guidance) ==
+                         Guidance::last_trailer)
+        w.push_back("reference.path: segment " + std::to_string(k) + " (waypoints " +
+                    std::to_string(seg.first_waypoint) + " to " +
+                    std::to_string(seg.last_waypoint) +
+                    ") is guided by the last trailer and drives " + against_eq36(seg.sigma));
+    }
+  } else if (v.sigma != (positive > 0 ? -1 : 1)) {
+    w.push_back("controller.sigma: " + num(v.sigma) + " drives " + against_eq36(v.sigma));
   }
 
   // The controller's model against the vehicle: a different sign inverts that joint's inner loop.
@@ -50,39 +115,19 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
                   std::to_string(i) + "].hitch_offset = " + num(sc.trailers[i].hitch_offset) +
                   "; the inner loop (Eq. 20) then turns that joint the wrong way");
 
-  // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The minimum speed is
-  // exact for an ellipse and sampled over the run for every other kind.
-  if (v.task == Task::tracking && !sc.path) {
-    double min_speed = 0, max_speed = 0, at = 0;
-    if (const auto* e = std::get_if<EllipseTrajectory<double>>(&sc.reference)) {
-      min_speed = std::abs(e->omega) * std::min(e->ax, e->ay);
-      max_speed = std::abs(e->omega) * std::max(e->ax, e->ay);
-    } else if (!std::holds_alternative<SetPoint<double>>(sc.reference)) {
-      const double T = sc.simulation.duration;
-      const long samples = std::min<long>(4096, std::max<long>(2, sc.simulation.periods() + 1));
-      min_speed = HUGE_VAL;
-      for (long k = 0; k < samples; ++k) {
-        const double t = T * double(k) / double(samples - 1);
-        const double speed = std::visit(
-            [t](const auto& r) {
-              if constexpr (std::is_same_v<std::decay_t<decltype(r)>, SetPoint<double>>)
-                return 0.0;
-              else
-                return double(r.evaluate(t).velocity.norm());
-            },
-            sc.reference);
-        if (speed < min_speed) min_speed = speed, at = t;
-        max_speed = std::max(max_speed, speed);
-      }
-    }
+  // Eq. 34: for tracking, 0 < epsilon < inf_t |v_Nr(t)|; A2: v_Nr(t) != 0. The speed range is
+  // exact for the ellipse, line and circle, and sampled over the run for the kinds whose speed
+  // varies without a closed form (Lissajous, unicycle-driven, sampled). A path's segments stop
+  // at their cusps by design (the set-point task takes over there): no check.
+  if (const std::optional<SpeedRange> r = reference_speed_range(sc)) {
     // A2 (v_Nr != 0) as far as sampling can tell: a speed dip below 1e-3 of the peak.
-    if (min_speed <= 1e-3 * max_speed)
-      w.push_back("reference.trajectory: its speed falls to " + num(min_speed) +
-                  " m/s at t = " + num(at) + " s (peak " + num(max_speed) +
+    if (r->min <= 1e-3 * r->max)
+      w.push_back("reference.trajectory: its speed falls to " + num(r->min) +
+                  " m/s at t = " + num(r->at) + " s (peak " + num(r->max) +
                   " m/s); A2 asks v_Nr != 0: theta_Nr turns abruptly where it nearly stops");
-    else if (v.epsilon >= min_speed)
+    else if (v.epsilon >= r->min)
       w.push_back("controller.epsilon: " + num(v.epsilon) +
-                  " is not below the reference's minimum speed " + num(min_speed) +
+                  " is not below the reference's minimum speed " + num(r->min) +
                   " m/s (Eq. 34); theta_a freezes on the reference and tracking may stall");
   }
 

@@ -150,9 +150,7 @@ PathFollower::TractorReference PathFollower::tractor_reference(
   TractorReference tr;
   const Vehicle<double>& m = *model_;
   const int n = m.trailer_count();
-  bool pulling = params_.tractor_guidance;
-  for (int i = 0; i < n; ++i) pulling = pulling && seg.sigma * m.hitch_offsets()[i] > 0;
-  if (!pulling) return tr;
+  if (segment_guidance(seg.sigma, m, params_.tractor_guidance) != Guidance::tractor) return tr;
   tr.guidance = Guidance::tractor;
   tr.sigma = seg.sigma;
   const PathTrajectory<double>& traj = seg.trajectory;

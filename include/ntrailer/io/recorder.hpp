@@ -17,8 +17,24 @@
 
 namespace ntrailer {
 
-/// The columns of a run's trajectory, in order, for N trailers and the ingredients on: the core
-/// columns, then the testbed's, the path's and k_g (TrajectoryTable).
+/// One column of trajectory.csv: its name, unit and meaning (summary.json's `columns` table).
+struct ColumnInfo {
+  std::string name;
+  /// SI unit ("rad", "m", "rad/s", "m/s", "s"); "1" for a dimensionless number, a 0/1 flag or an
+  /// index; "" for a text column (status, mode).
+  std::string unit;
+  std::string meaning;  ///< one line, citing the paper's equation where there is one
+};
+
+/// Every column of trajectory.csv, in the file's order, for N trailers and the ingredients on:
+/// the core columns, then the testbed's, the path's, k_g, then `status` and, with joint limits,
+/// `mode`. Each column is described here once; trajectory_columns and summary.json's `columns`
+/// come from it.
+std::vector<ColumnInfo> trajectory_column_info(int trailers, bool testbed, bool path,
+                                               bool joint_limited);
+
+/// The numeric columns of a run's trajectory (TrajectoryTable::columns), in order: the names of
+/// trajectory_column_info without the text columns `status` and `mode`.
 std::vector<std::string> trajectory_columns(int trailers, bool testbed, bool path,
                                             bool joint_limited);
 

@@ -52,6 +52,17 @@ struct PathFollowerParams {
 /// Checks the gains for both tasks, sigma, the limits and the timeout.
 CheckResult check_path_follower(const PathFollowerParams& p) noexcept;
 
+/// The guidance of a segment of strategy sigma for the controller's model: the tractor's when
+/// tractor guidance is on and the segment pulls (sigma L_hi > 0 for every i, against Eq. 36),
+/// else the last trailer's. noexcept, no allocation.
+inline Guidance segment_guidance(double sigma, const Vehicle<double>& model,
+                                 bool tractor_guidance) noexcept {
+  bool pulling = tractor_guidance;
+  for (int i = 0; i < model.trailer_count(); ++i)
+    pulling = pulling && sigma * model.hitch_offsets()[i] > 0;
+  return pulling ? Guidance::tractor : Guidance::last_trailer;
+}
+
 /// What one step produced: the cascade's output and the phase it came from.
 struct PathStep {
   ControlOutput<double> control;      ///< command and diagnostics (zero command unless ok)

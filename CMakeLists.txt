@@ -92,6 +92,7 @@ add_library(ntrailer
   src/io/scenario_schema.cpp
   src/io/scenario_warnings.cpp
   src/io/yaml_reader.cpp
+  src/io/scenario_new.cpp
   src/io/scenario_write.cpp
   src/io/sweep.cpp
   src/testbed/testbed_instantiations.cpp

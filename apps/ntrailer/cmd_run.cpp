@@ -1,4 +1,4 @@
-// ntrailer simulate, scenarios, show, validate.
+// ntrailer simulate, scenarios, show, new, validate.
 #include "commands.hpp"
 
 #include <ntrailer/io/output.hpp>
@@ -6,6 +6,7 @@
 #include <ntrailer/io/run.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -119,6 +120,34 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
                      return kExitBadInput;
                    }
                    std::cout << b->yaml;
+                   return 0;
+                 }});
+
+  struct NewOptions {
+    std::string file, from;
+    bool force = false;
+  };
+  auto n = std::make_shared<NewOptions>();
+  CLI::App* create = app.add_subcommand(
+      "new", "Write a new scenario file from a built-in one, named after the file");
+  create->add_option("file", n->file, "Scenario file to write (its stem becomes the name)")
+      ->required();
+  create->add_option("--from", n->from, "Built-in scenario to start from")->required();
+  create->add_flag("-f,--force", n->force, "Overwrite an existing file");
+  out.push_back({create, [n] {
+                   const std::string name = std::filesystem::path(n->file).stem().string();
+                   if (name.empty())
+                     throw Error(ErrorKind::invalid_input, "file",
+                                 "must end in a file name, whose stem names the scenario",
+                                 "'" + n->file + "'");
+                   const std::string text = derived_scenario_yaml(n->from, name);
+                   std::error_code ec;
+                   if (!n->force && std::filesystem::exists(n->file, ec))
+                     throw Error(ErrorKind::refused, n->file + ": exists; --force overwrites it");
+                   parse_scenario(text, n->file, name);  // a copy that does not load is a bug
+                   write_file_atomically(n->file, text);
+                   std::cout << "wrote " << n->file << " (scenario " << name << ", from " << n->from
+                             << ")\n";
                    return 0;
                  }});
 

@@ -23,7 +23,7 @@ struct Command {
 
 // Each adds its subcommands, in the order `--help` lists them.
 void add_run_commands(CLI::App& app,
-                      std::vector<Command>& out);  // simulate, scenarios, show, validate
+                      std::vector<Command>& out);  // simulate, scenarios, show, new, validate
 void add_plot_commands(CLI::App& app, std::vector<Command>& out);   // plot
 void add_sweep_commands(CLI::App& app, std::vector<Command>& out);  // sweep
 

@@ -76,6 +76,31 @@ void check_run_dir(const std::string& run_dir) {
 
 std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,
                                       const PlotOptions& options) {
+  return plot_command(plotter, std::vector<std::string>{run_dir}, options);
+}
+
+std::vector<std::string> plot_command(const Plotter& plotter,
+                                      const std::vector<std::string>& run_dirs,
+                                      const PlotOptions& options) {
+  if (run_dirs.empty()) throw Error(ErrorKind::invalid_input, "run_dir: at least one is needed");
+  const bool overlay = run_dirs.size() > 1;
+  if (overlay && options.output.empty())
+    throw Error(ErrorKind::refused,
+                "-o/--output: required with more than one run directory (the overlay's figures "
+                "go there)");
+  if (overlay && !options.figures)
+    throw Error(ErrorKind::refused, "--no-figures: an overlay is figures only (no animation)");
+  if (!options.figures && !options.animation)
+    throw Error(ErrorKind::refused, "--no-figures and --no-animation: nothing left to render");
+  if (options.snapshots && !(*options.snapshots >= 0 && *options.snapshots <= kMaxPlotSnapshots))
+    throw Error(ErrorKind::invalid_input, "--snapshots",
+                "must be a whole number in [0, " + std::to_string(kMaxPlotSnapshots) + "]",
+                std::to_string(*options.snapshots));
+  if (options.dpi && !(*options.dpi >= kMinPlotDpi && *options.dpi <= kMaxPlotDpi))
+    throw Error(ErrorKind::invalid_input, "--dpi",
+                "must be a finite number in [" + format_number(kMinPlotDpi) + ", " +
+                    format_number(kMaxPlotDpi) + "]",
+                format_number(*options.dpi));
   const auto& known = plot_formats();
   std::string formats;
   for (const std::string& f : options.formats) {
@@ -85,16 +110,27 @@ std::vector<std::string> plot_command(const Plotter& plotter, const std::string&
   }
   if (formats.empty())
     throw Error(ErrorKind::invalid_input, "formats: must list at least one format");
-  std::vector<std::string> argv{plotter.python, "-m",       "ntrailer.plot",
-                                run_dir,        "--format", formats};
-  if (!options.animation) argv.emplace_back("--no-animation");
+  std::vector<std::string> argv{plotter.python, "-m", "ntrailer.plot"};
+  argv.insert(argv.end(), run_dirs.begin(), run_dirs.end());
+  argv.insert(argv.end(), {"--format", formats});
+  if (!options.output.empty()) argv.insert(argv.end(), {"--output", options.output});
+  if (options.snapshots)
+    argv.insert(argv.end(), {"--snapshots", std::to_string(*options.snapshots)});
+  if (options.dpi) argv.insert(argv.end(), {"--dpi", format_number(*options.dpi)});
+  if (!options.animation && !overlay) argv.emplace_back("--no-animation");
+  if (!options.figures) argv.emplace_back("--no-figures");
   if (options.quiet) argv.emplace_back("--quiet");
   return argv;
 }
 
 int render_run(const std::string& run_dir, const PlotOptions& options, const Plotter& plotter) {
-  check_run_dir(run_dir);
-  const std::vector<std::string> args = plot_command(plotter, run_dir, options);
+  return render_runs({run_dir}, options, plotter);
+}
+
+int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& options,
+                const Plotter& plotter) {
+  for (const std::string& d : run_dirs) check_run_dir(d);
+  const std::vector<std::string> args = plot_command(plotter, run_dirs, options);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);

@@ -6,6 +6,7 @@
 
 #include <ntrailer/core/error.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,12 +21,21 @@ class RunDirError : public Error {
       : Error(ErrorKind::refused, key_path, rule, got) {}
 };
 
-/// What to render.
+/// What to render (the options of `python -m ntrailer.plot`).
 struct PlotOptions {
   std::vector<std::string> formats{"png", "svg"};  ///< figure formats: png, svg, pdf
   bool animation{true};                            ///< also write animation.html
+  bool figures{true};                              ///< write the figures (false: animation only)
   bool quiet{false};                               ///< the renderer prints nothing on success
+  /// Where to write; empty: the run directory. Required for an overlay of several runs.
+  std::string output;
+  std::optional<int> snapshots;  ///< later instants on the task-space plot; unset: its default
+  std::optional<double> dpi;     ///< resolution of raster figures; unset: its default
 };
+
+/// Bounds of the renderer's numeric options (python/ntrailer/plot/options.py), checked by both.
+inline constexpr int kMaxPlotSnapshots = 100;
+inline constexpr double kMinPlotDpi = 10, kMaxPlotDpi = 1200;
 
 /// Where the renderer lives.
 struct Plotter {
@@ -48,11 +58,19 @@ void check_run_dir(const std::string& run_dir);
 /// (ErrorKind::invalid_input) for a format not in plot_formats().
 std::vector<std::string> plot_command(const Plotter& plotter, const std::string& run_dir,
                                       const PlotOptions& options);
+/// The same for one or several run directories; several make an overlay, which needs
+/// options.output (Error, ErrorKind::refused, otherwise) and writes no animation.
+std::vector<std::string> plot_command(const Plotter& plotter,
+                                      const std::vector<std::string>& run_dirs,
+                                      const PlotOptions& options);
 
 /// Checks the run directory (RunDirError), then runs the renderer with the package directory first
 /// on PYTHONPATH, waits for it and returns its exit status (its output goes to ours). Throws
 /// Error (ErrorKind::io) when the interpreter cannot be started.
 int render_run(const std::string& run_dir, const PlotOptions& options,
                const Plotter& plotter = default_plotter());
+/// The same for one or several run directories (an overlay, see plot_command), each checked.
+int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& options,
+                const Plotter& plotter = default_plotter());
 
 }  // namespace ntrailer

@@ -164,6 +164,13 @@ const std::vector<BuiltinScenario>& builtin_scenarios();
 /// The built-in scenario of that name, or nullptr.
 const BuiltinScenario* find_builtin_scenario(const std::string& name);
 
+/// A copy of a built-in scenario's file as the start of a new one (`ntrailer new FILE --from
+/// NAME`): the same text, comments included, with `name:` set to `name` and `description:` set
+/// to "derived from <built-in>: <its description>", under a first comment line that says so. The
+/// result parses to the built-in's scenario with only those two keys changed. Throws Error
+/// (invalid_input) for an unknown built-in (key path "--from") or an empty name.
+std::string derived_scenario_yaml(const std::string& builtin, const std::string& name);
+
 /// A built-in name ("e4") or else a file path.
 Scenario load_scenario(const std::string& name_or_path);
 

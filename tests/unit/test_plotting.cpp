@@ -66,6 +66,54 @@ TEST(PlotCommand, PassesFormatsAndFlags) {
                           "--quiet"));
 }
 
+TEST(PlotCommand, PassesTheRenderersOptionsAndSeveralRuns) {
+  PlotOptions o;
+  o.formats = {"png"};
+  o.output = "figs";
+  o.snapshots = 3;
+  o.dpi = 72.5;
+  // An overlay writes no animation: the renderer is not asked to skip what it never writes.
+  o.animation = false;
+  EXPECT_THAT(ntrailer::plot_command({"py", "d"}, std::vector<std::string>{"a", "b", "c"}, o),
+              ElementsAre("py", "-m", "ntrailer.plot", "a", "b", "c", "--format", "png", "--output",
+                          "figs", "--snapshots", "3", "--dpi", "72.5"));
+  o.figures = false;
+  o.animation = true;
+  EXPECT_THAT(ntrailer::plot_command({"py", "d"}, "r", o),
+              ElementsAre("py", "-m", "ntrailer.plot", "r", "--format", "png", "--output", "figs",
+                          "--snapshots", "3", "--dpi", "72.5", "--no-figures"));
+}
+
+TEST(PlotCommand, RefusesAnOverlayWithoutOutputAndOptionsOutOfRange) {
+  const auto message = [](const PlotOptions& o, std::vector<std::string> dirs) {
+    try {
+      ntrailer::plot_command({"py", "d"}, dirs, o);
+    } catch (const ntrailer::Error& e) {
+      return std::string(ntrailer::to_string(e.kind())) + ": " + e.what();
+    }
+    return std::string("no exception");
+  };
+  PlotOptions o;
+  EXPECT_EQ(message(o, {"a", "b"}),
+            "refused: -o/--output: required with more than one run directory (the overlay's "
+            "figures go there)");
+  o.output = "f";
+  o.figures = false;
+  EXPECT_EQ(message(o, {"a", "b"}),
+            "refused: --no-figures: an overlay is figures only (no animation)");
+  o.animation = false;
+  EXPECT_EQ(message(o, {"a"}), "refused: --no-figures and --no-animation: nothing left to render");
+  o = PlotOptions{};
+  o.dpi = 1e4;
+  EXPECT_EQ(message(o, {"a"}),
+            "invalid_input: --dpi: must be a finite number in [10, 1200] (got 10000)");
+  o = PlotOptions{};
+  o.snapshots = -1;
+  EXPECT_EQ(message(o, {"a"}),
+            "invalid_input: --snapshots: must be a whole number in [0, 100] (got -1)");
+  EXPECT_EQ(message(PlotOptions{}, {}), "invalid_input: run_dir: at least one is needed");
+}
+
 TEST(PlotCommand, RejectsUnknownAndEmptyFormats) {
   PlotOptions o;
   o.formats = {"png", "gif"};

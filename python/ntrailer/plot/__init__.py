@@ -9,14 +9,18 @@ summary.json), with matplotlib; nothing compiled is imported.
     write_animation(run, "out/e4")
 """
 
-from .run_data import Run, RunDirError, load_run
+from .run_data import Run, RunDirError, as_run, load_run, run_from_result
 
-__all__ = ["Run", "RunDirError", "load_run", "render_figures", "task_space_figure",
+__all__ = ["Run", "RunDirError", "as_run", "load_run", "run_from_result", "render_figures",
+           "task_space_figure", "overlay_figures",
            "time_plots_figure", "write_animation", "animation_html"]
 
 
 def __getattr__(name):
     # matplotlib is imported on first use only, so that reading a run stays light
+    if name == "overlay_figures":
+        from . import overlay
+        return overlay.overlay_figures
     if name in ("render_figures", "task_space_figure", "time_plots_figure"):
         from . import figures
         return getattr(figures, name)

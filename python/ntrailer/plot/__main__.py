@@ -1,6 +1,9 @@
 """python -m ntrailer.plot RUN_DIR [--no-animation | --no-figures] [--format png,svg] [-o OUT_DIR]
+python -m ntrailer.plot RUN_DIR1 RUN_DIR2 ... -o OUT_DIR [--format png,svg]
 
-Renders a run directory's figures (task_space.*, time_plots.*) and animation.html.
+Renders a run directory's figures (task_space.*, time_plots.*) and animation.html; given several
+run directories, their overlay figures (overlay_task_space.*, overlay_time_plots.*) into OUT_DIR,
+each run labelled by its name.
 Exit codes: 0 done; 2 bad input: the run directory lacks its files or holds files the plots cannot
 use (binary, truncated, NaN, broken JSON...), or bad usage; 1 the output cannot be written. Every
 error is one line on stderr, "error: <file>: <reason>".
@@ -71,8 +74,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = _OneLineParser(
         prog="python -m ntrailer.plot",
         description="Figures and an offline HTML animation of an ntrailer run directory.")
-    ap.add_argument("run_dir", help="directory holding trajectory.csv and summary.json")
-    ap.add_argument("-o", "--output", help="where to write (default: the run directory)")
+    ap.add_argument("run_dir", nargs="+",
+                    help="directory holding trajectory.csv and summary.json; several: overlay")
+    ap.add_argument("-o", "--output",
+                    help="where to write (default: the run directory; required for an overlay)")
     ap.add_argument("--format", type=_formats, default=["png", "svg"],
                     help="figure formats, comma-separated (default png,svg)")
     ap.add_argument("--no-animation", action="store_true", help="skip animation.html")
@@ -89,14 +94,34 @@ def main(argv: list[str] | None = None) -> int:
 
     from .run_data import load_run, quote  # after parsing: --help stays fast
 
+    overlay = len(args.run_dir) > 1
+    if overlay and not args.output:
+        print("error: -o/--output: required with more than one run directory (the overlay's "
+              "figures go there)", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if overlay and args.no_figures:
+        print("error: --no-figures: an overlay is figures only (no animation)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     try:
-        run = load_run(args.run_dir)
+        runs = [load_run(d) for d in args.run_dir]
+        if overlay:
+            from .overlay import check_overlay
+
+            check_overlay(runs)
     except RunDirError as e:
         print(f"error: {quote(e, 2000)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    args.run_dir = args.run_dir[0] if not overlay else ", ".join(args.run_dir)
     out = args.output or args.run_dir
+    if overlay:
+        args.no_animation = True
     try:
-        paths = render(run, out, args)
+        if overlay:
+            from .overlay import overlay_figures
+
+            paths = overlay_figures(runs, out, args.format, args.dpi)
+        else:
+            paths = render(runs[0], out, args)
     except OSError as e:  # the output cannot be written: I/O, not bad input
         where = e.filename if e.filename is not None else out
         print(f"error: {quote(where, 240)}: cannot be written: {quote(e.strerror or e, 200)}",

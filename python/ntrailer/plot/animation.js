@@ -626,9 +626,8 @@
   // ---- header and legend ----------------------------------------------------------------------
   $("title").textContent = `${info.name}: ${info.description}`;
   const facts = [
-    info.task === "tracking" ? "trajectory tracking" : "set-point",
+    info.task_label,
     `${N} trailer${N === 1 ? "" : "s"}`,
-    info.sigma < 0 ? "backward" : "forward",
     `${info.duration.toFixed(1)} s`,
     info.converged ? `converged at ${Number(info.convergence_time).toFixed(2)} s` : "not converged",
     `${info.tractor_reversals} tractor reversal${info.tractor_reversals === 1 ? "" : "s"}`,

@@ -22,7 +22,7 @@ import numpy as np
 from .figures import (FINAL_COLOR, INITIAL_COLOR, LIMIT_COLOR, PATH_COLOR, REFERENCE_COLOR,
                       TRACTOR_PATH_COLOR, dock_mark, reversal_rows)
 from .geometry import segment_templates, vehicle_extent
-from .run_data import Run, printable
+from .run_data import Run, as_run, printable
 
 ANIMATION_FILE = "animation.html"
 #: Numbers of vehicle postures the file may carry in total (frames x 3 (N + 1)).
@@ -148,6 +148,7 @@ def animation_data(run: Run, max_frames: int | None = None) -> dict:
         "name": run.name,
         "description": s.get("description", ""),
         "task": s.get("task"),
+        "task_label": run.task_label,
         "sigma": run.sigma,
         "trailers": run.n,
         "duration": float(t[-1]),
@@ -203,7 +204,8 @@ def script_safe_json(value) -> str:
 
 
 def animation_html(run: Run, max_frames: int | None = None) -> str:
-    """The page as text."""
+    """The page as text. `run`: a Run, a run directory or a SimulationResult."""
+    run = as_run(run)
     data = script_safe_json(animation_data(run, max_frames))
     title = html.escape(printable(f"ntrailer: {run.name}"))
     parts = {"TITLE": title, "STYLE": _asset("animation.css"), "DATA": data,
@@ -214,7 +216,9 @@ def animation_html(run: Run, max_frames: int | None = None) -> str:
 
 
 def write_animation(run: Run, out_dir: str, max_frames: int | None = None) -> str:
-    """Writes out_dir/animation.html; returns its path."""
+    """Writes out_dir/animation.html; returns its path. `run`: a Run, a run directory or a
+    SimulationResult."""
+    run = as_run(run)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, ANIMATION_FILE)
     text = animation_html(run, max_frames)

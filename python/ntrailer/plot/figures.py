@@ -24,7 +24,7 @@ from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 
 from .geometry import place, segment_templates, vehicle_extent  # noqa: E402
 from .options import DEFAULT_SNAPSHOTS, DPI, FORMATS  # noqa: E402,F401
-from .run_data import Run, printable  # noqa: E402
+from .run_data import Run, as_run, printable  # noqa: E402
 
 #: Colours as in the paper: initial configuration magenta, reference green, guidance path blue.
 INITIAL_COLOR = "#d400d4"
@@ -44,9 +44,11 @@ TIME_PLOTS = "time_plots"
 
 
 def _title(run: Run, width: int = 70) -> str:
-    """'name: description', wrapped to lines of at most `width` characters."""
+    """'name (what ran): description', wrapped to lines of at most `width` characters: the
+    run's own name, task and description as its summary.json has them."""
     desc = run.summary.get("description") or ""
-    text = textwrap.fill(f"{run.name}: {desc}" if desc else run.name, width)
+    head = f"{run.name} ({run.task_label})"
+    text = textwrap.fill(f"{head}: {desc}" if desc else head, width)
     # The run's own text, shown as it is: no control characters, and a '$' is a dollar sign,
     # never the start of mathtext (which would fail to parse or draw something else).
     return printable(text, keep="\n").replace("$", r"\$")
@@ -125,7 +127,9 @@ def snapshot_rows(run: Run, count: int = DEFAULT_SNAPSHOTS) -> list[int]:
 
 def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     """The X-Y plot: guidance path, tractor path, the reference (dock mark or dashed path), the
-    vehicle at q(0) in magenta and at later instants; equal axes in metres."""
+    vehicle at q(0) in magenta and at later instants; equal axes in metres. `run`: a Run, a run
+    directory or a SimulationResult."""
+    run = as_run(run)
     fig = plt.figure(figsize=TASK_SPACE_SIZE, dpi=DPI, layout="constrained")
     ax = fig.add_subplot(1, 1, 1, label="task_space")
     poses = run.postures()
@@ -270,7 +274,9 @@ def _pull_up_intervals(run: Run) -> list[tuple[float, float]]:
 
 
 def time_plots_figure(run: Run) -> Figure:
-    """Time plots in a two-column grid sharing the time axis (Figs. 9, 11, 12-13)."""
+    """Time plots in a two-column grid sharing the time axis (Figs. 9, 11, 12-13). `run`: a Run,
+    a run directory or a SimulationResult."""
+    run = as_run(run)
     t = run.t
     panels = ["errors", "joints", "omega_0", "v_0", "wheels",
               "error_norm" if not run.tracking else "position_error"]
@@ -392,7 +398,9 @@ def _metadata(fmt: str) -> dict:
 
 def render_figures(run: Run, out_dir: str, formats=("png", "svg"),
                    snapshots: int = DEFAULT_SNAPSHOTS, dpi: float = DPI) -> list[str]:
-    """Both figures of a run into out_dir; returns the paths written."""
+    """Both figures of a run (a Run, a run directory or a SimulationResult) into out_dir;
+    returns the paths written."""
+    run = as_run(run)
     os.makedirs(out_dir, exist_ok=True)
     paths = []
     for stem, make in ((TASK_SPACE, lambda: task_space_figure(run, snapshots)),

@@ -67,6 +67,23 @@ class Run:
     def sigma(self) -> float:
         return float(self.summary.get("sigma", 1.0))
 
+    @property
+    def task_label(self) -> str:
+        """What ran, in words: 'set-point, backward', 'trajectory tracking, forward' or, for a
+        path (whose segments change direction at each cusp), 'waypoint path, 1 cusp, starts
+        forward'."""
+        task = self.summary.get("task")
+        direction = "backward" if self.sigma < 0 else "forward"
+        if task == "path":
+            segments = self.summary.get("path", {}).get("segments")
+            if isinstance(segments, int) and not isinstance(segments, bool) and segments >= 1:
+                cusps = segments - 1
+                return f"waypoint path, {cusps} cusp{'' if cusps == 1 else 's'}, starts {direction}"
+            return f"waypoint path, starts {direction}"
+        if task == "tracking":
+            return f"trajectory tracking, {direction}"
+        return f"set-point, {direction}"
+
     def __len__(self) -> int:
         return self.data.shape[0]
 
@@ -291,7 +308,11 @@ def _vehicle(path: str, s: dict) -> tuple[float, float, list[Trailer]]:
 
 def _read_trajectory(path: str, n: int):
     """(columns, data, status, mode) of trajectory.csv, every cell checked."""
-    text = _text(path, read_bounded(path, MAX_TRAJECTORY_BYTES))
+    return _parse_trajectory(path, _text(path, read_bounded(path, MAX_TRAJECTORY_BYTES)), n)
+
+
+def _parse_trajectory(path: str, text: str, n: int):
+    """(columns, data, status, mode) of trajectory.csv's text; `path` names it in messages."""
     if not text.endswith("\n"):
         raise RunDirError(f"{path}: is truncated (its last line has no end)" if text
                           else f"{path}: is empty")
@@ -364,3 +385,31 @@ def load_run(directory: str) -> Run:
     columns, data, status, mode = _read_trajectory(csv_path, len(trailers))
     return Run(directory, summary, columns, data, status, wheel_radius, wheel_base, trailers,
                mode)
+
+
+def run_from_result(result, label: str | None = None) -> Run:
+    """A Run from an in-memory ntrailer.SimulationResult (what ntrailer.simulate returns): the
+    same table, status, mode and summary as the run directory it would write, without writing
+    one. `label` stands for the directory in messages (default: the run's name)."""
+    summary = result.summary
+    label = label or f"<{summary.get('name', 'run')}>"
+    _check_summary(label, summary)
+    wheel_radius, wheel_base, trailers = _vehicle(label, summary)
+    # The text the run directory would hold, read by the same checks: the same numbers (the
+    # CSV's numbers round-trip), statuses and guard modes as load_run gives for it.
+    columns, data, status, mode = _parse_trajectory(label, result.trajectory_csv(),
+                                                    len(trailers))
+    return Run(label, summary, columns, data, status, wheel_radius, wheel_base, trailers, mode)
+
+
+def as_run(source) -> Run:
+    """A Run from whatever the plotting functions are given: a Run, a run directory (str or
+    os.PathLike) or an in-memory SimulationResult."""
+    if isinstance(source, Run):
+        return source
+    if isinstance(source, (str, os.PathLike)):
+        return load_run(os.fspath(source))
+    if hasattr(source, "summary") and hasattr(source, "columns"):
+        return run_from_result(source)
+    raise TypeError(f"cannot plot a {type(source).__name__}: give a run directory, a Run or a "
+                    "SimulationResult")

@@ -80,6 +80,7 @@ NOT_BOUND = {
     "LoopStep": "SimulationResult.trajectory",
     "RunStep": "SimulationResult.trajectory",
     "PathReport": "SimulationResult.trajectory (the path columns)",
+    "ColumnInfo": "SimulationResult.summary['columns']",
     "RunRecorder": "SimulationResult (what the recorder produces)",
     # the reference as the scenario gives it: Scenario.to_dict()['reference']
     "UnicycleSpec": "Scenario.to_dict()['reference']['trajectory']",

@@ -169,10 +169,16 @@ endif()
 install(DIRECTORY include/ntrailer DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/ntrailer/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ntrailer)
-install(TARGETS ntrailer ntrailer_core EXPORT ntrailerTargets
+# Two components: `core` (ntrailer::core, header-only, Eigen only) and `library`
+# (ntrailer::ntrailer, also yaml-cpp, nlohmann_json, Threads); find_package(ntrailer) finds both,
+# find_package(ntrailer COMPONENTS core) looks for Eigen alone.
+install(TARGETS ntrailer_core EXPORT ntrailerCoreTargets)
+install(TARGETS ntrailer EXPORT ntrailerTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT ntrailerCoreTargets NAMESPACE ntrailer::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(EXPORT ntrailerTargets NAMESPACE ntrailer::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 configure_package_config_file(cmake/ntrailerConfig.cmake.in

@@ -4,7 +4,9 @@
     V/bin/pip install --no-build-isolation --no-index .
 
 The version is the one of `project(VERSION ...)` in CMakeLists.txt. Metadata is in
-pyproject.toml; this file adds the version and the CMake-driven extension.
+pyproject.toml; this file adds the version and the CMake-driven extension, and ships the
+command-line tool inside the package (ntrailer/_bin/ntrailer) for the `ntrailer` console
+script.
 """
 import os
 import re
@@ -44,7 +46,7 @@ class CMakeBuild(build_ext):
             "-DCMAKE_BUILD_TYPE=Release",
             f"-DPython_EXECUTABLE={sys.executable}",
             "-DNTRAILER_BUILD_PYTHON=ON",
-            "-DNTRAILER_BUILD_APPS=OFF",
+            "-DNTRAILER_BUILD_APPS=ON",
             "-DNTRAILER_BUILD_TESTS=OFF",
             "-DNTRAILER_BUILD_EXAMPLES=OFF",
             "-DNTRAILER_BUILD_BENCHMARKS=OFF",
@@ -54,12 +56,16 @@ class CMakeBuild(build_ext):
         subprocess.run(configure, check=True)
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
         subprocess.run(["cmake", "--build", str(build_dir), "--target", "_ntrailer",
-                        "--parallel", jobs], check=True)
+                        "ntrailer_cli", "--parallel", jobs], check=True)
         suffix = sysconfig.get_config_var("EXT_SUFFIX")
         built = build_dir / "python" / "ntrailer" / f"_ntrailer{suffix}"
         target = Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(built, target)
+        # The command-line tool, run by the `ntrailer` console script (ntrailer/_cli.py).
+        tool = target.parent / "_bin" / "ntrailer"
+        tool.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(build_dir / "bin" / "ntrailer", tool)
 
 
 setup(

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Python package with pip into a fresh virtual environment, offline, as the README
-# says, and checks that the installed module runs E4 with the CLI-identical summary.
+# says, and checks that the installed module runs E4 with the CLI-identical summary and that the
+# `ntrailer` console command is the CLI (simulate, and plot with the venv's interpreter).
 #
 #   scripts/test-pip-install.sh [WORKDIR]    # default: a temporary directory, removed after
 #
@@ -37,3 +38,12 @@ assert run.summary["converged"] and run.summary["rms_position_error"] < 1e-3
 print(f"pip install: ntrailer {ntrailer.__version__} from {package}; E4 RMS "
       f"{run.summary['rms_position_error'] * 1e3:.3f} mm")
 PY
+
+# The console command: the same CLI, its version, a run and its figures.
+tool="$work/venv/bin/ntrailer"
+version="$("$work/venv/bin/python" -c 'import ntrailer; print(ntrailer.__version__)')"
+[ "$("$tool" --version)" = "$version" ] || { echo "ntrailer --version: not $version" >&2; exit 1; }
+"$tool" simulate e2a -o "$work/run" -q
+"$tool" plot "$work/run" --format png --no-animation --dpi 40 -q
+ls "$work/run/task_space.png" "$work/run/time_plots.png" >/dev/null
+echo "pip install: the ntrailer command runs ntrailer $version (simulate, plot)"

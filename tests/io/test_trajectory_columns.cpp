@@ -32,7 +32,8 @@ struct Case {
 };
 
 // One scenario per kind of run: set-point, tracking, testbed (set-point and tracking), path,
-// path on the testbed inside the joint guard, joint-limited. Each is cut to 0.5 s: the header does not depend on length.
+// path on the testbed inside the joint guard, joint-limited. Each is cut to 0.5 s: the header does
+// not depend on length.
 const Case kCases[] = {
     {"e2a.yaml", false, false, false},
     {"e4.yaml", false, false, false},

@@ -28,6 +28,7 @@ nav:
       - Scenario files: scenarios.md
       - Outputs: outputs.md
       - Figures and animation: figures.md
+      - Plot options and overlays: plots.md
   - Using the library:
       - The C++ library: library.md
       - Python: python.md

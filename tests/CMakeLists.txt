@@ -195,6 +195,9 @@ add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_te
 ntrailer_add_gtest(test_findings testbed/test_findings.cpp)
 ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_path unit/test_path.cpp)
+# What a ROS 2 / Nav2 adapter needs from the library (integrations/ros2/, docs/ros2.md).
+ntrailer_add_gtest(test_path_adapter path/test_plan_update.cpp path/test_plan_frames.cpp
+                   path/test_goal_check.cpp)
 ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_controller_interface unit/test_controller_interface.cpp
                    unit/allocation_counter.cpp)

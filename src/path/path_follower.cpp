@@ -9,6 +9,11 @@ namespace {
 constexpr int kBackward = 0, kForward = 1;
 // Grid step of the tractor reference on pulling segments [s] (beta_r integrated by RK4 on it).
 constexpr double kGuidanceStep = 0.02;
+// update_plan: projections nearer by less than this [m] are a tie (the first candidate wins).
+constexpr double kProjectionTie = 1e-9;
+// update_plan: a new profile slower than the current reference speed by more than this share
+// counts as a restart from rest (the same profile again agrees to rounding).
+constexpr double kSpeedMatch = 1e-6;
 int direction_index(double sigma) {
   return sigma > 0 ? kForward : kBackward;
 }
@@ -340,16 +345,106 @@ void PathFollower::cleanup() {
   restart();
 }
 
-void PathFollower::set_plan(const Plan& plan) {
-  require_configured("set_plan");
+PathLimits<double> PathFollower::plan_limits() const {
   PathLimits<double> limits = params_.limits;
   limits.max_speed *= speed_fraction_;
   limits.min_speed = std::min(limits.min_speed, limits.max_speed);
-  set_plan(build_path(plan, params_.first_sigma, limits, *model_));
+  return limits;
+}
+
+void PathFollower::set_plan(const Plan& plan) {
+  require_configured("set_plan");
+  set_plan(build_path(plan, params_.first_sigma, plan_limits(), *model_));
 }
 
 void PathFollower::set_plan(PathPlan<double> plan) {
   require_configured("set_plan");
+  adopt(std::move(plan));
+  restart();
+}
+
+PlanUpdate PathFollower::update_plan(const Plan& waypoints) {
+  require_configured("update_plan");
+  PlanUpdate r;
+  if (!has_plan_ || !started_ || phase_ == FollowerMode::goal_reached) {
+    set_plan(waypoints);
+    return r;
+  }
+  const double sigma_now = plan_.segments[std::size_t(segment_)].sigma;
+  const bool settling = phase_ == FollowerMode::settling;
+  const Vec2<double> here{last_reference_.posture.x, last_reference_.posture.y};
+  const PathLimits<double> limits = plan_limits();
+  // Candidates: the plan read with the configured first sigma (the same plan again) and with the
+  // current one (a plan from where the vehicle is), once when they agree. On a tie the first is
+  // kept.
+  std::optional<PathPlan<double>> best_plan;
+  double best_first = 0;
+  int best_segment = -1;
+  PathProjection<double> best;
+  std::optional<PathError> error;
+  for (const double first : {params_.first_sigma, sigma_now}) {
+    std::optional<PathPlan<double>> candidate;
+    try {
+      candidate = build_path(waypoints, first, limits, *model_);
+    } catch (const PathError& e) {
+      if (!error) error = e;
+      continue;
+    }
+    bool better = false;
+    for (std::size_t k = 0; k < candidate->segments.size(); ++k) {
+      if (candidate->segments[k].sigma != sigma_now) continue;
+      const PathProjection<double> p = project_onto_segment(candidate->segments[k], here);
+      if (p.distance < best.distance - kProjectionTie)
+        best = p, best_segment = int(k), better = true;
+    }
+    if (better) best_plan = std::move(candidate), best_first = first;
+    if (first == sigma_now) break;
+  }
+  if (!best_plan) {
+    if (error) throw *error;
+    set_plan(waypoints);  // nothing runs in the current direction: a new start
+    return r;
+  }
+  const PathTrajectory<double>* traj = &best_plan->segments[std::size_t(best_segment)].trajectory;
+  double tau = time_at_parameter(*traj, best.u);
+  const bool at_end = !(tau < traj->duration());
+  // A plan that starts where the vehicle is would start at min_speed: build it to start at the
+  // current reference speed instead.
+  const double v_now = std::abs(last_reference_.unicycle[1]);
+  if (!settling && best_segment == 0 && !best_plan->timed && !at_end) {
+    const double v_new = std::abs(traj->evaluate(tau).velocity.norm());
+    if (v_new < v_now * (1 - kSpeedMatch)) {
+      best_plan = build_path(waypoints, best_first, limits, *model_, v_now);
+      traj = &best_plan->segments[0].trajectory;
+      tau = time_at_parameter(*traj, best.u);  // the geometry does not depend on the profile
+      r.start_speed = v_now;
+    }
+  }
+  adopt(std::move(*best_plan));
+  r.kept_progress = true;
+  r.segment = best_segment;
+  r.offset = best.distance;
+  segment_ = best_segment;
+  const int d = direction_index(sigma_now);
+  TractorReference& tr = tractor_refs_[std::size_t(segment_)];
+  if (settling && at_end) {
+    r.settling = true;
+    r.segment_time = last_time_ - phase_start_;
+    return r;  // phase_ and phase_start_ unchanged: the time held so far counts
+  }
+  if (settling) {
+    tracker_[d]->reset();
+    tractor_memory_ = VfoMemory<double>{};
+  }
+  phase_ = FollowerMode::tracking;
+  phase_start_ = last_time_ - tau;
+  r.segment_time = tau;
+  if (!settling) samplers_[std::size_t(segment_)].continue_from(last_reference_.posture.theta);
+  if (tr.sampler && has_tractor_theta_ && !settling) tr.sampler->continue_from(last_tractor_theta_);
+  return r;
+}
+
+void PathFollower::adopt(PathPlan<double> plan) {
   std::vector<ReferenceSampler<double>> samplers;
   samplers.reserve(plan.segments.size());
   for (const PathSegment<double>& seg : plan.segments)
@@ -361,7 +456,6 @@ void PathFollower::set_plan(PathPlan<double> plan) {
   samplers_ = std::move(samplers);
   tractor_refs_ = std::move(tractor_refs);
   has_plan_ = !plan_.segments.empty();
-  restart();
 }
 
 void PathFollower::start(const Plan& plan) {
@@ -388,6 +482,8 @@ void PathFollower::restart() noexcept {
   last_distance_ = 0;
   last_position_error_ = 0;
   last_distance_to_goal_ = 0;
+  last_reference_ = ReferenceSample<double>{};
+  has_tractor_theta_ = false;
   for (auto& s : samplers_) s.reset();
   for (auto& tr : tractor_refs_)
     if (tr.sampler) tr.sampler->reset();
@@ -466,10 +562,13 @@ PathStep PathFollower::step(double t, const Posture<double>& q_N,
       const double tau = t - phase_start_;
       if (tau < seg.trajectory.duration()) {
         out.reference = samplers_[segment_].sample(tau);
-        if (tr.guidance == Guidance::tractor)
-          out.control =
-              guide_tractor(tr, tr.sampler->sample(tau), Task::tracking, out.reference, q_N, beta);
-        else
+        last_reference_ = out.reference;
+        if (tr.guidance == Guidance::tractor) {
+          const ReferenceSample<double> ref0 = tr.sampler->sample(tau);
+          last_tractor_theta_ = ref0.posture.theta;
+          has_tractor_theta_ = true;
+          out.control = guide_tractor(tr, ref0, Task::tracking, out.reference, q_N, beta);
+        } else
           out.control = tracker_[d]->step(out.reference, q_N, beta);
         out.mode = FollowerMode::tracking;
         out.segment_time = tau;
@@ -483,6 +582,7 @@ PathStep PathFollower::step(double t, const Posture<double>& q_N,
       tractor_memory_ = VfoMemory<double>{};
     }
     out.reference = ReferenceSample<double>::set_point(seg.end.theta, seg.end.x, seg.end.y);
+    last_reference_ = out.reference;
     if (tr.guidance == Guidance::tractor)
       out.control =
           guide_tractor(tr, ReferenceSample<double>::set_point(tr.end.theta, tr.end.x, tr.end.y),

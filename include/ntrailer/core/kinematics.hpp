@@ -242,6 +242,26 @@ void segment_poses(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>
   out[0] = SegmentPose<Scalar>{p, Vec2<Scalar>{p.x, p.y}};
 }
 
+/// The last trailer's posture q_N from the tractor's posture and the joint angles beta (dim N),
+/// the inverse of segment_poses: from the tractor back, theta_i = theta_(i-1) - beta_i (Eq. 6),
+/// H_i = P_(i-1) - L_hi g(theta_(i-1)), P_i = H_i - L_i g(theta_i) (Fig. 1). What a ROS adapter
+/// needs when only the tractor (base_link) is localised and the joints are measured. theta_N is
+/// continuous (not wrapped). noexcept, no allocation.
+template <typename Scalar, int N, typename Derived>
+Posture<Scalar> last_trailer_posture(const Vehicle<Scalar, N>& v, const Posture<Scalar>& tractor,
+                                     const Eigen::MatrixBase<Derived>& beta) noexcept {
+  using std::cos;
+  using std::sin;
+  Posture<Scalar> p = tractor;
+  for (int i = 1; i <= v.trailer_count(); ++i) {
+    const Scalar L = v.lengths()[i - 1], L_h = v.hitch_offsets()[i - 1];
+    const Scalar hx = p.x - L_h * cos(p.theta), hy = p.y - L_h * sin(p.theta);
+    const Scalar theta = p.theta - beta[i - 1];
+    p = Posture<Scalar>{theta, hx - L * cos(theta), hy - L * sin(theta)};
+  }
+  return p;
+}
+
 /// The vehicle in a steady turn, per unit path speed s' = 1 m/s of the last trailer.
 template <typename Scalar, int N>
 struct SteadyTurn {

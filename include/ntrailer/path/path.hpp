@@ -172,9 +172,13 @@ template <typename Scalar>
 /// with motion strategy first_sigma (-1 backward, +1 forward); each cusp flips it. Throws PathError
 /// on too few waypoints, non-finite values, duplicates, a theta against the direction of travel,
 /// mixed timing, a curvature the vehicle cannot follow, or limits that leave no admissible speed.
+/// start_speed: |v_N| [m/s] at the first segment's start when it is above min_speed (a plan
+/// handed over while the vehicle moves, PathFollower::update_plan), capped by the limits there;
+/// 0, the default, starts at min_speed. Ignored for a timed plan.
 template <typename Scalar, int N>
 PathPlan<Scalar> build_path(const std::vector<Waypoint<Scalar>>& waypoints, Scalar first_sigma,
-                            const PathLimits<Scalar>& limits, const Vehicle<Scalar, N>& model) {
+                            const PathLimits<Scalar>& limits, const Vehicle<Scalar, N>& model,
+                            Scalar start_speed = Scalar(0)) {
   using detail::path_fail;
   using detail::waypoint_path;
   using std::abs;
@@ -186,6 +190,8 @@ PathPlan<Scalar> build_path(const std::vector<Waypoint<Scalar>>& waypoints, Scal
     throw PathError(check_message(c, "limits."));
   if (!(first_sigma == Scalar(1) || first_sigma == Scalar(-1)))
     path_fail<Scalar>("sigma", "must be -1 (backward) or +1 (forward)", format_number(first_sigma));
+  if (!std::isfinite(double(start_speed)) || !(start_speed >= 0))
+    path_fail<Scalar>("start_speed", "must be a finite number >= 0", format_number(start_speed));
   const int n = int(waypoints.size());
   if (n < 2) path_fail<Scalar>("waypoints", "must list at least 2 waypoints", std::to_string(n));
 
@@ -363,7 +369,7 @@ PathPlan<Scalar> build_path(const std::vector<Waypoint<Scalar>>& waypoints, Scal
     if (!timed) {
       // Forward and backward passes of the acceleration limit, from min_speed to min_speed.
       std::vector<Scalar> v = vlim;
-      v[0] = std::min(v[0], limits.min_speed);
+      v[0] = std::min(v[0], k == 0 ? std::max(limits.min_speed, start_speed) : limits.min_speed);
       for (int j = 1; j <= cells; ++j)
         v[j] = std::min(v[j], sqrt(v[j - 1] * v[j - 1] +
                                    Scalar(2) * limits.max_acceleration * (sg[j] - sg[j - 1])));

@@ -21,6 +21,7 @@
 #include <ntrailer/core/vehicle.hpp>
 #include <ntrailer/path/controller_interface.hpp>
 #include <ntrailer/path/path.hpp>
+#include <ntrailer/path/plan_update.hpp>
 #include <ntrailer/reference/reference.hpp>
 
 #include <optional>
@@ -64,6 +65,16 @@ struct PathStep {
   Guidance guidance{Guidance::last_trailer};
 };
 
+/// What PathFollower::update_plan did with a new plan.
+struct PlanUpdate {
+  bool kept_progress{false};  ///< carried on where the tracked point meets the new plan
+  int segment{0};             ///< the new plan's segment the follower is on
+  double offset{0};           ///< distance from the tracked point to the new plan [m]
+  double segment_time{0};     ///< time on that segment's time law where the follower resumes [s]
+  bool settling{false};       ///< still holding the cusp's (or goal's) set-point
+  double start_speed{0};      ///< |v_N| the first segment was rebuilt to start at [m/s], 0 if not
+};
+
 class PathFollower final : public ControllerInterface {
  public:
   /// Unconfigured; configure() before use.
@@ -92,6 +103,20 @@ class PathFollower final : public ControllerInterface {
   PathStep step(double t, const Posture<double>& q_N,
                 const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
 
+  /// Hands over a new plan without restarting it (a planner's replan, e.g. Nav2's at about 1 Hz).
+  /// The point being tracked (the reference of the last step) is projected onto the segments of
+  /// the new plan that run in the current direction, the plan built with the configured first
+  /// sigma or with the current one, whichever fits nearer (a replan from the vehicle's place
+  /// starts in the current direction); the follower resumes on the nearest at the time its time
+  /// law reaches that point, so the speed profile goes on instead of starting again from
+  /// min_speed. A plan that starts where the vehicle is (its first segment) is built to start at
+  /// the current reference speed. Holding a cusp's set-point, it keeps holding it if the new plan
+  /// has its cusp there. Before the first step, after the goal, or when no segment of the new plan
+  /// runs in the current direction, it is set_plan(). The same plan handed over again changes the
+  /// commands only by rounding. Allocates; throws PathError (the old plan is kept) and
+  /// LifecycleError like set_plan.
+  PlanUpdate update_plan(const Plan& plan);
+
   /// Activates, sets the plan and returns; for callers that skip the life cycle (the simulator).
   void start(const Plan& plan);
   /// Installs an already built plan (e.g. from a scenario), same as set_plan otherwise.
@@ -119,6 +144,8 @@ class PathFollower final : public ControllerInterface {
                                       const Posture<double>& q_N,
                                       const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
   void require_configured(const char* call) const;
+  PathLimits<double> plan_limits() const;
+  void adopt(PathPlan<double> plan);
   void restart() noexcept;
   double completed_length() const noexcept;
 
@@ -145,6 +172,10 @@ class PathFollower final : public ControllerInterface {
   double last_distance_{0};
   double last_position_error_{0};
   double last_distance_to_goal_{0};
+  // The references of the last step, where update_plan() resumes.
+  ReferenceSample<double> last_reference_;
+  double last_tractor_theta_{0};
+  bool has_tractor_theta_{false};
 };
 
 }  // namespace ntrailer

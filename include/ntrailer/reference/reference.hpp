@@ -160,6 +160,12 @@ class ReferenceSampler {
   }
 
   void reset() noexcept { has_theta_ = false; }
+  /// Continues the heading's branch from theta [rad] (a plan handed over mid-run keeps theta_r
+  /// continuous instead of starting on atan2's principal branch).
+  void continue_from(Scalar theta) noexcept {
+    theta_ = theta;
+    has_theta_ = true;
+  }
   const Reference<Scalar>& reference() const noexcept { return reference_; }
   Scalar sigma() const noexcept { return sigma_; }
 

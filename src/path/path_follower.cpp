@@ -40,29 +40,11 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
 }
 
 const std::vector<std::string>& known_parameters() {
-  static const std::vector<std::string> names{"wheel_radius",
-                                              "wheel_base",
-                                              "max_wheel_speed",
-                                              "trailer_lengths",
-                                              "hitch_offsets",
-                                              "k_a",
-                                              "k_p",
-                                              "eta",
-                                              "epsilon",
-                                              "w",
-                                              "delta",
-                                              "sigma",
-                                              "settle_timeout",
-                                              "max_speed",
-                                              "min_speed",
-                                              "max_acceleration",
-                                              "max_lateral_acceleration",
-                                              "max_curvature",
-                                              "wheel_speed_fraction",
-                                              "max_joint_angle",
-                                              "cusp_angle",
-                                              "resolution",
-                                              "min_spacing"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ParameterName& p : path_follower_parameters()) out.emplace_back(p.name);
+    return out;
+  }();
   return names;
 }
 
@@ -106,6 +88,35 @@ class ParameterReader {
 };
 
 }  // namespace
+
+const std::vector<ParameterName>& path_follower_parameters() {
+  static const std::vector<ParameterName> names{
+      {"wheel_radius", false},
+      {"wheel_base", false},
+      {"max_wheel_speed", false},
+      {"trailer_lengths", true},
+      {"hitch_offsets", true},
+      {"k_a", false},
+      {"k_p", false},
+      {"eta", false},
+      {"epsilon", false},
+      {"w", false},
+      {"delta", false},
+      {"sigma", false},
+      {"settle_timeout", false},
+      {"max_speed", false},
+      {"min_speed", false},
+      {"max_acceleration", false},
+      {"max_lateral_acceleration", false},
+      {"max_curvature", false},
+      {"wheel_speed_fraction", false},
+      {"max_joint_angle", false},
+      {"cusp_angle", false},
+      {"resolution", false},
+      {"min_spacing", false},
+  };
+  return names;
+}
 
 CheckResult check_path_follower(const PathFollowerParams& p) noexcept {
   if (!(p.first_sigma == 1.0 || p.first_sigma == -1.0))

@@ -225,3 +225,92 @@ TEST(PlanUpdate, BeforeTheFirstStepAndOnABadPlan) {
 
 }  // namespace
 }  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// A Nav2-like dense plan: 1 m east at 1 cm (forward, heading 0), then straight back 0.5 m west
+// (a cusp at (1, 0)). Thinned at 0.1 m, neighbours kept lie at least 0.05 m apart and at most one
+// dense step (0.01 m) past 0.1 m, or 0.15 m + a step where one gave way to the cusp or goal.
+TEST(ThinPlan, KeepsEndsCuspsAndSpacing) {
+  Plan dense;
+  for (int i = 0; i <= 100; ++i) dense.push_back({0.01 * i, 0, {}, {}});
+  for (int i = 1; i <= 50; ++i) dense.push_back({1.0 - 0.01 * i, 0, {}, {}});
+  dense.front().theta = 0.0;
+  const Plan thin = thin_plan(dense, 0.1);
+  ASSERT_GE(thin.size(), 15u);
+  EXPECT_EQ(thin.front().theta, 0.0);
+  EXPECT_EQ(thin.back().x, dense.back().x);
+  bool has_cusp = false;
+  for (std::size_t i = 1; i < thin.size(); ++i) {
+    const double d = std::hypot(thin[i].x - thin[i - 1].x, thin[i].y - thin[i - 1].y);
+    EXPECT_GE(d, 0.05 - 1e-12) << "waypoint " << i;
+    EXPECT_LE(d, 0.15 + 0.01 + 1e-12) << "waypoint " << i;
+    has_cusp = has_cusp || (std::abs(thin[i].x - 1.0) < 1e-12 && thin[i].y == 0.0);
+  }
+  EXPECT_TRUE(has_cusp);
+  // build_path finds the same one cusp in the thinned plan.
+  const Vehicle<double> v{
+      {0.0293, 0.15, 6.0},
+      std::vector<TrailerParams<double>>(2, TrailerParams<double>{0.229, 0.048})};
+  PathLimits<double> l;
+  l.max_curvature = 5;
+  EXPECT_EQ(build_path(thin, 1.0, l, v).segments.size(), 2u);
+  try {
+    thin_plan(dense, 0.0);
+    FAIL() << "spacing 0";
+  } catch (const PathError& e) {
+    EXPECT_STREQ(e.what(), "plan_spacing: must be a finite number > 0 (got 0)");
+  }
+}
+
+// build_path's start speed: its rule, and a first segment that starts at it.
+TEST(ThinPlan, StartSpeedRuleAndEffect) {
+  const Vehicle<double> v{
+      {0.0293, 0.15, 6.0},
+      std::vector<TrailerParams<double>>(2, TrailerParams<double>{0.229, 0.048})};
+  const Plan p{{0, 0, 0.0, {}}, {-0.5, 0, {}, {}}, {-1.0, 0, 0.0, {}}};
+  try {
+    build_path(p, -1.0, PathLimits<double>{}, v, -1.0);
+    FAIL() << "start speed -1";
+  } catch (const PathError& e) {
+    EXPECT_STREQ(e.what(), "start_speed: must be a finite number >= 0 (got -1)");
+  }
+  const PathPlan<double> from_rest = build_path(p, -1.0, PathLimits<double>{}, v);
+  const PathPlan<double> moving = build_path(p, -1.0, PathLimits<double>{}, v, 0.07);
+  EXPECT_NEAR(from_rest.segments[0].trajectory.evaluate(0).velocity.norm(), 0.01, 1e-9);
+  EXPECT_NEAR(moving.segments[0].trajectory.evaluate(0).velocity.norm(), 0.07, 1e-9);
+  // Both end at min_speed: 1 m is long enough to brake from 0.07 at 0.05 m/s^2.
+  EXPECT_NEAR(moving.segments[0].trajectory.evaluate(moving.duration()).velocity.norm(), 0.01,
+              1e-9);
+}
+
+// Every parameter path_follower_parameters() lists is one configure() knows, with its type.
+TEST(ThinPlan, ParameterListIsWhatConfigureReads) {
+  const Parameters base{{"wheel_radius", 0.0293},
+                        {"wheel_base", 0.15},
+                        {"trailer_lengths", std::vector<double>{0.229}},
+                        {"hitch_offsets", std::vector<double>{0.048}},
+                        {"k_a", 2.0},
+                        {"k_p", 1.0}};
+  ASSERT_EQ(path_follower_parameters().size(), 23u);
+  for (const ParameterName& n : path_follower_parameters()) {
+    Parameters p = base;
+    if (!p.count(n.name)) {
+      if (n.list)
+        p[n.name] = std::vector<double>{1.0};
+      else
+        p[n.name] = std::string(n.name) == "sigma" ? 1.0 : 0.5;
+    }
+    PathFollower f;
+    try {
+      f.configure(p);
+    } catch (const ConfigurationError& e) {
+      EXPECT_EQ(std::string(e.what()).find("not a known parameter"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("must be a"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ntrailer

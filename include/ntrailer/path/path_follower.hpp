@@ -65,6 +65,17 @@ struct PathStep {
   Guidance guidance{Guidance::last_trailer};
 };
 
+/// A parameter configure() reads: its name (as a node declares it, without the plugin's prefix)
+/// and its type, a list of numbers (ROS 2's double[]) or a number (double).
+struct ParameterName {
+  const char* name;
+  bool list;
+};
+
+/// Every parameter PathFollower::configure reads, in the order of the docs (docs/ros2.md); an
+/// adapter declares these and passes on the ones that are set.
+const std::vector<ParameterName>& path_follower_parameters();
+
 /// What PathFollower::update_plan did with a new plan.
 struct PlanUpdate {
   bool kept_progress{false};  ///< carried on where the tracked point meets the new plan

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ntrailer {
 
@@ -74,6 +75,44 @@ Scalar time_at_parameter(const PathTrajectory<Scalar>& tr, Scalar u) noexcept {
     (tr.time_law().evaluate(mid).value < u ? lo : hi) = mid;
   }
   return (lo + hi) / 2;
+}
+
+/// A planner's dense plan (Nav2's: a pose every costmap cell) thinned for build_path, whose
+/// spline through every cell would follow the grid's staircase: keeps the first and the last
+/// waypoint, every cusp (the chord turns by more than cusp_angle between a waypoint's neighbours,
+/// as build_path finds them), and otherwise a waypoint once it lies at least `spacing` [m] from
+/// the last one kept; one kept closer than spacing / 2 before a cusp or the last waypoint gives
+/// way to it. Throws PathError for a spacing that is not a finite number > 0.
+template <typename Scalar>
+std::vector<Waypoint<Scalar>> thin_plan(const std::vector<Waypoint<Scalar>>& plan, Scalar spacing,
+                                        Scalar cusp_angle = Constants<Scalar>::pi() / 2) {
+  if (!std::isfinite(double(spacing)) || !(spacing > 0))
+    throw PathError("plan_spacing", "must be a finite number > 0", format_number(spacing));
+  const std::size_t n = plan.size();
+  if (n <= 2) return plan;
+  auto gap = [](const Waypoint<Scalar>& a, const Waypoint<Scalar>& b) {
+    return std::hypot(b.x - a.x, b.y - a.y);
+  };
+  const Scalar cos_cusp = std::cos(cusp_angle);
+  std::vector<Waypoint<Scalar>> out{plan.front()};
+  bool back_is_fixed = true;  // the first waypoint or a cusp: never given way
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Vec2<Scalar> a{plan[i].x - plan[i - 1].x, plan[i].y - plan[i - 1].y};
+    const Vec2<Scalar> b{plan[i + 1].x - plan[i].x, plan[i + 1].y - plan[i].y};
+    const bool cusp = a.norm() > 0 && b.norm() > 0 && a.dot(b) < cos_cusp * a.norm() * b.norm();
+    const Scalar d = gap(out.back(), plan[i]);
+    if (cusp) {
+      if (d < spacing / 2 && !back_is_fixed) out.pop_back();
+      out.push_back(plan[i]);
+      back_is_fixed = true;
+    } else if (d >= spacing) {
+      out.push_back(plan[i]);
+      back_is_fixed = false;
+    }
+  }
+  if (gap(out.back(), plan.back()) < spacing / 2 && !back_is_fixed) out.pop_back();
+  out.push_back(plan.back());
+  return out;
 }
 
 }  // namespace ntrailer

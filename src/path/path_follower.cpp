@@ -377,8 +377,25 @@ void PathFollower::set_plan(PathPlan<double> plan) {
 PlanUpdate PathFollower::update_plan(const Plan& waypoints) {
   require_configured("update_plan");
   PlanUpdate r;
-  if (!has_plan_ || !started_ || phase_ == FollowerMode::goal_reached) {
+  if (!has_plan_ || !started_) {
     set_plan(waypoints);
+    return r;
+  }
+  if (phase_ == FollowerMode::goal_reached) {
+    // The goal stays reached if the new plan ends there (a replan after arrival); another goal
+    // is a new start.
+    const Posture<double> goal = plan_.segments.back().end;
+    PathPlan<double> candidate = build_path(waypoints, params_.first_sigma, plan_limits(), *model_);
+    const Posture<double> end = candidate.segments.back().end;
+    if (!(std::hypot(end.x - goal.x, end.y - goal.y) <= params_.limits.min_spacing)) {
+      set_plan(std::move(candidate));
+      return r;
+    }
+    adopt(std::move(candidate));
+    segment_ = int(plan_.segments.size()) - 1;
+    r.kept_progress = true;
+    r.segment = segment_;
+    r.settling = true;
     return r;
   }
   const double sigma_now = plan_.segments[std::size_t(segment_)].sigma;

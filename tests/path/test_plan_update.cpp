@@ -200,6 +200,25 @@ TEST(PlanUpdate, AtTheCuspTheSetPointIsKeptWithItsTime) {
   EXPECT_NEAR(l.last.segment_time, held + 0.01, 1e-9);
 }
 
+// At the goal, the same plan again (a replan that arrives before the goal checker has said so)
+// keeps the goal reached; a plan to another goal is a new start from its first segment.
+TEST(PlanUpdate, AtTheGoalTheSamePlanKeepsItAndAnotherGoalRestarts) {
+  PathFollower f = follower();
+  Loop l;
+  while (l.last.mode != FollowerMode::goal_reached && l.t < 60) l.tick(f);
+  ASSERT_EQ(l.last.mode, FollowerMode::goal_reached);
+  const PlanUpdate same = f.update_plan(cusp_plan());
+  EXPECT_TRUE(same.kept_progress);
+  EXPECT_EQ(same.segment, 1);
+  l.tick(f);
+  EXPECT_EQ(l.last.mode, FollowerMode::goal_reached);
+  EXPECT_EQ(l.last.control.command[1], 0.0);
+  const PlanUpdate other = f.update_plan({{0.3, 0.15, 0.0, {}}, {-0.2, 0.15, 0.0, {}}});
+  EXPECT_FALSE(other.kept_progress);
+  EXPECT_EQ(f.mode(), FollowerMode::tracking);
+  EXPECT_EQ(f.progress().segment, 0);
+}
+
 // Before the first step there is no progress to keep: update_plan is set_plan. A plan that cannot
 // be built keeps the old one, which goes on.
 TEST(PlanUpdate, BeforeTheFirstStepAndOnABadPlan) {

@@ -122,8 +122,10 @@ class PathFollower final : public ControllerInterface {
   /// law reaches that point, so the speed profile goes on instead of starting again from
   /// min_speed. A plan that starts where the vehicle is (its first segment) is built to start at
   /// the current reference speed. Holding a cusp's set-point, it keeps holding it if the new plan
-  /// has its cusp there. Before the first step, after the goal, or when no segment of the new plan
-  /// runs in the current direction, it is set_plan(). The same plan handed over again changes the
+  /// has its cusp there; at the goal, it stays there if the new plan ends there (within
+  /// min_spacing). Before the first step, for another goal once the goal is reached, or when no
+  /// segment of the new plan runs in the current direction, it is set_plan(). The same plan handed
+  /// over again changes the
   /// commands only by rounding. Allocates; throws PathError (the old plan is kept) and
   /// LifecycleError like set_plan.
   PlanUpdate update_plan(const Plan& plan);

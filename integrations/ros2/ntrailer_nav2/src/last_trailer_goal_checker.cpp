@@ -11,9 +11,9 @@
 
 namespace ntrailer_nav2 {
 
-void LastTrailerGoalChecker::initialize(
-    const rclcpp_lifecycle::LifecycleNode::WeakPtr& parent, const std::string& plugin_name,
-    const std::shared_ptr<nav2_costmap_2d::Costmap2DROS>) {
+void LastTrailerGoalChecker::initialize(const rclcpp_lifecycle::LifecycleNode::WeakPtr& parent,
+                                        const std::string& plugin_name,
+                                        const std::shared_ptr<nav2_costmap_2d::Costmap2DROS>) {
   const auto node = parent.lock();
   if (!node) throw std::runtime_error("ntrailer_nav2: the controller server's node is gone");
   name_ = plugin_name;
@@ -40,7 +40,8 @@ void LastTrailerGoalChecker::initialize(
   }
   model_ = *reader.model();
   joint_state_timeout_ = declare_number(node, controller + ".joint_state_timeout", 0.5);
-  const std::string topic = declare_string(node, controller + ".joint_states_topic", "joint_states");
+  const std::string topic =
+      declare_string(node, controller + ".joint_states_topic", "joint_states");
   const std::vector<std::string> names =
       declare_strings(node, controller + ".joint_names", std::vector<std::string>{});
   const double sign = declare_number(node, controller + ".joint_sign", -1.0);
@@ -64,9 +65,10 @@ bool LastTrailerGoalChecker::isGoalReached(const geometry_msgs::msg::Pose& query
       ntrailer::last_trailer_posture(*model_, to_posture(query_pose), beta_);
   const ntrailer::GoalCheck g =
       ntrailer::check_last_trailer_goal(q_N, to_posture(goal_pose), tolerance_);
-  RCLCPP_DEBUG(logger_, "%s: last trailer %.3f m from the goal (%.3f along, %.3f across), "
-               "heading off by %.3f rad", name_.c_str(), g.distance, g.along_track,
-               g.cross_track, g.heading_error);
+  RCLCPP_DEBUG(logger_,
+               "%s: last trailer %.3f m from the goal (%.3f along, %.3f across), "
+               "heading off by %.3f rad",
+               name_.c_str(), g.distance, g.along_track, g.cross_track, g.heading_error);
   return g.reached;
 }
 

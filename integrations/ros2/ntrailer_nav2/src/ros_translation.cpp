@@ -1,5 +1,7 @@
 #include "ntrailer_nav2/ros_translation.hpp"
 
+#include <ntrailer/path/path_follower.hpp>
+
 #include <nav2_util/node_utils.hpp>
 
 #include <algorithm>
@@ -36,10 +38,10 @@ ntrailer::Parameters declare_follower_parameters(
   ntrailer::Parameters out;
   for (const ntrailer::ParameterName& p : ntrailer::path_follower_parameters()) {
     const std::string name = prefix + "." + p.name;
-    nav2_util::declare_parameter_if_not_declared(
-        node, name,
-        p.list ? rclcpp::ParameterType::PARAMETER_DOUBLE_ARRAY
-               : rclcpp::ParameterType::PARAMETER_DOUBLE);
+    nav2_util::declare_parameter_if_not_declared(node, name,
+                                                 p.list
+                                                     ? rclcpp::ParameterType::PARAMETER_DOUBLE_ARRAY
+                                                     : rclcpp::ParameterType::PARAMETER_DOUBLE);
     rclcpp::Parameter value;
     try {
       if (!node->get_parameter(name, value)) continue;

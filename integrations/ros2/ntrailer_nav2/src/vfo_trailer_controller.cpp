@@ -4,9 +4,9 @@
 #include <ntrailer/path/plan_frames.hpp>
 #include <ntrailer/path/plan_update.hpp>
 
-#include <pluginlib/class_list_macros.hpp>
 #include <tf2/exceptions.h>
 #include <tf2/time.h>
+#include <pluginlib/class_list_macros.hpp>
 
 namespace ntrailer_nav2 {
 
@@ -38,8 +38,7 @@ void VfoTrailerController::configure(const rclcpp_lifecycle::LifecycleNode::Weak
   const int n = follower_.model()->trailer_count();
   if (int(joint_names.size()) != n)
     throw ControllerError(name + ".joint_names: must name one joint per trailer (" +
-                          std::to_string(n) + ") (got " + std::to_string(joint_names.size()) +
-                          ")");
+                          std::to_string(n) + ") (got " + std::to_string(joint_names.size()) + ")");
   if (!(sign == 1.0 || sign == -1.0))
     throw ControllerError(name + ".joint_sign: must be -1 or +1 (got " + std::to_string(sign) +
                           ")");
@@ -77,13 +76,13 @@ void VfoTrailerController::setPlan(const nav_msgs::msg::Path& path) {
   // costmap's (odom). The plan is moved once per plan (a replan picks up map -> odom drift).
   if (!path.header.frame_id.empty() && path.header.frame_id != odom_frame_) {
     try {
-      const geometry_msgs::msg::TransformStamped t = tf_->lookupTransform(
-          odom_frame_, path.header.frame_id, tf2::TimePointZero,
-          tf2::durationFromSec(transform_tolerance_));
+      const geometry_msgs::msg::TransformStamped t =
+          tf_->lookupTransform(odom_frame_, path.header.frame_id, tf2::TimePointZero,
+                               tf2::durationFromSec(transform_tolerance_));
       plan = ntrailer::transform_plan(to_transform2(t), plan);
     } catch (const tf2::TransformException& e) {
-      throw TransformError(name_ + ": cannot move the plan from " + path.header.frame_id +
-                           " to " + odom_frame_ + ": " + e.what());
+      throw TransformError(name_ + ": cannot move the plan from " + path.header.frame_id + " to " +
+                           odom_frame_ + ": " + e.what());
     }
   }
   const std::lock_guard<std::mutex> lock(mutex_);
@@ -104,8 +103,7 @@ ntrailer::Posture<double> VfoTrailerController::last_trailer(
   if (!pose.header.frame_id.empty() && pose.header.frame_id != odom_frame_) {
     try {
       tractor = ntrailer::apply(
-          to_transform2(tf_->lookupTransform(odom_frame_, pose.header.frame_id,
-                                             tf2::TimePointZero,
+          to_transform2(tf_->lookupTransform(odom_frame_, pose.header.frame_id, tf2::TimePointZero,
                                              tf2::durationFromSec(transform_tolerance_))),
           tractor);
     } catch (const tf2::TransformException& e) {
@@ -120,7 +118,8 @@ ntrailer::Posture<double> VfoTrailerController::last_trailer(
   if (age > joint_state_timeout_)
     throw NoCommand(name_ + ": the joint states are " + std::to_string(age) +
                     " s old (joint_state_timeout " + std::to_string(joint_state_timeout_) + ")");
-  ntrailer::Posture<double> q_N = ntrailer::last_trailer_posture(*follower_.model(), tractor, beta_);
+  ntrailer::Posture<double> q_N =
+      ntrailer::last_trailer_posture(*follower_.model(), tractor, beta_);
   if (last_theta_) q_N.theta = *last_theta_ + ntrailer::wrap_to_pi(q_N.theta - *last_theta_);
   last_theta_ = q_N.theta;
   return q_N;

@@ -8,6 +8,7 @@
 
 #include <ntrailer/path/path_follower.hpp>
 
+#include <tf2_ros/buffer.h>
 #include <geometry_msgs/msg/pose_stamped.hpp>
 #include <geometry_msgs/msg/twist.hpp>
 #include <geometry_msgs/msg/twist_stamped.hpp>
@@ -16,7 +17,6 @@
 #include <nav2_costmap_2d/costmap_2d_ros.hpp>
 #include <nav_msgs/msg/path.hpp>
 #include <rclcpp_lifecycle/lifecycle_node.hpp>
-#include <tf2_ros/buffer.h>
 
 #include <memory>
 #include <mutex>
@@ -54,15 +54,15 @@ class VfoTrailerController : public nav2_core::Controller {
   std::string odom_frame_;
   rclcpp::Logger logger_{rclcpp::get_logger("ntrailer_nav2")};
   rclcpp::Clock::SharedPtr clock_;
-  double transform_tolerance_{0.1};   // [s] for the plan's transform
-  double joint_state_timeout_{0.5};   // [s] oldest joint angles accepted
-  double plan_spacing_{0.05};         // [m] thin_plan
+  double transform_tolerance_{0.1};  // [s] for the plan's transform
+  double joint_state_timeout_{0.5};  // [s] oldest joint angles accepted
+  double plan_spacing_{0.05};        // [m] thin_plan
   std::optional<JointStateCache> joints_;
   // Guards follower_ and last_theta_: setPlan and computeVelocityCommands run on the controller
   // server's worker thread, setSpeedLimit on its speed-limit subscription's.
   std::mutex mutex_;
   ntrailer::PathFollower follower_;
-  Eigen::VectorXd beta_;  // sized at configure
+  Eigen::VectorXd beta_;              // sized at configure
   std::optional<double> last_theta_;  // keeps theta_N continuous across +-pi
 };
 

@@ -30,6 +30,14 @@ NOT_BOUND = {
     "SweepError": "ScenarioError",
     "LifecycleError": "RuntimeError",
     "RunDirError": "ntrailer.plot (the plotting tools are pure Python)",
+    # what a C++ ROS 2 / Nav2 adapter uses (integrations/ros2/, docs/ros2.md); tested in tests/path/
+    "GoalCheck": "C++ adapter support: check_last_trailer_goal's result",
+    "GoalTolerance": "C++ adapter support: the last trailer's goal check",
+    "GoalYaw": "C++ adapter support: the last trailer's goal check",
+    "ParameterName": "C++ adapter support: the parameters an adapter declares",
+    "PathProjection": "C++ adapter support: PathFollower.update_plan's projection",
+    "PlanUpdate": "C++ adapter support: PathFollower.update_plan is not bound yet",
+    "Transform2": "C++ adapter support: plans moved between a ROS node's frames",
     # compile-time and kernel-internal types
     "Constants": "compile-time constants of a Scalar type",
     "CheckResult": "the .check() static methods return None or the message",

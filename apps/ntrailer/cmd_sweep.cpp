@@ -1,7 +1,9 @@
-// ntrailer sweep.
+// ntrailer sweep (whole, one shard of it, or one run's files) and ntrailer merge.
 #include "commands.hpp"
 
 #include <ntrailer/io/input.hpp>
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
 #include <ntrailer/io/sweep.hpp>
 
 #include <unistd.h>
@@ -42,8 +44,35 @@ void draw_progress(long done, long total, double elapsed) {
   std::fflush(stderr);
 }
 
-int run_sweep_command(const std::string& file, const std::string& dir, int jobs, bool force,
-                      bool resume, bool quiet, double checkpoint) {
+struct SweepArgs {
+  std::string file, dir, shard;
+  long run = -1;  ///< --run I; -1: not given
+  int jobs = 0;
+  bool force = false, resume = false, quiet = false;
+  double checkpoint = 10;
+};
+
+// `--run I`: the files `ntrailer simulate` writes for run I's scenario (the row's numbers).
+int run_one(const ntrailer::SweepPlan& plan, const SweepArgs& a) {
+  const long total = plan.total_runs();
+  if (a.run >= total)
+    throw ntrailer::SweepError(
+        "--run", "must be a run index in [0, " + std::to_string(total - 1) + "] of " + plan.name,
+        std::to_string(a.run));
+  const ntrailer::Scenario sc = ntrailer::sweep_scenario(plan, a.run);
+  print_warnings(sc);
+  const ntrailer::RunResult result = ntrailer::run_scenario(sc);
+  ntrailer::write_run(a.dir, sc, result, a.force);
+  if (!a.quiet)
+    std::cout << plan.name << ": run " << a.run << " of " << total << " (" << sc.name
+              << ")\n  wrote " << a.dir << "/trajectory.csv, " << a.dir << "/summary.json, "
+              << a.dir << "/scenario.yaml\n";
+  return 0;
+}
+
+int run_sweep_command(const SweepArgs& a) {
+  const std::string& file = a.file;
+  const std::string& dir = a.dir;
   // Read once, bounded: the plan and the text it is fingerprinted by are the same bytes.
   std::string text;
   try {
@@ -51,9 +80,18 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
   } catch (const ntrailer::ScenarioError& e) {
     throw ntrailer::SweepError(e.what());
   }
+  if (a.run >= 0 && (!a.shard.empty() || a.resume))
+    throw ntrailer::SweepError("--run: names one run and excludes --shard and --resume");
+  std::optional<ntrailer::SweepShard> shard;
+  if (!a.shard.empty()) shard = ntrailer::parse_shard(a.shard);
   const std::string parent = std::filesystem::path(file).parent_path().string();
   const ntrailer::SweepPlan plan = ntrailer::parse_sweep(text, file, parent.empty() ? "." : parent);
+  if (a.run >= 0) return run_one(plan, a);
+  const int jobs = a.jobs;
+  const bool force = a.force, resume = a.resume, quiet = a.quiet;
+  const double checkpoint = a.checkpoint;
   ntrailer::SweepOptions opt;
+  opt.shard = shard;
   opt.jobs = jobs;
   opt.force = force;
   opt.resume = resume;
@@ -74,7 +112,12 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
               << dir << "; continue with --resume\n";
     return 128 + (g_signal ? int(g_signal) : SIGINT);
   }
-  if (!quiet)
+  if (!quiet && shard)
+    std::cout << plan.name << ": shard " << shard->index << "/" << shard->count << ": " << r.total
+              << " of " << plan.total_runs() << " runs (" << r.resumed << " resumed) on " << r.jobs
+              << (r.jobs == 1 ? " thread" : " threads") << " in " << fixed(r.seconds, 1)
+              << " s\n  wrote " << dir << "/runs.csv, " << dir << "/shard.json\n";
+  else if (!quiet)
     std::cout << plan.name << ": " << r.total << " runs (" << r.resumed << " resumed) on " << r.jobs
               << (r.jobs == 1 ? " thread" : " threads") << " in " << fixed(r.seconds, 1) << " s ("
               << fixed(r.seconds > 0 ? double(r.ran) / r.seconds : 0.0, 1) << " runs/s)\n  wrote "
@@ -85,13 +128,7 @@ int run_sweep_command(const std::string& file, const std::string& dir, int jobs,
 }  // namespace
 
 void add_sweep_commands(CLI::App& app, std::vector<Command>& out) {
-  struct Options {
-    std::string file, dir;
-    int jobs = 0;
-    bool force = false, resume = false, quiet = false;
-    double checkpoint = 10;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a base scenario over a grid and random draws");
   sweep->add_option("sweep_file", o->file, "Sweep file (see the README's Testbed section)")
       ->required();
@@ -103,9 +140,37 @@ void add_sweep_commands(CLI::App& app, std::vector<Command>& out) {
   sweep->add_flag("-q,--quiet", o->quiet, "No progress bar, nothing printed on success");
   sweep->add_option("--checkpoint", o->checkpoint, "Seconds between writes of the finished runs")
       ->check(finite_range(0, kMaxCheckpointSeconds, true, false));
-  out.push_back({sweep, [o] {
-                   return run_sweep_command(o->file, o->dir, o->jobs, o->force, o->resume, o->quiet,
-                                            o->checkpoint);
+  sweep->add_option("--shard", o->shard,
+                    "K/M: run only shard K of M (run i is in shard i mod M); merge the shards' "
+                    "directories with `ntrailer merge`");
+  sweep
+      ->add_option("--run", o->run,
+                   "I: write run I's trajectory.csv, summary.json and scenario.yaml, as "
+                   "`ntrailer simulate` does, instead of the sweep")
+      ->check(finite_range(0, 1e9, false, true));
+  out.push_back({sweep, [o] { return run_sweep_command(*o); }});
+
+  struct MergeArgs {
+    std::string dir;
+    std::vector<std::string> shards;
+    bool force = false, quiet = false;
+  };
+  auto m = std::make_shared<MergeArgs>();
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the directories of `ntrailer sweep --shard K/M` into the whole sweep's files");
+  merge->add_option("shards", m->shards, "The shards' directories, every shard of the sweep once")
+      ->required();
+  merge->add_option("-o,--output", m->dir, "Directory for runs.csv and aggregate.json")->required();
+  merge->add_flag("-f,--force", m->force, "Replace the results of an earlier sweep");
+  merge->add_flag("-q,--quiet", m->quiet, "Nothing printed on success");
+  out.push_back({merge, [m] {
+                   const ntrailer::SweepMergeReport r =
+                       ntrailer::merge_sweep_shards(m->shards, m->dir, m->force);
+                   if (!m->quiet)
+                     std::cout << r.name << ": merged " << r.shards << " shards, " << r.runs
+                               << " runs\n  wrote " << m->dir << "/runs.csv, " << m->dir
+                               << "/aggregate.json\n";
+                   return 0;
                  }});
 }
 

@@ -25,7 +25,7 @@ struct Command {
 void add_run_commands(CLI::App& app,
                       std::vector<Command>& out);  // simulate, scenarios, show, validate
 void add_plot_commands(CLI::App& app, std::vector<Command>& out);   // plot
-void add_sweep_commands(CLI::App& app, std::vector<Command>& out);  // sweep
+void add_sweep_commands(CLI::App& app, std::vector<Command>& out);  // sweep, merge
 
 /// A CLI11 check that the option is a finite number within [lo, hi] ((lo, hi] with open_below),
 /// and a whole number with `integer`: NaN, inf, out-of-range values and non-numbers are refused

@@ -568,8 +568,8 @@ std::string sweep_csv_row(const SweepRow& r) {
 
 namespace {
 
-SweepRow parse_csv_row(const SweepPlan& plan, const std::vector<std::string>& f,
-                       const std::string& where) {
+SweepRow parse_fields(const SweepPlan& plan, const std::vector<std::string>& f,
+                      const std::string& where) {
   const std::size_t np = plan.parameter_columns().size();
   const std::size_t expected = 4 + np + std::size(kMetricColumns);
   if (f.size() != expected)
@@ -608,6 +608,38 @@ SweepRow parse_csv_row(const SweepPlan& plan, const std::vector<std::string>& f,
   r.rms_omega_0_feedback_error = o(i + 17);
   r.rms_omega_0c_feedback_error = o(i + 18);
   return r;
+}
+
+// A grid value as aggregate.json gives it: a number as a JSON number (an integer as an integer),
+// true/false as a boolean, a list or mapping as an array or object of the same, anything else
+// (quoted text included) as a string.
+nlohmann::json yaml_value_json(const YAML::Node& n) {
+  using nlohmann::json;
+  if (n.IsSequence()) {
+    json a = json::array();
+    for (const auto& e : n) a.push_back(yaml_value_json(e));
+    return a;
+  }
+  if (n.IsMap()) {
+    json o = json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = yaml_value_json(kv.second);
+    return o;
+  }
+  if (!n.IsScalar()) return json(nullptr);
+  const std::string& t = n.Scalar();
+  if (n.Tag() == "!") return json(t);  // quoted in the sweep file: a string
+  if (t == "true" || t == "True" || t == "TRUE") return json(true);
+  if (t == "false" || t == "False" || t == "FALSE") return json(false);
+  const bool integer = !t.empty() && t.size() <= 15 &&
+                       std::all_of(t.begin() + (t[0] == '-' || t[0] == '+'), t.end(), ::isdigit) &&
+                       t.size() > std::size_t(t[0] == '-' || t[0] == '+');
+  if (integer) return json(std::stoll(t));
+  std::istringstream in(t);
+  in.imbue(std::locale::classic());
+  double v = 0;
+  in >> v;
+  if (!in.fail() && in.eof() && std::isfinite(v)) return json(v);
+  return json(t);
 }
 
 nlohmann::json finite_or_null(double v) {
@@ -710,8 +742,17 @@ std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepR
   for (const auto& [g, members] : by_group) {
     json grp = stats_json(members);
     json params = json::object();
-    for (std::size_t a = 0; a < axes && !members.empty(); ++a)
-      if (a < members.front()->values.size()) params[cols[a]] = members.front()->values[a];
+    // The grid point's values, typed as the sweep file gives them (the last axis varies fastest,
+    // as in sweep_scenario).
+    long rest = g;
+    std::vector<std::size_t> pick(axes);
+    for (std::size_t a = axes; a-- > 0;) {
+      const long n = long(plan.grid[a].values.size());
+      pick[a] = std::size_t(rest % n);
+      rest /= n;
+    }
+    for (std::size_t a = 0; a < axes; ++a)
+      params[cols[a]] = yaml_value_json(plan.data->grid[a][pick[a]]);
     grp["group"] = g;
     grp["parameters"] = params;
     groups.push_back(grp);
@@ -720,14 +761,288 @@ std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepR
   return j.dump(2) + "\n";
 }
 
+SweepShard parse_shard(const std::string& text, const std::string& key) {
+  constexpr long kMaxShards = 1000000;
+  const auto fail = [&] {
+    throw SweepError(key, "must be K/M with integers 0 <= K < M <= 1000000", "'" + text + "'");
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) fail();
+  const std::string k = text.substr(0, slash), m = text.substr(slash + 1);
+  const auto digits = [](const std::string& d) {
+    return !d.empty() && d.size() <= 7 && std::all_of(d.begin(), d.end(), ::isdigit);
+  };
+  if (!digits(k) || !digits(m)) fail();
+  SweepShard s;
+  s.index = std::stol(k);
+  s.count = std::stol(m);
+  if (s.count < 1 || s.count > kMaxShards || s.index >= s.count) fail();
+  return s;
+}
+
+std::vector<long> shard_runs(long total, const SweepShard& shard) {
+  std::vector<long> runs;
+  for (long i = shard.index; i < total; i += shard.count) runs.push_back(i);
+  return runs;
+}
+
+std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<long>& runs, int jobs,
+                                     const std::atomic<bool>* stop) {
+  if (jobs <= 0) jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = int(std::max<long>(1, std::min<long>(jobs, long(runs.size()))));
+  std::vector<std::optional<SweepRow>> slots(runs.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (;;) {
+      if (stop && stop->load()) break;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= runs.size()) break;
+      slots[i] = run_sweep_run(plan, runs[i]);
+    }
+  };
+  if (jobs == 1) {
+    work();
+  } else {
+    std::vector<std::thread> workers;
+    for (int w = 0; w < jobs; ++w) workers.emplace_back(work);
+    for (std::thread& t : workers) t.join();
+  }
+  std::vector<SweepRow> rows;
+  rows.reserve(runs.size());
+  for (auto& s : slots)
+    if (s) rows.push_back(std::move(*s));
+  return rows;
+}
+
+SweepRow parse_sweep_csv_row(const SweepPlan& plan, const std::string& line,
+                             const std::string& where) {
+  const std::string l =
+      !line.empty() && line.back() == '\n' ? line.substr(0, line.size() - 1) : line;
+  try {
+    return parse_fields(plan, csv_split(l), where);
+  } catch (const SweepError&) {
+    throw;
+  } catch (const std::exception&) {
+    throw SweepError(where + ": cannot be read");
+  }
+}
+
+std::vector<SweepRow> read_sweep_csv(const SweepPlan& plan, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SweepError(path + ": cannot be opened");
+  std::string line;
+  std::getline(in, line);
+  if (line + "\n" != sweep_csv_header(plan))
+    throw SweepError(path + ": has another header; pass --force to start over");
+  const long total = plan.total_runs();
+  std::vector<SweepRow> rows;
+  std::vector<bool> seen;
+  long lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    const std::string where = path + ":" + std::to_string(lineno);
+    SweepRow r = parse_sweep_csv_row(plan, line, where);
+    if (r.run < 0 || r.run >= total) throw SweepError(where + ": run out of range");
+    if (seen.size() < std::size_t(total)) seen.resize(std::size_t(total));
+    if (seen[std::size_t(r.run)])
+      throw SweepError(where + ": run " + std::to_string(r.run) + " given twice");
+    seen[std::size_t(r.run)] = true;
+    rows.push_back(std::move(r));
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const SweepRow& x, const SweepRow& y) { return x.run < y.run; });
+  return rows;
+}
+
+namespace {
+
+nlohmann::json read_json_file(const fs::path& p) {
+  std::ifstream in(p);
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception&) {
+    throw SweepError(p.string() + ": cannot be read; pass --force to start over");
+  }
+  if (!j.is_object()) throw SweepError(p.string() + ": is not a JSON object");
+  return j;
+}
+
+std::string sweep_shard_json(const SweepPlan& plan, const SweepShard& shard, long in_shard,
+                             long finished) {
+  std::error_code ec;
+  const fs::path dir = fs::absolute(plan.data->directory, ec);
+  nlohmann::json j;
+  j["ntrailer_version"] = kVersion;
+  j["sweep"] = plan.name;
+  j["source"] = plan.source;
+  j["directory"] = ec ? plan.data->directory : dir.lexically_normal().string();
+  j["fingerprint"] = plan.fingerprint;
+  j["shard"] = shard.index;
+  j["shards"] = shard.count;
+  j["assignment"] = "run i belongs to shard i mod shards";
+  j["runs_total"] = plan.total_runs();
+  j["runs_in_shard"] = in_shard;
+  j["runs_finished"] = finished;
+  j["complete"] = finished == in_shard;
+  return j.dump(2) + "\n";
+}
+
+std::string join_longs(const std::vector<long>& v) {
+  std::string s;
+  for (long x : v) s += (s.empty() ? "" : ", ") + std::to_string(x);
+  return s;
+}
+
+}  // namespace
+
+std::vector<SweepRow> read_sweep_results(const SweepPlan& plan, const std::string& dir) {
+  const fs::path d(dir), csv = d / "runs.csv", agg = d / "aggregate.json";
+  std::error_code ec;
+  if (!fs::exists(csv, ec) && !fs::exists(agg, ec)) return {};
+  if (!fs::exists(agg, ec))
+    throw SweepError(agg.string() + ": is missing; pass --force to start over");
+  if (read_json_file(agg).value("fingerprint", std::string()) != plan.fingerprint)
+    throw SweepError(dir +
+                     ": holds a different sweep (its file or base scenario changed); pass "
+                     "--force to start over");
+  if (!fs::exists(csv, ec)) return {};
+  return read_sweep_csv(plan, csv.string());
+}
+
+void write_sweep_results(const SweepPlan& plan, std::vector<SweepRow> rows, const std::string& dir,
+                         bool complete) {
+  std::sort(rows.begin(), rows.end(),
+            [](const SweepRow& x, const SweepRow& y) { return x.run < y.run; });
+  const fs::path d(dir);
+  std::error_code ec;
+  fs::create_directories(d, ec);
+  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
+  std::string text = sweep_csv_header(plan);
+  for (const SweepRow& r : rows) text += sweep_csv_row(r);
+  write_file_atomically((d / "runs.csv").string(), text);
+  write_file_atomically((d / "aggregate.json").string(),
+                        sweep_aggregate_json(plan, rows, complete));
+}
+
+SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const std::string& out,
+                                    bool force) {
+  if (dirs.empty()) throw SweepError("merge: needs the shards' directories");
+  struct Shard {
+    std::string dir;
+    nlohmann::json meta;
+  };
+  std::vector<Shard> shards;
+  for (const std::string& dir : dirs) {
+    const fs::path meta = fs::path(dir) / "shard.json";
+    std::error_code ec;
+    if (!fs::exists(meta, ec))
+      throw SweepError(dir + ": holds no shard (no shard.json; written by ntrailer sweep --shard)");
+    shards.push_back({dir, read_json_file(meta)});
+  }
+  const auto str = [](const Shard& s, const char* k) {
+    const auto it = s.meta.find(k);
+    if (it == s.meta.end() || !it->is_string())
+      throw SweepError(s.dir + "/shard.json: " + k + ": is missing");
+    return it->get<std::string>();
+  };
+  const auto integer = [](const Shard& s, const char* k) {
+    const auto it = s.meta.find(k);
+    if (it == s.meta.end() || !it->is_number_integer())
+      throw SweepError(s.dir + "/shard.json: " + k + ": is missing");
+    return it->get<long>();
+  };
+  const std::string fingerprint = str(shards.front(), "fingerprint");
+  const long count = integer(shards.front(), "shards");
+  std::map<long, std::string> by_index;
+  std::vector<std::string> twice;
+  for (const Shard& s : shards) {
+    if (str(s, "fingerprint") != fingerprint)
+      throw SweepError(s.dir + ": is a shard of another sweep (fingerprint " +
+                       str(s, "fingerprint") + ", " + shards.front().dir + " has " + fingerprint +
+                       ")");
+    const long m = integer(s, "shards"), k = integer(s, "shard");
+    if (m != count)
+      throw SweepError(s.dir + ": is shard " + std::to_string(k) + "/" + std::to_string(m) +
+                       ", of another split than " + shards.front().dir + " (" +
+                       std::to_string(integer(shards.front(), "shard")) + "/" +
+                       std::to_string(count) + ")");
+    if (k < 0 || k >= m) throw SweepError(s.dir + "/shard.json: shard: out of range");
+    if (!s.meta.value("complete", false))
+      throw SweepError(s.dir + ": shard " + std::to_string(k) + "/" + std::to_string(m) +
+                       " is incomplete (" + std::to_string(integer(s, "runs_finished")) + " of " +
+                       std::to_string(integer(s, "runs_in_shard")) +
+                       " runs); finish it with --resume");
+    const auto [it, fresh] = by_index.emplace(k, s.dir);
+    if (!fresh)
+      twice.push_back("shard " + std::to_string(k) + " (" + it->second + ", " + s.dir + ")");
+  }
+  if (!twice.empty()) {
+    std::string t;
+    for (const std::string& x : twice) t += (t.empty() ? "" : "; ") + x;
+    throw SweepError("merge: shards given twice: " + t);
+  }
+  std::vector<long> missing;
+  for (long k = 0; k < count; ++k)
+    if (!by_index.count(k)) missing.push_back(k);
+  if (!missing.empty())
+    throw SweepError("merge: shards missing: " + join_longs(missing) + " (of 0.." +
+                     std::to_string(count - 1) + ")");
+  // The plan again, from the shards' copy of the sweep file, read as the shards read it.
+  const fs::path text_file = fs::path(shards.front().dir) / "sweep.yaml";
+  std::string text;
+  try {
+    text = read_bounded_file(text_file.string(), kMaxScenarioBytes, "");
+  } catch (const ScenarioError& e) {
+    throw SweepError(e.what());
+  }
+  const SweepPlan plan =
+      parse_sweep(text, str(shards.front(), "source"), str(shards.front(), "directory"));
+  if (plan.fingerprint != fingerprint)
+    throw SweepError(text_file.string() + ": is not the sweep of its shard.json (fingerprint " +
+                     plan.fingerprint + ", shard.json has " + fingerprint +
+                     "); the sweep file or its base scenario changed");
+  const long total = plan.total_runs();
+  std::vector<SweepRow> rows;
+  for (const Shard& s : shards) {
+    const SweepShard sh{integer(s, "shard"), count};
+    const std::string csv = (fs::path(s.dir) / "runs.csv").string();
+    std::vector<SweepRow> part = read_sweep_csv(plan, csv);
+    for (const SweepRow& r : part)
+      if (!sh.contains(r.run))
+        throw SweepError(csv + ": run " + std::to_string(r.run) + " is not in shard " +
+                         std::to_string(sh.index) + "/" + std::to_string(sh.count));
+    const long expected = long(shard_runs(total, sh).size());
+    if (long(part.size()) != expected)
+      throw SweepError(csv + ": holds " + std::to_string(part.size()) + " runs, shard " +
+                       std::to_string(sh.index) + "/" + std::to_string(sh.count) + " has " +
+                       std::to_string(expected));
+    for (SweepRow& r : part) rows.push_back(std::move(r));
+  }
+  const fs::path o(out);
+  std::error_code ec;
+  if (!force && (fs::exists(o / "runs.csv", ec) || fs::exists(o / "aggregate.json", ec)))
+    throw OutputError(ErrorKind::refused,
+                      out + ": holds the results of an earlier sweep; pass --force to replace it");
+  SweepMergeReport report;
+  report.name = plan.name;
+  report.shards = count;
+  report.runs = long(rows.size());
+  write_sweep_results(plan, std::move(rows), out, true);
+  write_file_atomically((o / "sweep.yaml").string(), text);
+  return report;
+}
+
 SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, const std::string& dir,
                       const SweepOptions& options) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const fs::path d(dir);
-  const fs::path csv = d / "runs.csv", agg = d / "aggregate.json", timing = d / "timing.json";
+  const fs::path csv = d / "runs.csv", agg = d / "aggregate.json", timing = d / "timing.json",
+                 meta = d / "shard.json";
   std::error_code ec;
-  const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec);
+  const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec) || fs::exists(meta, ec);
   if (earlier && !options.force && !options.resume)
     throw OutputError(
         ErrorKind::refused,
@@ -737,42 +1052,42 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   if (options.force && options.resume)
     throw OutputError(ErrorKind::refused, "--force and --resume exclude each other");
   const long total = plan.total_runs();
+  const std::optional<SweepShard> shard = options.shard;
+  const std::vector<long> mine =
+      shard ? shard_runs(total, *shard) : std::vector<long>{};  // empty: every run
+  const long owned = shard ? long(mine.size()) : total;
   // One pointer per run (8 bytes), a row only once it is finished: a sweep near its run limit
   // does not allocate every row before the first run.
   std::vector<std::unique_ptr<SweepRow>> slots(static_cast<std::size_t>(total));
   SweepReport report;
-  report.total = total;
+  report.total = owned;
   if (earlier && options.resume) {
-    std::ifstream aj(agg);
-    nlohmann::json j;
-    try {
-      aj >> j;
-    } catch (const std::exception&) {
-      throw SweepError(agg.string() + ": cannot be read; pass --force to start over");
+    std::vector<SweepRow> kept;
+    if (shard) {
+      if (fs::exists(agg, ec))
+        throw SweepError(dir + ": holds a whole sweep, not shard " + std::to_string(shard->index) +
+                         "/" + std::to_string(shard->count) + "; pass --force to start over");
+      const nlohmann::json j = read_json_file(meta);
+      if (j.value("fingerprint", std::string()) != plan.fingerprint)
+        throw SweepError(dir +
+                         ": holds a different sweep (its file or base scenario changed); pass "
+                         "--force to start over");
+      if (j.value("shard", -1L) != shard->index || j.value("shards", -1L) != shard->count)
+        throw SweepError(dir + ": holds shard " + std::to_string(j.value("shard", -1L)) + "/" +
+                         std::to_string(j.value("shards", -1L)) + ", not " +
+                         std::to_string(shard->index) + "/" + std::to_string(shard->count) +
+                         "; pass --force to start over");
+      if (fs::exists(csv, ec)) kept = read_sweep_csv(plan, csv.string());
+      for (const SweepRow& r : kept)
+        if (!shard->contains(r.run))
+          throw SweepError(csv.string() + ": run " + std::to_string(r.run) + " is not in shard " +
+                           std::to_string(shard->index) + "/" + std::to_string(shard->count));
+    } else {
+      if (fs::exists(meta, ec))
+        throw SweepError(dir + ": holds a shard, not the whole sweep; pass --force to start over");
+      kept = read_sweep_results(plan, dir);
     }
-    if (j.value("fingerprint", std::string()) != plan.fingerprint)
-      throw SweepError(dir +
-                       ": holds a different sweep (its file or base scenario changed); pass "
-                       "--force to start over");
-    std::ifstream in(csv);
-    std::string line;
-    std::getline(in, line);
-    if (line + "\n" != sweep_csv_header(plan))
-      throw SweepError(csv.string() + ": has another header; pass --force to start over");
-    long lineno = 1;
-    while (std::getline(in, line)) {
-      ++lineno;
-      if (line.empty()) continue;
-      SweepRow r;
-      try {
-        r = parse_csv_row(plan, csv_split(line), csv.string() + ":" + std::to_string(lineno));
-      } catch (const SweepError&) {
-        throw;
-      } catch (const std::exception&) {
-        throw SweepError(csv.string() + ":" + std::to_string(lineno) + ": cannot be read");
-      }
-      if (r.run < 0 || r.run >= total)
-        throw SweepError(csv.string() + ":" + std::to_string(lineno) + ": run out of range");
+    for (SweepRow& r : kept) {
       slots[std::size_t(r.run)] = std::make_unique<SweepRow>(std::move(r));
       ++report.resumed;
     }
@@ -780,6 +1095,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   if (options.force) {
     fs::remove(csv, ec);
     fs::remove(agg, ec);
+    fs::remove(meta, ec);
     fs::remove(timing, ec);
   }
   fs::create_directories(d, ec);
@@ -787,8 +1103,13 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   write_file_atomically((d / "sweep.yaml").string(), sweep_text);
 
   std::vector<long> todo;
-  for (long i = 0; i < total; ++i)
-    if (!slots[std::size_t(i)]) todo.push_back(i);
+  if (shard) {
+    for (long i : mine)
+      if (!slots[std::size_t(i)]) todo.push_back(i);
+  } else {
+    for (long i = 0; i < total; ++i)
+      if (!slots[std::size_t(i)]) todo.push_back(i);
+  }
   int jobs =
       options.jobs > 0 ? options.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   jobs = int(std::max<long>(1, std::min<long>(jobs, long(todo.size()))));
@@ -808,11 +1129,14 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       for (const auto& s : slots)
         if (s) rows.push_back(*s);
     }
+    if (!shard) {
+      write_sweep_results(plan, std::move(rows), dir, complete);
+      return;
+    }
     std::string text = sweep_csv_header(plan);
     for (const SweepRow& r : rows) text += sweep_csv_row(r);
     write_file_atomically(csv.string(), text);
-    write_file_atomically(agg.string(), sweep_aggregate_json(plan, rows, complete));
-    return rows.size();
+    write_file_atomically(meta.string(), sweep_shard_json(plan, *shard, owned, long(rows.size())));
   };
 
   std::vector<std::thread> workers;
@@ -844,7 +1168,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       finished = running == 0;
     }
     const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
-    if (options.progress) options.progress(done_now, total, elapsed);
+    if (options.progress) options.progress(done_now, owned, elapsed);
     if (finished) break;
     if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
         options.checkpoint_seconds) {
@@ -855,7 +1179,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   for (std::thread& t : workers) t.join();
   report.finished =
       long(std::count_if(slots.begin(), slots.end(), [](const auto& s) { return bool(s); }));
-  report.complete = report.finished == total;
+  report.complete = report.finished == owned;
   report.ran = report.finished - report.resumed;
   write_outputs(report.complete);
   report.seconds = std::chrono::duration<double>(clock::now() - start).count();

@@ -54,6 +54,9 @@ NOT_BOUND = {
     "UnicycleTrajectory": "not bound yet",
     "SampledTrajectory": "not bound yet (reference.trajectory type: sampled)",
     "PathTrajectory": "PathSegment.evaluate",
+    # sweeps split for batch schedulers: the CLI's --shard and merge; Python splits into batches
+    "SweepShard": "ntrailer.sweep(client=..., batch=...) (the CLI's sweep --shard K/M)",
+    "SweepMergeReport": "the CLI's merge (Python assembles a Dask sweep's rows itself)",
     # run and sweep records: Python has them as dicts and arrays
     "TrajectoryTable": "SimulationResult.trajectory / columns",
     "RunSummary": "SimulationResult.summary",

@@ -111,12 +111,74 @@ std::string sweep_csv_row(const SweepRow& row);
 std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepRow>& rows,
                                  bool complete);
 
+/// Shard K of M of a sweep, for batch schedulers (one job per shard, then a merge): run i
+/// belongs to shard i mod M (round robin, so every shard gets every grid point and about the same
+/// work; M > total leaves the shards past the last run empty).
+struct SweepShard {
+  long index{0};  ///< K, 0 <= K < count
+  long count{1};  ///< M >= 1
+  bool contains(long run) const noexcept { return run % count == index; }
+};
+
+/// Parses "K/M" (decimal integers, 0 <= K < M <= 1e6). Throws SweepError
+/// "<key>: must be K/M with integers 0 <= K < M <= 1000000 (got '<text>')".
+SweepShard parse_shard(const std::string& text, const std::string& key = "--shard");
+
+/// The runs of `shard` among `total`, in increasing order.
+std::vector<long> shard_runs(long total, const SweepShard& shard);
+
+/// Runs the given runs of the plan on `jobs` threads (0: all cores; never more than runs) and
+/// returns their rows in the order of `runs`. Each row is run_sweep_run's, so the rows do not
+/// depend on the threads, the order or how the runs were split. `stop`, when set, ends the runs
+/// early: the rows not run are then left out (the result is shorter than `runs`).
+std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<long>& runs,
+                                     int jobs = 1, const std::atomic<bool>* stop = nullptr);
+
+/// One line of runs.csv (with or without its newline) read back into its row; the numbers read
+/// back exactly, so sweep_csv_row(parse_sweep_csv_row(plan, line)) is the line again. Throws
+/// SweepError "<where>: ..." for a line of another sweep or that cannot be read.
+SweepRow parse_sweep_csv_row(const SweepPlan& plan, const std::string& line,
+                             const std::string& where = "runs.csv");
+
+/// The rows of a runs.csv written for this plan, sorted by run: its header must be the plan's,
+/// each run in [0, total) and given once (SweepError naming the file and line otherwise).
+std::vector<SweepRow> read_sweep_csv(const SweepPlan& plan, const std::string& path);
+
+/// The rows kept in a directory by an earlier, possibly interrupted, sweep of this plan
+/// (runs.csv and aggregate.json): empty when the directory holds neither. SweepError when it
+/// holds another sweep (fingerprint), a broken file, or an unreadable row.
+std::vector<SweepRow> read_sweep_results(const SweepPlan& plan, const std::string& dir);
+
+/// Writes runs.csv and aggregate.json of these rows (sorted by run first) into `dir`, created
+/// if needed, each file atomically: the bytes of `ntrailer sweep` for the same rows.
+void write_sweep_results(const SweepPlan& plan, std::vector<SweepRow> rows, const std::string& dir,
+                         bool complete);
+
+struct SweepMergeReport {
+  std::string name;  ///< the sweep's name
+  long shards{0};    ///< M
+  long runs{0};      ///< rows written
+};
+
+/// Merges the output directories of the M shards of one sweep (`ntrailer sweep --shard K/M`)
+/// into `out`: runs.csv and aggregate.json byte for byte as an unsharded sweep writes them, and
+/// sweep.yaml. Every directory must hold a complete shard of the same sweep (fingerprint) and the
+/// same M, each shard given once and none missing; SweepError names the directories or shards
+/// otherwise, before anything is written. OutputError (refused) for an `out` holding an earlier
+/// sweep unless `force`.
+SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const std::string& out,
+                                    bool force);
+
 struct SweepOptions {
   int jobs{0};                             ///< threads; 0: all cores
   bool force{false};                       ///< replace an earlier sweep's results
   bool resume{false};                      ///< continue an incomplete sweep in the same directory
   double checkpoint_seconds{10};           ///< finished runs are written at least this often
   const std::atomic<bool>* stop{nullptr};  ///< set (e.g. by a signal handler) to stop early
+  /// Run only this shard's runs: `dir` then holds runs.csv with the shard's rows and shard.json
+  /// (the sweep's fingerprint, K, M, where the sweep file was) instead of aggregate.json, and
+  /// merge_sweep_shards joins the shards' directories.
+  std::optional<SweepShard> shard;
   /// Called from the calling thread about 5 times a second: runs done (this sweep, resumed
   /// included), total, seconds since start.
   std::function<void(long, long, double)> progress;
@@ -130,9 +192,9 @@ struct SweepReport {
   long ran{0};        ///< runs computed by this call
 };
 
-/// Runs the sweep into `dir`: runs.csv, aggregate.json, sweep.yaml (the file, for the record)
-/// and timing.json. Throws OutputError (see output.hpp) for an output that must not be
-/// replaced or cannot be written, SweepError for a resume that does not match.
+/// Runs the sweep into `dir`: runs.csv, aggregate.json (shard.json for a shard), sweep.yaml (the
+/// file, for the record) and timing.json. Throws OutputError (see output.hpp) for an output that
+/// must not be replaced or cannot be written, SweepError for a resume that does not match.
 SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, const std::string& dir,
                       const SweepOptions& options);
 

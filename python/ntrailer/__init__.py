@@ -27,6 +27,7 @@ except ImportError as _error:  # extension not built: keep the pure-Python subpa
         ) from _extension_error
 else:
     from . import _ntrailer as _core
+    from ._sweep import sweep  # noqa: F401  (the thread pool's sweep plus Dask and resume)
 
     __all__ = [n for n in dir(_core) if not n.startswith("_")]
     del _core

@@ -4,6 +4,7 @@
 // sweep_csv_header / sweep_csv_row / sweep_aggregate_json, so the numbers are the CLI's.
 #include "bindings.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -35,6 +36,7 @@ struct SweepResult {
   py::dict aggregate;
   int jobs{0};
   double seconds{0};
+  long resumed{0};  ///< rows taken from a resume directory rather than run
 };
 
 // Columns of runs.csv as numpy, typed by their role (not by the values a sweep happened to give):
@@ -209,6 +211,47 @@ SweepResult run(nt::SweepPlan plan, std::string text, int jobs, const py::object
   return r;
 }
 
+// A sweep given as a file path or a dict: its plan, its text (sweep.yaml), the source name and
+// the directory its relative paths resolve against (what parse_sweep needs to read it again on
+// another process).
+struct SweepSource {
+  nt::SweepPlan plan;
+  std::string text, source, directory;
+};
+
+SweepSource read_sweep_source(py::handle sweep) {
+  SweepSource s;
+  if (PyDict_Check(sweep.ptr())) {
+    s.text = python_to_json(sweep, "sweep");
+    s.source = "sweep";
+    s.directory = fspath(py::module_::import("os").attr("getcwd")());
+  } else if (PyUnicode_Check(sweep.ptr()) || py::hasattr(sweep, "__fspath__")) {
+    s.source = fspath(sweep);
+    s.text = read_text(s.source);
+    const std::string parent = std::filesystem::path(s.source).parent_path().string();
+    s.directory = parent.empty() ? "." : parent;
+  } else {
+    throw py::type_error("sweep: must be a sweep file path or a dict (got " +
+                         std::string(py::str(py::type::of(sweep).attr("__name__"))) + ")");
+  }
+  s.plan = nt::parse_sweep(s.text, s.source, s.directory);
+  return s;
+}
+
+std::vector<nt::SweepRow> parse_lines(const nt::SweepPlan& plan, const py::list& lines) {
+  std::vector<nt::SweepRow> rows;
+  rows.reserve(lines.size());
+  for (const py::handle l : lines)
+    rows.push_back(nt::parse_sweep_csv_row(plan, l.cast<std::string>()));
+  return rows;
+}
+
+py::list row_lines(const std::vector<nt::SweepRow>& rows) {
+  py::list out;
+  for (const nt::SweepRow& r : rows) out.append(nt::sweep_csv_row(r));
+  return out;
+}
+
 }  // namespace
 
 }  // namespace ntrailer_python
@@ -250,6 +293,8 @@ void bind_sweep(py::module_& m) {
       .def_readonly("aggregate_json", &SweepResult::aggregate_text, "aggregate.json's text")
       .def_readonly("jobs", &SweepResult::jobs, "threads used")
       .def_readonly("seconds", &SweepResult::seconds, "wall time")
+      .def_readonly("resumed", &SweepResult::resumed,
+                    "rows taken from resume_dir rather than run (0 without resume_dir)")
       .def("__len__", [](const SweepResult& r) { return r.rows.size(); })
       .def(
           "write",
@@ -293,41 +338,95 @@ void bind_sweep(py::module_& m) {
 
   m.def(
       "sweep",
-      [](py::handle sweep, const py::object& jobs, const py::object& progress,
-         const py::object& client, const py::object& batch, const py::object& resume_dir) {
-        for (const auto& [name, value] :
-             {std::pair<const char*, const py::object*>{"client", &client},
-              {"batch", &batch},
-              {"resume_dir", &resume_dir}})
-          if (!value->is_none())
-            throw py::value_error(std::string(name) + ": not supported yet (must be None)");
+      [](py::handle sweep, const py::object& jobs, const py::object& progress) {
         if (!progress.is_none() && !PyBool_Check(progress.ptr()) &&
             !PyCallable_Check(progress.ptr()))
           throw py::type_error("progress: must be a bool or a callable(done, total, seconds)");
         const int threads =
             jobs.is_none() ? 0 : int(checked_integer(jobs, 1, kMaxSweepJobs, "jobs"));
-        nt::SweepPlan plan;
-        std::string text;
-        if (PyDict_Check(sweep.ptr())) {
-          text = python_to_json(sweep, "sweep");
-          const std::string cwd = fspath(py::module_::import("os").attr("getcwd")());
-          plan = nt::parse_sweep(text, "sweep", cwd);
-        } else if (PyUnicode_Check(sweep.ptr()) || py::hasattr(sweep, "__fspath__")) {
-          const std::string path = fspath(sweep);
-          text = read_text(path);
-          plan = nt::load_sweep_file(path);
-        } else {
-          throw py::type_error("sweep: must be a sweep file path or a dict (got " +
-                               std::string(py::str(py::type::of(sweep).attr("__name__"))) + ")");
-        }
-        return run(std::move(plan), std::move(text), threads, progress);
+        SweepSource s = read_sweep_source(sweep);
+        return run(std::move(s.plan), std::move(s.text), threads, progress);
       },
       "sweep"_a, py::kw_only(), "jobs"_a = py::none(), "progress"_a = false,
-      "client"_a = py::none(), "batch"_a = py::none(), "resume_dir"_a = py::none(),
       "Runs a sweep (a sweep file path or a dict in the sweep schema) on `jobs` threads (None: "
       "all cores) with the GIL released, as `ntrailer sweep` does. progress: True for a line on "
-      "stderr, or a callable(done, total, seconds). client, batch, resume_dir: reserved (None). "
-      "Returns a SweepResult. Raises ScenarioError for a bad sweep; Ctrl-C stops the runs.");
+      "stderr, or a callable(done, total, seconds). Returns a SweepResult. Raises ScenarioError "
+      "for a bad sweep; Ctrl-C stops the runs. ntrailer.sweep() adds Dask clients, batches and "
+      "resume directories on top of it.");
+
+  // Building blocks of ntrailer.sweep's batched paths (python/ntrailer/_sweep.py): rows travel
+  // as runs.csv lines, which read back to the same numbers (parse_sweep_csv_row).
+  m.def(
+      "_sweep_source",
+      [](py::handle sweep) {
+        SweepSource s = read_sweep_source(sweep);
+        return py::make_tuple(std::move(s.plan), s.text, s.source, s.directory);
+      },
+      "sweep"_a, "(plan, text, source, directory) of a sweep file path or dict.");
+  m.def(
+      "_sweep_plan",
+      [](const std::string& text, const std::string& source, const std::string& directory) {
+        return nt::parse_sweep(text, source, directory);
+      },
+      "text"_a, "source"_a, "directory"_a, "parse_sweep: the plan again, on a worker.");
+  m.def(
+      "_sweep_batch",
+      [](const nt::SweepPlan& plan, const std::vector<long>& runs, int jobs) {
+        const long total = plan.total_runs();
+        for (long r : runs)
+          if (r < 0 || r >= total)
+            throw py::value_error("runs: " + std::to_string(r) + " is not a run of " + plan.name +
+                                  " (0.." + std::to_string(total - 1) + ")");
+        std::vector<nt::SweepRow> rows;
+        {
+          py::gil_scoped_release release;
+          rows = nt::run_sweep_runs(plan, runs, jobs);
+        }
+        return row_lines(rows);
+      },
+      "plan"_a, "runs"_a, "jobs"_a = 1,
+      "Runs these runs on `jobs` threads with the GIL released; their runs.csv lines, in order.");
+  m.def(
+      "_sweep_kept",
+      [](const nt::SweepPlan& plan, py::handle dir) {
+        return row_lines(nt::read_sweep_results(plan, fspath(dir)));
+      },
+      "plan"_a, "directory"_a, "The rows an earlier sweep of the plan kept in a directory.");
+  m.def(
+      "_sweep_checkpoint",
+      [](const nt::SweepPlan& plan, const std::string& text, const py::list& lines, py::handle dir,
+         bool complete) {
+        const std::string d = fspath(dir);
+        std::vector<nt::SweepRow> rows = parse_lines(plan, lines);
+        nt::write_sweep_results(plan, std::move(rows), d, complete);
+        nt::write_file_atomically((std::filesystem::path(d) / "sweep.yaml").string(), text);
+      },
+      "plan"_a, "text"_a, "lines"_a, "directory"_a, "complete"_a,
+      "runs.csv, aggregate.json and sweep.yaml of these rows, as `ntrailer sweep` writes them.");
+  m.def(
+      "_sweep_result",
+      [](const nt::SweepPlan& plan, const std::string& text, const py::list& lines, int jobs,
+         double seconds, long resumed) {
+        SweepResult r;
+        r.plan = plan;
+        r.sweep_text = text;
+        r.rows = parse_lines(plan, lines);
+        std::sort(r.rows.begin(), r.rows.end(),
+                  [](const nt::SweepRow& x, const nt::SweepRow& y) { return x.run < y.run; });
+        const long total = plan.total_runs();
+        bool exact = long(r.rows.size()) == total;
+        for (std::size_t k = 0; exact && k < r.rows.size(); ++k) exact = r.rows[k].run == long(k);
+        if (!exact)
+          throw py::value_error("lines: the rows do not cover runs 0.." +
+                                std::to_string(total - 1) + " exactly once");
+        r.jobs = jobs;
+        r.seconds = seconds;
+        r.resumed = resumed;
+        build_views(r);
+        return r;
+      },
+      "plan"_a, "text"_a, "lines"_a, "jobs"_a, "seconds"_a, "resumed"_a,
+      "A SweepResult of every run's runs.csv line, in any order.");
 }
 
 }  // namespace ntrailer_python

@@ -116,11 +116,72 @@ def test_progress_is_reported_and_errors_in_it_stop_the_sweep(sweep_file):
         nt.sweep(sweep_file, progress=fail)
 
 
-@pytest.mark.parametrize("kw", ["client", "batch", "resume_dir"])
-def test_reserved_keywords_take_none_only(sweep_file, kw):
-    nt.sweep(sweep_file, **{kw: None})
-    with pytest.raises(ValueError, match=f"^{kw}: not supported yet"):
-        nt.sweep(sweep_file, **{kw: 1})
+def test_batches_with_a_resume_directory_give_the_cli_bytes_and_resume(cli, sweep_file, tmp_path):
+    """Without a client, resume_dir runs the sweep in batches on the thread pool and keeps the
+    rows where `ntrailer sweep -o DIR` keeps them: a restart runs only the missing runs."""
+    csv, agg = cli_outputs(cli, sweep_file, tmp_path / "cli")
+    d = tmp_path / "resume"
+    first = nt.sweep(sweep_file, batch=1, resume_dir=d, progress=False)
+    assert first.runs_csv.encode() == csv and first.aggregate_json.encode() == agg
+    assert first.resumed == 0
+    assert (d / "runs.csv").read_bytes() == csv and (d / "aggregate.json").read_bytes() == agg
+    # Keep the header and runs 0 and 2 only (as a checkpoint of an interrupted sweep could), and
+    # mark it incomplete: the restart runs 1 and 3 and gives the same bytes.
+    lines = csv.decode().splitlines(keepends=True)
+    (d / "runs.csv").write_text(lines[0] + lines[1] + lines[3])
+    (d / "aggregate.json").write_text(agg.decode().replace('"complete": true', '"complete": false'))
+    seen = []
+    again = nt.sweep(sweep_file, batch=1, resume_dir=d,
+                     progress=lambda done, total, s: seen.append(done))
+    assert again.resumed == 2 and seen == [3, 4]
+    assert again.runs_csv.encode() == csv and (d / "aggregate.json").read_bytes() == agg
+    # The CLI resumes what Python kept, and finds nothing left to run.
+    code, out, err = run_cli(cli, "sweep", sweep_file, "-o", d, "--resume")
+    assert code == 0 and "(4 resumed)" in out, err
+
+
+def test_an_interrupted_batched_sweep_keeps_its_rows(sweep_file, tmp_path):
+    d = tmp_path / "resume"
+
+    def stop_after_two(done, total, seconds):
+        if done == 2:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        nt.sweep(sweep_file, batch=1, resume_dir=d, progress=stop_after_two)
+    assert len((d / "runs.csv").read_text().splitlines()) == 1 + 2
+    assert json.loads((d / "aggregate.json").read_text())["complete"] is False
+    whole = nt.sweep(sweep_file, progress=False)
+    again = nt.sweep(sweep_file, resume_dir=d, progress=False)
+    assert again.resumed == 2 and again.runs_csv == whole.runs_csv
+    assert again.aggregate_json == whole.aggregate_json
+
+
+def test_a_resume_directory_of_another_sweep_is_refused(sweep_file, tmp_path):
+    nt.sweep(sweep_file, resume_dir=tmp_path / "d", progress=False)
+    other = tmp_path / "other.yaml"
+    other.write_text(SMALL.replace("seed: 3", "seed: 4"))
+    with pytest.raises(nt.ScenarioError, match=r"d: holds a different sweep \(its file or base "
+                                               r"scenario changed\); pass --force to start over$"):
+        nt.sweep(other, resume_dir=tmp_path / "d")
+
+
+def test_client_is_the_second_positional_argument_and_batch_is_checked(sweep_file):
+    import inspect
+    params = list(inspect.signature(nt.sweep).parameters)
+    assert params[:2] == ["sweep", "client"]
+    assert nt.sweep(sweep_file, None).runs_csv == nt.sweep(sweep_file, client=None).runs_csv
+    for bad in (0, -1, 2.5, True, 10**7):
+        with pytest.raises(ValueError, match=r"^batch: must be an integer in \[1, 1000000\] "
+                                             rf"\(got {bad!r}\)$"):
+            nt.sweep(sweep_file, batch=bad)
+    with pytest.raises(TypeError, match="^progress: must be a bool or a callable"):
+        nt.sweep(sweep_file, progress=3)
+
+
+def test_progress_true_is_silent_off_a_terminal(sweep_file, capfd):
+    nt.sweep(sweep_file)  # progress=True by default
+    nt.sweep(sweep_file, batch=2, resume_dir=None)
+    assert capfd.readouterr().err == ""
 
 
 def test_bad_sweeps_raise_scenario_errors(tmp_path):

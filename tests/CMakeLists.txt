@@ -35,6 +35,18 @@ ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp)
 ntrailer_add_gtest(test_scenario_io io/test_scenario_roundtrip.cpp)
 ntrailer_add_gtest(test_sweep_regression io/test_sweep_regression.cpp)
 if(TARGET ntrailer_cli)
+  # Sweeps split for batch schedulers: --shard K/M and merge give the unsharded bytes; --run I.
+  add_test(NAME sweep_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/io/sweep_shards_test.sh
+                                     $<TARGET_FILE:ntrailer_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_shards PROPERTIES TIMEOUT 300)
+  # The same through a real scheduler: a one-node Slurm started by the test (slurm-wlm, munge).
+  # The same compiled code as sweep_shards, hence release only.
+  add_test(NAME slurm_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_shards_test.sh
+                                     $<TARGET_FILE:ntrailer_cli>)
+  set_tests_properties(slurm_shards PROPERTIES LABELS "cluster;release-only" TIMEOUT 120
+                                               RUN_SERIAL TRUE)
+endif()
+if(TARGET ntrailer_cli)
   ntrailer_add_gtest(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")

@@ -22,7 +22,7 @@ CHECKPOINT_SECONDS = 10.0
 #: balance the load and to lose little when a worker dies), within [MIN_BATCH, MAX_BATCH] runs.
 TASKS_PER_THREAD = 8
 MIN_BATCH = 20
-MAX_BATCH = 2000
+MAX_BATCH = 10000
 #: Default batch size without a client (only with resume_dir): a checkpoint's worth of work.
 LOCAL_BATCH = 500
 
@@ -114,7 +114,7 @@ def sweep(sweep, client=None, *, jobs=None, batch=None, resume_dir=None, progres
         ``distributed.Client`` submits batches of run indices as tasks to its workers, each run
         in C++ with the GIL released. The workers need the ntrailer module importable and, for
         a base scenario or data file named by path, the same files at the same paths.
-    batch: runs per task (default: about 8 tasks per worker thread, 20..2000 runs each; without
+    batch: runs per task (default: about 8 tasks per worker thread, 20..10000 runs each; without
         a client, 500 runs between checkpoints when resume_dir is given).
     resume_dir: a directory for the finished rows (runs.csv, aggregate.json, sweep.yaml, as
         `ntrailer sweep -o DIR` writes them, so either can resume the other); rows it already

@@ -43,8 +43,7 @@ if(TARGET ntrailer_cli)
   # The same compiled code as sweep_shards, hence release only.
   add_test(NAME slurm_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_shards_test.sh
                                      $<TARGET_FILE:ntrailer_cli>)
-  set_tests_properties(slurm_shards PROPERTIES LABELS "cluster;release-only" TIMEOUT 120
-                                               RUN_SERIAL TRUE)
+  set_tests_properties(slurm_shards PROPERTIES LABELS "cluster;release-only" TIMEOUT 120)
 endif()
 if(TARGET ntrailer_cli)
   ntrailer_add_gtest(test_cli cli/test_cli.cpp)

@@ -36,7 +36,7 @@ nav:
       - Joint limits: joint-guard.md
       - Testbed: testbed.md
       - Sweeps: sweeps.md
-      # Sweeps on a cluster (Dask, Slurm): distributed.md
+      - "Sweeps on a cluster: Dask, Slurm": distributed.md
       # Posture estimation: estimation.md
   - Deploying:
       - Microcontroller: embedded.md

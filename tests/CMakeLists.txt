@@ -188,6 +188,7 @@ endif()
 
 # Testbed: sensors, estimator, actuators, model errors, seeds, sweeps and the paper's findings.
 ntrailer_add_gtest(test_testbed_models testbed/test_testbed_models.cpp)
+ntrailer_add_gtest(test_estimation testbed/test_estimation.cpp)
 ntrailer_add_gtest(test_testbed_runs testbed/test_testbed_runs.cpp)
 ntrailer_add_gtest(test_sweep testbed/test_sweep.cpp)
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_test.sh

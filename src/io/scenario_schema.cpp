@@ -290,6 +290,11 @@ const Table<Es> kEstimation{
      &Es::vision_weight,
      "1",
      {[](double v) { return v >= 0 && v <= 1; }, "must lie in [0, 1] (w_1 + w_2 = 1, Eq. 42)"}},
+    {"latency_compensation", &Es::latency_compensation, ""},
+    {"angular_rate_noise", &Es::angular_rate_noise, "rad/s", kNonNegative},
+    {"speed_noise", &Es::speed_noise, "m/s", kNonNegative},
+    {"initial_orientation_std", &Es::initial_orientation_std, "rad", kPositive},
+    {"initial_position_std", &Es::initial_position_std, "m", kPositive},
 };
 using Ac = ActuatorParams<double>;
 const Table<Ac> kActuators{
@@ -844,7 +849,7 @@ void write_sensors(Tree& t, const Scenario& sc) {
 
 void read_estimation(const Section& top, Scenario& sc, bool overlay) {
   EstimatorParams<double>& p = sc.testbed.estimator;
-  const std::vector<std::string> keys = keys_of(kEstimation, {"odometry"}, 1);
+  const std::vector<std::string> keys = keys_of(kEstimation, {"method", "odometry"}, 1);
   std::vector<std::string> all = keys;
   all.emplace_back("initial_error");
   read_model(top, "estimation", kEstimation, all, p, overlay);
@@ -859,6 +864,15 @@ void read_estimation(const Section& top, Scenario& sc, bool overlay) {
     else
       fail(e.child_path("odometry"), "must be pbe or mbe", "'" + odo + "'");
   }
+  if (e.has("method") || !overlay) {
+    const std::string method = e.text_or("method", "complementary");
+    if (method == "complementary")
+      p.method = EstimationMethod::complementary;
+    else if (method == "ekf")
+      p.method = EstimationMethod::ekf;
+    else
+      fail(e.child_path("method"), "must be complementary or ekf", "'" + method + "'");
+  }
   if (e.has("initial_error"))
     read_fields(e.section("initial_error", keys_of(kPostureOptional)), kPostureOptional,
                 p.initial_error, overlay);
@@ -867,6 +881,7 @@ void read_estimation(const Section& top, Scenario& sc, bool overlay) {
 void write_estimation(Tree& t, const Scenario& sc) {
   const EstimatorParams<double>& p = sc.testbed.estimator;
   write_fields(t, kEstimation, p);
+  t["method"] = p.method == EstimationMethod::ekf ? "ekf" : "complementary";
   t["odometry"] = p.source == OdometrySource::measurement ? "mbe" : "pbe";
   write_fields(t["initial_error"], kPostureOptional, p.initial_error);
 }

@@ -8,6 +8,8 @@ namespace ntrailer {
 
 template class PostureEstimator<double>;
 template class PostureEstimator<float>;
+template class PostureEkf<double>;
+template class PostureEkf<float>;
 template class WheelDrives<double>;
 template class WheelDrives<float>;
 template struct TestbedParams<double, kDynamic>;

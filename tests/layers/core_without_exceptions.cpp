@@ -18,6 +18,8 @@ template class Vehicle<double, kDynamic>;
 template class CascadedVfoController<float, 3>;
 template class CascadedVfoController<double, kDynamic>;
 template class PostureEstimator<float>;
+template class PostureEkf<float>;
+template class PostureEkf<double, 4>;
 
 }  // namespace ntrailer
 

@@ -125,6 +125,20 @@ std::vector<BadCase> cases() {
        replace(replace(kValid, "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
                "    - {length: 0.229, hitch_offset: 0.048}\n", ""),
        "vehicle.trailers: must be a list of at least 1 trailer (got nothing)"},
+      {"unknown estimation method", kValid + "estimation: {enabled: true, method: kalman}\n",
+       "estimation.method: must be complementary or ekf (got 'kalman')"},
+      {"misspelt estimation key", kValid + "estimation: {latency_compensaton: false}\n",
+       "estimation.latency_compensaton: is not a known key; did you mean "
+       "'latency_compensation'? (got 'latency_compensaton')"},
+      {"negative EKF speed noise", kValid + "estimation: {speed_noise: -0.1}\n",
+       "estimation.speed_noise: must be >= 0 (got -0.1)"},
+      {"zero EKF initial position std", kValid + "estimation: {initial_position_std: 0}\n",
+       "estimation.initial_position_std: must be > 0 (got 0)"},
+      // 0.4 s = 40 control periods: past the 32 the delayed-fusion history holds.
+      {"latency past the fusion history",
+       kValid + "sensors: {vision: {period: 0.5, latency: 0.4}}\nestimation: {enabled: true}\n",
+       "sensors.vision.latency: must be within 32 control periods with "
+       "estimation.latency_compensation (got 0.4)"},
       {"empty file", "", "test.yaml: is empty; expected a scenario mapping"},
       {"not a mapping", "just text",
        "test.yaml: must be a mapping of scenario sections (got just text)"},

@@ -296,7 +296,8 @@ TYPED_TEST(TestbedKernels, SpeedFactorThenSaturation) {
 // --- the whole loop: fixed N, float, no allocation ------------------------------------------
 
 template <typename Scalar>
-void run_fixed_n_loop(long* allocations, Scalar* final_error) {
+void run_fixed_n_loop(long* allocations, Scalar* final_error,
+                      EstimationMethod method = EstimationMethod::complementary) {
   std::vector<TrailerParams<Scalar>> trailers(3,
                                               TrailerParams<Scalar>{Scalar(0.229), Scalar(0.048)});
   TractorParams<Scalar> tractor;
@@ -314,6 +315,7 @@ void run_fixed_n_loop(long* allocations, Scalar* final_error) {
   tb.estimator.enabled = tb.actuators.enabled = true;
   tb.vision.position_noise = Scalar(0.0005);
   tb.estimator.source = OdometrySource::measurement;
+  tb.estimator.method = method;
   tb.seed = 11;
   StateVector<Scalar, 3> q;
   q << 0, 0, 0, Scalar(0.5), Scalar(0.3), Scalar(0.4);
@@ -342,6 +344,17 @@ TEST(TestbedLoop, FixedNAllocatesNothingInDoubleAndFloat) {
   EXPECT_LT(e, 0.021);  // reaches the set-point precision delta = 0.02 (+ sensing noise)
   float ef = 1;
   run_fixed_n_loop<float>(&allocs, &ef);
+  EXPECT_EQ(allocs, 0);
+  EXPECT_LT(ef, 0.021f);
+  // The EKF with its delayed-frame history: the same loop, still nothing allocated.
+  allocs = -1;
+  e = 1;
+  run_fixed_n_loop<double>(&allocs, &e, EstimationMethod::ekf);
+  EXPECT_EQ(allocs, 0);
+  EXPECT_LT(e, 0.021);
+  allocs = -1;
+  ef = 1;
+  run_fixed_n_loop<float>(&allocs, &ef, EstimationMethod::ekf);
   EXPECT_EQ(allocs, 0);
   EXPECT_LT(ef, 0.021f);
 }

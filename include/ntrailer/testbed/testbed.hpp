@@ -47,12 +47,54 @@ CheckResult check_testbed(const TestbedParams<Scalar, N>& tb, Scalar control_per
     if (CheckResult c = check_wheel_encoders(tb.wheel_encoders); !c) return c;
   if (tb.estimator.enabled) {
     if (CheckResult c = check_estimator(tb.estimator); !c) return c;
+    if (tb.vision.enabled && tb.estimator.latency_compensation &&
+        vision_delay_steps(tb.vision, control_period) > kMaxFusionDelay)
+      return CheckResult::fail("sensors.vision", -1, "latency", double(tb.vision.latency),
+                               "must be within 32 control periods with "
+                               "estimation.latency_compensation");
     if (tb.estimator.source == OdometrySource::measurement && !tb.wheel_encoders.enabled)
       return CheckResult::fail("estimation", -1, "odometry", 1, "mbe needs sensors.wheel_encoders");
   }
   if (tb.actuators.enabled)
     if (CheckResult c = check_actuators(tb.actuators); !c) return c;
   return CheckResult::pass();
+}
+
+/// The variance of the PbE input u~_N = J_N ... J_1 u_0s (Eq. 11) from the joint encoders'
+/// quantisation: each beta_i off by a uniform error of variance D^2 / 12 (D the resolution),
+/// carried by the forward differences d u~_N / d beta_i (step D), plus the encoders' noise.
+/// `u_tilde`: the input at `beta`; `probe`: workspace of dim N (no allocation).
+template <typename Scalar, int N, typename Beta>
+Velocity<Scalar> pbe_input_variance(const Vehicle<Scalar, N>& model,
+                                    const Eigen::MatrixBase<Beta>& beta,
+                                    const Velocity<Scalar>& u0s,
+                                    const JointEncoderParams<Scalar>& enc,
+                                    const Velocity<Scalar>& u_tilde,
+                                    JointVector<Scalar, N>& probe) noexcept {
+  const Scalar D = enc.resolution();
+  const Scalar step = D > 0 ? D : Scalar(1e-6);
+  const Scalar var_beta = D * D / Scalar(12) + enc.noise * enc.noise;
+  Velocity<Scalar> var = Velocity<Scalar>::Zero();
+  probe = beta;
+  for (Eigen::Index i = 0; i < probe.size(); ++i) {
+    probe[i] += step;
+    const Velocity<Scalar> d = (propagate_from_tractor(model, probe, u0s) - u_tilde) / step;
+    probe[i] = beta[i];
+    var[0] += d[0] * d[0] * var_beta;
+    var[1] += d[1] * d[1] * var_beta;
+  }
+  return var;
+}
+
+/// The variance of the MbE input from the counts' truncation: each count difference is off by the
+/// difference of two floors, variance 2/12 counts^2; with c = r_N 2 pi / ppr per count,
+/// v_N = c (dR + dL) / (2 T) has c^2 / (12 T^2) and omega_N = c (dR - dL) / (track T) has
+/// c^2 / (3 track^2 T^2).
+template <typename Scalar>
+Velocity<Scalar> mbe_input_variance(const WheelEncoderParams<Scalar>& w, Scalar T) noexcept {
+  const Scalar c = w.wheel_radius * Constants<Scalar>::two_pi() / Scalar(w.pulses_per_revolution);
+  const Scalar c2 = c * c / (T * T);
+  return {c2 / (Scalar(3) * w.track * w.track), c2 / Scalar(12)};
 }
 
 /// What the observer sees besides the SimulationSample.
@@ -94,10 +136,16 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
   Random dropout(tb.seed, std::uint64_t(RandomStream::vision_dropout));
   Random joint_noise(tb.seed, std::uint64_t(RandomStream::joint_encoders));
   PostureEstimator<Scalar> estimator(tb.estimator);
+  const bool ekf = tb.estimator.method == EstimationMethod::ekf;
+  // The EKF's measurement covariance: the camera's noise and quantisation (sensors.hpp).
+  PostureEkf<Scalar> filter(
+      tb.estimator, camera_variance(tb.vision.orientation_noise, tb.vision.orientation_resolution,
+                                    tb.vision.position_noise, tb.vision.position_resolution));
   WheelDrives<Scalar> drives(tb.actuators);
   const int delay = tb.vision.enabled ? vision_delay_steps(tb.vision, T_p) : 0;
+  const int fusion_lag = tb.estimator.latency_compensation ? delay : 0;
 
-  Joints beta_m(n), beta_m_prev(n);
+  Joints beta_m(n), beta_m_prev(n), beta_probe(n);
   Velocity<Scalar> command_prev = Velocity<Scalar>::Zero();
   Scalar wheel_angle_r = 0, wheel_angle_l = 0;
   long long count_r = 0, count_l = 0;
@@ -119,19 +167,29 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
     if (tb.estimator.enabled) {
       if (k == 0) {
         const Posture<Scalar>& e0 = tb.estimator.initial_error;
-        estimator.reset({truth.theta + e0.theta, truth.x + e0.x, truth.y + e0.y});
+        const Posture<Scalar> start{truth.theta + e0.theta, truth.x + e0.x, truth.y + e0.y};
+        estimator.reset(start);
+        filter.reset(start);
       } else {
         Velocity<Scalar> u_tilde;
+        Velocity<Scalar> u_var = Velocity<Scalar>::Zero();
         if (tb.estimator.source == OdometrySource::prediction) {
           u_tilde = predicted_last_trailer_velocity(model, beta_m_prev, command_prev);
+          if (ekf && tb.joint_encoders.enabled)
+            u_var = pbe_input_variance(model, beta_m_prev, command_prev, tb.joint_encoders, u_tilde,
+                                       beta_probe);
         } else {
           const long long cr = encoder_count(tb.wheel_encoders, wheel_angle_r);
           const long long cl = encoder_count(tb.wheel_encoders, wheel_angle_l);
           u_tilde = wheel_odometry(tb.wheel_encoders, cr - count_r, cl - count_l, T_p);
           count_r = cr;
           count_l = cl;
+          u_var = mbe_input_variance(tb.wheel_encoders, T_p);
         }
-        estimator.predict(u_tilde, T_p);
+        if (ekf)
+          filter.predict(u_tilde, u_var, T_p);
+        else
+          estimator.predict(u_tilde, T_p);
       }
     }
     if (k == 0) held_frame = truth;
@@ -152,15 +210,18 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
       if (pending && pending_k == k) {
         pending = false;
         delivered = true;
-        if (tb.estimator.enabled)
-          estimator.fuse(pending_frame);
+        if (tb.estimator.enabled && ekf)
+          filter.fuse(pending_frame, fusion_lag);
+        else if (tb.estimator.enabled)
+          estimator.fuse(pending_frame, fusion_lag);
         else  // raw camera feedback, held; its angle kept on a continuous branch
           held_frame = {nearest_branch(pending_frame.theta, held_frame.theta), pending_frame.x,
                         pending_frame.y};
       }
     }
-    const Posture<Scalar> feedback =
-        tb.estimator.enabled ? estimator.estimate() : (tb.vision.enabled ? held_frame : truth);
+    const Posture<Scalar> feedback = tb.estimator.enabled
+                                         ? (ekf ? filter.estimate() : estimator.estimate())
+                                         : (tb.vision.enabled ? held_frame : truth);
 
     const auto step = controller.step(t, feedback, beta_m);
     const ControlOutput<Scalar>& control = step.control;

@@ -64,7 +64,8 @@ target_compile_features(ntrailer_core INTERFACE cxx_std_17)
 set_target_properties(ntrailer_core PROPERTIES EXPORT_NAME core)
 
 # Built-in scenarios: scenarios/*.yaml compiled in.
-set(NTRAILER_SCENARIOS e1a e1b e1c e2a e2b e2c e3 e4)
+set(NTRAILER_SCENARIOS e1a e1b e1c e2a e2b e2c e3 e4 e1a-paper e1b-paper e1c-paper e2a-paper
+                       e2b-paper e2c-paper e3-paper e4-paper)
 set(scenario_files "")
 foreach(s IN LISTS NTRAILER_SCENARIOS)
   list(APPEND scenario_files ${PROJECT_SOURCE_DIR}/scenarios/${s}.yaml)

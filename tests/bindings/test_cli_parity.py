@@ -12,7 +12,9 @@ BUILTINS = [b.name for b in nt.builtin_scenarios()]
 
 
 def test_builtins_are_the_papers_experiments():
-    assert BUILTINS == ["e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"]
+    paper = ["e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"]
+    # perfect sensing (the reference regression), then the same runs with the paper's sensing
+    assert BUILTINS == paper + [name + "-paper" for name in paper]
 
 
 @pytest.mark.parametrize("name", BUILTINS)

@@ -157,8 +157,10 @@ TEST_F(Cli, NumericOptionsRefuseNonFiniteAndOutOfRangeValues) {
 TEST_F(Cli, ScenariosListsThePaperExperiments) {
   const Result r = run("scenarios");
   ASSERT_EQ(r.code, 0);
-  for (const char* name : {"e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"})
+  for (const char* name : {"e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"}) {
     EXPECT_NE(r.out.find(std::string(name) + " "), std::string::npos) << name;
+    EXPECT_NE(r.out.find(std::string(name) + "-paper "), std::string::npos) << name;
+  }
   const Result show = run("show e4");
   EXPECT_EQ(show.out, slurp(fs::path(NTRAILER_SCENARIO_DIR) / "e4.yaml"));
 }

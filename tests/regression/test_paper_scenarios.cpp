@@ -60,6 +60,34 @@ TEST_P(PaperScenario, BuiltInTextIsTheFileUnderScenarios) {
 INSTANTIATE_TEST_SUITE_P(Paper, PaperScenario,
                          ::testing::Values("e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"));
 
+// The same experiments as the paper ran them (the -paper scenarios: camera at 25 Hz with 8 ms
+// latency, quantisation and noise, 14-bit joint encoders, PbE fused by Eq. 42 at each frame's
+// capture instant, 20 ms drive lag): every set-point run parks within delta, E4 tracks within
+// 1 mm RMS and E3 within 1 cm RMS after the transient (about 0.84 mm and 8.2 mm with seed 1,
+// docs/estimation.md), and nothing folds (the E4 start is E4's, not the folding one of
+// scenarios/testbed/e4-testbed.yaml).
+class PaperSensingScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PaperSensingScenario, ConvergesAndTracksAsStated) {
+  const Scenario sc = load_scenario(GetParam() + "-paper");
+  ASSERT_TRUE(sc.testbed.vision.enabled);
+  ASSERT_TRUE(sc.testbed.estimator.enabled);
+  EXPECT_TRUE(sc.testbed.estimator.latency_compensation);
+  const RunSummary s = run_scenario(sc).summary;
+  EXPECT_FALSE(s.folded) << "max |beta| beyond pi/2";
+  EXPECT_EQ(s.status_counts[int(ControlStatus::invalid_input)], 0u);
+  ASSERT_TRUE(s.converged);
+  if (s.task == Task::set_point) {
+    EXPECT_LE(s.final_error_norm, sc.controller.delta);
+  } else {
+    ASSERT_TRUE(s.rms_position_error.has_value());
+    EXPECT_LT(*s.rms_position_error, GetParam() == "e3" ? 0.01 : 0.001);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, PaperSensingScenario,
+                         ::testing::Values("e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"));
+
 TEST(PaperScenarios, OverestimatedOffsetsCalmTheTractorInE1) {
   // Section 4.3: with the true -0.008 m in the controller, omega_0 oscillates and saturates;
   // the overestimated -0.032 m calms it. Compare the saturated share of E1A both ways.

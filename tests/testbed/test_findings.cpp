@@ -159,6 +159,35 @@ grid:
   EXPECT_TRUE(rows[1].converged);
 }
 
+TEST(Findings, FusingAtCaptureTimeAndTheEkfBeatEq42AsPublishedOnE4) {
+  // docs/estimation.md, a small version of the shipped sweep estimation-e4 (100 seeds per point):
+  // three of its noise seeds at the paper's point (25 Hz, 8 ms). Eq. 42 as published fuses each
+  // frame one period late, as if current (about 1.35 mm RMS); fused at its capture instant the
+  // error falls to about 0.85 mm; the EKF, whose gain follows the covariances, about 0.5 mm.
+  const SweepPlan plan = load_sweep_file(kDir + "/sweeps/estimation-e4.yaml");
+  ASSERT_EQ(plan.grid_points(), 48);
+  // Group ((method x 2 + compensation) x 3 + period) x 4 + latency; run = group x draws + draw.
+  auto run_of = [&](int method, int compensation, int draw) {
+    return long((((method * 2 + compensation) * 3 + 1) * 4 + 1) * plan.draws_per_point + draw);
+  };
+  EXPECT_EQ(sweep_scenario(plan, run_of(1, 1, 0)).testbed.estimator.method, EstimationMethod::ekf);
+  for (int d = 0; d < 3; ++d) {
+    const SweepRow published = run_sweep_run(plan, run_of(0, 0, d));
+    const SweepRow compensated = run_sweep_run(plan, run_of(0, 1, d));
+    const SweepRow ekf = run_sweep_run(plan, run_of(1, 1, d));
+    ASSERT_EQ(ekf.values[0], "ekf");
+    ASSERT_EQ(published.values[1], "false");
+    const double a = *published.rms_position_error, b = *compensated.rms_position_error,
+                 c = *ekf.rms_position_error;
+    std::printf(
+        "E4 seed %d: RMS tracking error %.3f (Eq. 42) / %.3f (at capture) / %.3f (EKF) mm\n", d,
+        1000 * a, 1000 * b, 1000 * c);
+    EXPECT_LT(b, 0.75 * a);
+    EXPECT_LT(c, b);
+    EXPECT_LT(*ekf.rms_estimation_position_error, *compensated.rms_estimation_position_error);
+  }
+}
+
 TEST(Findings, ShippedSweepsAndTestbedScenariosLoad) {
   namespace fs = std::filesystem;
   int sweeps = 0, scenarios = 0;

@@ -1,0 +1,33 @@
+# E3 as the paper ran it (Sections 4.1-4.2): camera at 25 Hz with 0.4 mm / 0.3 deg
+# resolution, 8 ms latency and a little noise, 14-bit joint encoders, PbE fused by Eq. 42 with
+# the paper's w_2 = 0.05, wheels behind speed loops (20 ms lag). The frame is fused at its capture
+# instant (estimation.latency_compensation, the default with latency; false gives Eq. 42 as
+# published). Everything else as e3.yaml, which keeps perfect sensing for the reference
+# regression. docs/estimation.md measures these runs.
+name: e3-paper
+description: forward ellipse tracking, L_h = -0.008 m (controller -0.032 m); paper's sensing
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 10.0}
+  trailers:
+    - {length: 0.229, hitch_offset: -0.008}
+    - {length: 0.229, hitch_offset: -0.008}
+    - {length: 0.229, hitch_offset: -0.008}
+controller:
+  task: tracking
+  k_a: 2.0
+  k_p: 1.0
+  sigma: 1
+  epsilon: 0.02
+  hitch_offsets: [-0.032, -0.032, -0.032]   # overestimated in the controller, as in the paper
+reference:
+  trajectory: {type: ellipse, ax: 0.6, ay: 0.4, omega: 0.1}
+initial: {beta: [0.0, 0.0, 0.0], theta: 1.2, x: 0.3, y: -0.2}
+simulation: {duration: 70.0, control_period: 0.01, substeps: 10}
+seed: 1
+sensors:
+  vision: {period: 0.04, latency: 0.008, position_resolution: 0.0004,
+           orientation_resolution: 0.0052359877559829887, position_noise: 0.0003,
+           orientation_noise: 0.002}
+  joint_encoders: {bits: 14}
+estimation: {odometry: pbe, vision_weight: 0.05}
+actuators: {time_constant: 0.02}

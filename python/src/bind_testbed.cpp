@@ -27,6 +27,22 @@ void bind_testbed(py::module_& m) {
       .def_readonly("source", &EstParams::source, "OdometrySource: PbE or MbE")
       .def_readonly("initial_error", &EstParams::initial_error,
                     "estimate - truth at t = 0 [rad, m, m]")
+      .def_readonly("latency_compensation", &EstParams::latency_compensation,
+                    "fuse each frame at its capture instant")
+      .def_property_readonly(
+          "method",
+          [](const EstParams& p) {
+            return p.method == nt::EstimationMethod::ekf ? "ekf" : "complementary";
+          },
+          "'complementary' (Eq. 42) or 'ekf'")
+      .def_readonly("angular_rate_noise", &EstParams::angular_rate_noise,
+                    "EKF: std. dev. of omega~_N beyond quantisation [rad/s]")
+      .def_readonly("speed_noise", &EstParams::speed_noise,
+                    "EKF: std. dev. of v~_N beyond quantisation [m/s]")
+      .def_readonly("initial_orientation_std", &EstParams::initial_orientation_std,
+                    "EKF: std. dev. of theta at t = 0 [rad]")
+      .def_readonly("initial_position_std", &EstParams::initial_position_std,
+                    "EKF: std. dev. of x, y at t = 0 [m]")
       .def_property_readonly(
           "mbe", [](const EstParams& p) { return p.source == nt::OdometrySource::measurement; });
   using Estimator = nt::PostureEstimator<double>;
@@ -45,9 +61,40 @@ void bind_testbed(py::module_& m) {
            "Euler step with the last trailer's velocity u~_N = [omega_N, v_N] over T_p [s]; "
            "False (estimate unchanged) for a non-finite input.")
       .def(
-          "fuse", [](Estimator& e, py::handle q) { return e.fuse(posture_from(q)); }, "vision"_a,
-          "Eq. 42 with a camera posture (any angle branch); False for a non-finite one.")
+          "fuse",
+          [](Estimator& e, py::handle q, int steps_ago) {
+            return e.fuse(posture_from(q), steps_ago);
+          },
+          "vision"_a, "steps_ago"_a = 0,
+          "Eq. 42 with a camera posture (any angle branch) captured steps_ago control periods "
+          "back, fused at that instant; False for a non-finite one or one older than the "
+          "history.")
       .def_property_readonly("estimate", &Estimator::estimate, "q^_N [rad, m, m]");
+  using Ekf = nt::PostureEkf<double>;
+  py::class_<Ekf>(m, "PostureEkf",
+                  "The extended Kalman filter on the last trailer's posture; delayed frames "
+                  "fused at their capture instant (docs/estimation.md).")
+      .def(py::init(
+               [](const EstParams& p, const Eigen::Vector3d& camera_variance, py::handle initial) {
+                 Ekf f(p, camera_variance);
+                 f.reset(posture_from(initial));
+                 return f;
+               }),
+           "params"_a, "camera_variance"_a, "initial"_a,
+           "camera_variance: R's diagonal [rad^2, m^2, m^2].")
+      .def(
+          "reset", [](Ekf& f, py::handle q) { f.reset(posture_from(q)); }, "initial"_a)
+      .def("predict", &Ekf::predict, "u_N"_a, "u_variance"_a, "control_period"_a,
+           "Prediction with u~_N and its variance from the encoders [rad^2/s^2, m^2/s^2]; "
+           "False (unchanged) for a non-finite input.")
+      .def(
+          "fuse",
+          [](Ekf& f, py::handle q, int steps_ago) { return f.fuse(posture_from(q), steps_ago); },
+          "vision"_a, "steps_ago"_a = 0,
+          "Update with a camera posture captured steps_ago periods back; False for a non-finite "
+          "one or one older than the history.")
+      .def_property_readonly("estimate", &Ekf::estimate, "q^_N [rad, m, m]")
+      .def_property_readonly("covariance", &Ekf::covariance, "P (3 x 3) [rad, m]");
   m.def(
       "predicted_last_trailer_velocity",
       [](const nt::Vehicle<double>& model, const Eigen::VectorXd& beta,

@@ -44,6 +44,9 @@ NOT_BOUND = {
     "SimulationSample": "SimulationResult.trajectory",
     "TestbedSample": "SimulationResult.trajectory (the testbed columns)",
     "Random": "noise is seeded through TestbedParams.seed",
+    "EstimatorHistory": "the estimators' internal ring of past instants",
+    "EstimationMethod": "EstimatorParams.method gives its name as a str",
+    "EulerJacobians": "a kernel of PostureEkf's prediction",
     "RandomStream": "noise is seeded through TestbedParams.seed",
     # reference kinds built from scenario files: reachable through load_scenario/simulate only
     "SplinePoint": "not bound yet (spline internals of the file-built references)",
@@ -178,6 +181,7 @@ KEY_HOMES = {
     "sensors.joint_encoders.offsets": "testbed.joint_offsets",
     "estimation": "testbed.estimator",
     "estimation.odometry": "testbed.estimator.source",
+    "estimation.method": "testbed.estimator.method",
     "actuators": "testbed.actuators",
     "actuators.speed_factor.right": "testbed.actuators.right_speed_factor",
     "actuators.speed_factor.left": "testbed.actuators.left_speed_factor",

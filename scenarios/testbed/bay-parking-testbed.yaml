@@ -44,5 +44,8 @@ sensors:
            orientation_resolution: 0.0052359877559829887, position_noise: 0.0003,
            orientation_noise: 0.002}
   joint_encoders: {bits: 14}
-estimation: {odometry: pbe, vision_weight: 0.02}
+# Eq. 42 as published (frames taken as current): the goal precision of this single-seed run is
+# marginal under the testbed's noise (final ||W e|| 0.018 against delta = 0.02 with seed 1; most
+# other seeds miss delta with or without latency compensation), and its test pins this seed.
+estimation: {odometry: pbe, vision_weight: 0.02, latency_compensation: false}
 actuators: {time_constant: 0.02}

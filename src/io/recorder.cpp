@@ -217,8 +217,11 @@ RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
   s.omega_0_variation = s.duration > 0 ? variation_ / s.duration : 0.0;
   if (testbed_ && s.samples > 0) {
     const double samples = double(s.samples);
-    s.rms_omega_0_feedback_error = std::sqrt(sum_dw2_ / samples);
-    s.rms_omega_0c_feedback_error = std::sqrt(sum_dwc2_ / samples);
+    // A sum of squares past the double range (e.g. L_h = 1e-300 makes omega_0c ~ 1e300) has no
+    // finite RMS: left absent rather than written as inf.
+    const double dw = std::sqrt(sum_dw2_ / samples), dwc = std::sqrt(sum_dwc2_ / samples);
+    if (std::isfinite(dw)) s.rms_omega_0_feedback_error = dw;
+    if (std::isfinite(dwc)) s.rms_omega_0c_feedback_error = dwc;
     s.rms_estimation_position_error = std::sqrt(sum_est2_ / samples);
     s.rms_estimation_orientation_error = std::sqrt(sum_est_theta2_ / samples);
     s.max_estimation_position_error = max_est_;

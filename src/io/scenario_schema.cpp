@@ -274,7 +274,13 @@ const Table<JE> kJointEncoders{
     {"enabled", &JE::enabled, ""},
     {"bits", &JE::bits, "1", kAny, false, 0, 32},
     {"noise", &JE::noise, "rad", kNonNegative},
-    {"offset", &JE::offset, "rad"},
+    // An offset of a turn or more is a reading modulo 2 pi; past the double range of the
+    // quantiser's x / step it would read NaN.
+    {"offset",
+     &JE::offset,
+     "rad",
+     {[](double v) { return std::abs(v) <= 2 * Constants<double>::pi(); },
+      "must lie in [-2 pi, 2 pi]"}},
 };
 using WE = WheelEncoderParams<double>;
 const Table<WE> kWheelEncoders{

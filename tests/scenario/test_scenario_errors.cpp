@@ -139,6 +139,9 @@ std::vector<BadCase> cases() {
        kValid + "sensors: {vision: {period: 0.5, latency: 0.4}}\nestimation: {enabled: true}\n",
        "sensors.vision.latency: must be within 32 control periods with "
        "estimation.latency_compensation (got 0.4)"},
+      {"joint encoder offset past a turn",
+       kValid + "sensors: {joint_encoders: {offset: 1.7976931348623157e308}}\n",
+       "sensors.joint_encoders.offset: must lie in [-2 pi, 2 pi] (got 1.7976931348623157e+308)"},
       {"empty file", "", "test.yaml: is empty; expected a scenario mapping"},
       {"not a mapping", "just text",
        "test.yaml: must be a mapping of scenario sections (got just text)"},

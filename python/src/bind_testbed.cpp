@@ -1,6 +1,9 @@
 // ntrailer._ntrailer: the testbed models (camera, encoders, estimator, wheel drives).
 #include "bindings.hpp"
 
+// Only this file binds the EKF, so its checked caster is declared here.
+NTRAILER_BOUND_CLASS(ntrailer::PostureEkf<double>)
+
 namespace ntrailer_python {
 
 void bind_testbed(py::module_& m) {

@@ -37,7 +37,7 @@ nav:
       - Testbed: testbed.md
       - Sweeps: sweeps.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md
-      # Posture estimation: estimation.md
+      - "Posture estimation: delayed frames, EKF": estimation.md
   - Deploying:
       - Microcontroller: embedded.md
       - ROS 2 and Nav2: ros2.md

@@ -101,10 +101,12 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
 
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
   out.push_back({list, [] {
+                   // One column of names, as wide as the longest, then the descriptions.
+                   std::size_t width = 0;
                    for (const auto& b : builtin_scenarios())
-                     std::cout << b.name
-                               << std::string(
-                                      6 - std::min<std::size_t>(5, std::string(b.name).size()), ' ')
+                     width = std::max(width, std::string(b.name).size());
+                   for (const auto& b : builtin_scenarios())
+                     std::cout << b.name << std::string(width + 2 - std::string(b.name).size(), ' ')
                                << b.description << "\n";
                    return 0;
                  }});

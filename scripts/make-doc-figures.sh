@@ -17,7 +17,7 @@ for scenario in e2a e2b e2c e4 scenarios/e2a-joint-limits.yaml; do
     --format png --no-animation --dpi 80 -q
 done
 for exp in e1 e2; do
-  for v in a b c; do "$bin" simulate "$exp$v" -o "$runs/$exp$v" -q; done
+  for v in a b c; do "$bin" simulate "$exp$v" -o "$runs/$exp$v" -q --force; done
   "$bin" plot "$runs/${exp}a" "$runs/${exp}b" "$runs/${exp}c" -o "docs/figures/overlay-$exp" \
     --format png --dpi 80 -q
 done

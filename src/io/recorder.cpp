@@ -46,9 +46,10 @@ std::vector<ColumnInfo> trajectory_column_info(int n, bool testbed, bool path, b
     add("y_" + i_th(i), "m", seg + " position y, for drawing");
   }
   if (testbed) {
-    add("theta_N_hat", "rad", "estimated orientation of the last trailer (Eq. 42), outer loop");
-    add("x_N_hat", "m", "estimated position x of the last trailer (Eq. 42), outer loop");
-    add("y_N_hat", "m", "estimated position y of the last trailer (Eq. 42), outer loop");
+    add("theta_N_hat", "rad",
+        "estimated orientation of the last trailer (estimation.method), outer loop");
+    add("x_N_hat", "m", "estimated position x of the last trailer (estimation.method), outer loop");
+    add("y_N_hat", "m", "estimated position y of the last trailer (estimation.method), outer loop");
     for (int i = 1; i <= n; ++i)
       add("beta_m_" + i_th(i), "rad", "measured joint angle " + i_th(i) + " (encoder), inner loop");
     add("omega_R_actual", "rad/s", "right wheel's actual speed (drive model)");

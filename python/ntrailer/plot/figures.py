@@ -89,6 +89,18 @@ def dock_mark(run: Run, theta: float, x: float, y: float) -> dict[str, np.ndarra
     return {"bar": bar, "arrow": arrow}
 
 
+def draw_dock_mark(ax, run: Run, sp, color: str, zorder: int) -> dict[str, np.ndarray]:
+    """Draws the dock mark of set-point `sp` = (theta, x, y) in `color`; returns its points."""
+    m = dock_mark(run, *sp)
+    ax.plot(m["bar"][:, 0], m["bar"][:, 1], color=color, lw=3.0, zorder=zorder,
+            solid_capstyle="butt")
+    (a0, a1) = m["arrow"]
+    ax.annotate("", xy=a1, xytext=a0, zorder=zorder,
+                arrowprops=dict(arrowstyle="-|>", color=color, lw=2.0,
+                                mutation_scale=14, shrinkA=0, shrinkB=0))
+    return m
+
+
 #: Minimum |v_0| [m/s] for an instant to count in a reversal (kReversalSpeedThreshold, run.hpp).
 REVERSAL_SPEED_THRESHOLD = 1e-4
 
@@ -139,14 +151,8 @@ def task_space_figure(run: Run, snapshots: int = DEFAULT_SNAPSHOTS) -> Figure:
     # reference
     sp = run.set_point
     if sp is not None:
-        m = dock_mark(run, *sp)
         # above the later instants (the final one sits on it), below q(0)
-        ax.plot(m["bar"][:, 0], m["bar"][:, 1], color=REFERENCE_COLOR, lw=3.0, zorder=9,
-                solid_capstyle="butt")
-        (a0, a1) = m["arrow"]
-        ax.annotate("", xy=a1, xytext=a0, zorder=9,
-                    arrowprops=dict(arrowstyle="-|>", color=REFERENCE_COLOR, lw=2.0,
-                                    mutation_scale=14, shrinkA=0, shrinkB=0))
+        draw_dock_mark(ax, run, sp, REFERENCE_COLOR, 9)
         ax.plot([sp[1]], [sp[2]], "o", color=REFERENCE_COLOR, ms=5, zorder=9)
         handles.append(Line2D([], [], color=REFERENCE_COLOR, lw=3,
                               label=r"reference posture $q_{Nr}$ (dock mark)"))

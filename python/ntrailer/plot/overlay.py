@@ -19,7 +19,7 @@ import os
 import numpy as np
 
 from .figures import (DPI, INITIAL_COLOR, LIMIT_COLOR, TASK_SPACE_SIZE, TIME_PLOT_ROW_HEIGHT,
-                      TIME_PLOT_WIDTH, _exact_equal_scale, _freeze_layout, dock_mark,
+                      TIME_PLOT_WIDTH, _exact_equal_scale, _freeze_layout, draw_dock_mark,
                       draw_vehicle, plt, save)
 from .geometry import vehicle_extent
 from .run_data import Run, RunDirError, as_run, printable, quote
@@ -68,13 +68,7 @@ def overlay_task_space_figure(runs) -> "plt.Figure":
         ax.plot(xN, yN, "-", color=color, lw=1.4, zorder=5, label=_label(run))
         sp = run.set_point
         if sp is not None:
-            m = dock_mark(run, *sp)
-            ax.plot(m["bar"][:, 0], m["bar"][:, 1], color=color, lw=3.0, zorder=6,
-                    solid_capstyle="butt")
-            (a0, a1) = m["arrow"]
-            ax.annotate("", xy=a1, xytext=a0, zorder=6,
-                        arrowprops=dict(arrowstyle="-|>", color=color, lw=2.0,
-                                        mutation_scale=14, shrinkA=0, shrinkB=0))
+            m = draw_dock_mark(ax, run, sp, color, 6)
             for part in m.values():
                 xs.extend(part[:, 0])
                 ys.extend(part[:, 1])

@@ -17,6 +17,7 @@
 // and throw InvalidParameter; step() is noexcept, allocates nothing and is not virtual.
 #pragma once
 
+#include <ntrailer/compare/params.hpp>
 #include <ntrailer/core/cascade.hpp>
 #include <ntrailer/core/loop_controller.hpp>
 #include <ntrailer/guard/joint_guard.hpp>
@@ -48,6 +49,7 @@ struct RunStep {
   ReferenceSample<double> reference;         ///< the reference it was computed for
   std::optional<PathReport> path;            ///< path runs
   std::optional<GuardReport<double>> guard;  ///< runs with joint limits: k_g, mode, pull-ups
+  std::optional<SolverReport> solver;        ///< controller.type nmpc: the solve's outcome
 };
 
 /// The cascaded VFO controller and its reference sampler.

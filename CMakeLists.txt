@@ -84,6 +84,8 @@ add_library(ntrailer
   src/io/input.cpp
   src/io/output.cpp
   src/io/plotting.cpp
+  src/compare/lqr.cpp
+  src/compare/pure_pursuit.cpp
   src/path/path_follower.cpp
   src/io/recorder.cpp
   src/io/run.cpp

@@ -241,3 +241,7 @@ endif()
 if(TARGET ntrailer_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_subdirectory(docs)
 endif()
+
+# The comparators of controller.type (compare/): LQR and pure pursuit.
+ntrailer_add_gtest(test_lqr compare/test_lqr.cpp)
+ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp)

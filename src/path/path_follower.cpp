@@ -1,5 +1,7 @@
 #include <ntrailer/path/path_follower.hpp>
 
+#include <ntrailer/path/joint_reference.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -177,35 +179,16 @@ PathFollower::TractorReference PathFollower::tractor_reference(
   ReferenceSampler<double> sampler(Reference<double>(traj), seg.sigma);
   std::vector<ReferenceSample<double>> ref(std::size_t(K + 1));
   for (int k = 0; k <= K; ++k) ref[k] = sampler.sample(k * dt);
-  // Joint dynamics under u_Nr (Eq. 9, 12): u_(i-1) = J_i^-1(beta_i) u_i, beta_i' = omega_(i-1) -
-  // omega_i.
-  auto beta_dot = [&](double t, const Eigen::VectorXd& b) {
-    Velocity<double> u = unicycle_velocity(traj.evaluate(t), seg.sigma);
-    Eigen::VectorXd d(n);
-    for (int i = n - 1; i >= 0; --i) {
-      const Velocity<double> prev = detail::apply_inverse_joint(
-          m.lengths()[i], m.hitch_offsets()[i], std::cos(b[i]), std::sin(b[i]), u);
-      d[i] = prev[0] - u[0];
-      u = prev;
-    }
-    return d;
-  };
-  // Start at the segment's end from the steady turn on its end curvature, then go back in time.
+  // Joint dynamics under u_Nr (Eq. 9, 12), integrated backward in time from the steady turn on
+  // the segment's end curvature.
   const ReferenceSample<double>& last = ref[std::size_t(K)];
   const double speed = std::abs(last.unicycle[1]);
   const SteadyTurn<double, kDynamic> steady = steady_turn(
       m, speed > 0 ? last.unicycle[0] / speed : 0.0, seg.sigma, params_.limits.max_joint_angle);
-  std::vector<Eigen::VectorXd> beta(std::size_t(K + 1), Eigen::VectorXd::Zero(n));
-  if (steady.feasible) beta[std::size_t(K)] = steady.beta;
-  for (int k = K; k > 0; --k) {
-    const double t = k * dt, h = -dt;
-    const Eigen::VectorXd& b = beta[std::size_t(k)];
-    const Eigen::VectorXd k1 = beta_dot(t, b);
-    const Eigen::VectorXd k2 = beta_dot(t + h / 2, b + h / 2 * k1);
-    const Eigen::VectorXd k3 = beta_dot(t + h / 2, b + h / 2 * k2);
-    const Eigen::VectorXd k4 = beta_dot(t + h, b + h * k3);
-    beta[std::size_t(k - 1)] = b + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
+  const Eigen::VectorXd end_beta = steady.feasible ? steady.beta : Eigen::VectorXd::Zero(n);
+  const std::vector<Eigen::VectorXd> beta = integrate_joint_reference(
+      m, [&](double t) { return unicycle_velocity(traj.evaluate(t), seg.sigma); }, 0.0, dt, K,
+      end_beta, JointIntegration::backward);
   // The tractor's posture along the segment (Fig. 1 geometry), made C2 by a spline.
   std::vector<double> ts(std::size_t(K + 1)), xs(ts.size()), ys(ts.size());
   Eigen::VectorXd q(n + 3);

@@ -81,6 +81,8 @@ add_custom_command(
 # The library: scenario files, runs, outputs, on top of the core.
 add_library(ntrailer
   src/core/instantiations.cpp
+  src/compare/nmpc.cpp
+  src/compare/nmpc_problem.cpp
   src/io/input.cpp
   src/io/output.cpp
   src/io/plotting.cpp
@@ -100,8 +102,13 @@ add_library(ntrailer
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)
+# The NMPC comparator's solver (coinor-libipopt-dev, MUMPS), private: no public header includes
+# Ipopt's, so a consumer links it but never compiles against it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE Threads::Threads ${NTRAILER_YAML_TARGET}
-                      nlohmann_json::nlohmann_json $<BUILD_INTERFACE:ntrailer_warnings>)
+                      nlohmann_json::nlohmann_json PkgConfig::IPOPT
+                      $<BUILD_INTERFACE:ntrailer_warnings>)
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)
 

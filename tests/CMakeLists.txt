@@ -62,6 +62,7 @@ add_test(NAME consumer.find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS "install" TIMEOUT 300)
 ntrailer_add_gtest(test_joint_guard guard/test_joint_guard.cpp)
+add_subdirectory(compare)
 ntrailer_add_gtest(test_plotting unit/test_plotting.cpp)
 
 # Figures and animation: runs of every paper scenario (plus 1- and 20-trailer vehicles) made once,

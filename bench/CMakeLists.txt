@@ -10,6 +10,7 @@ add_executable(ntrailer_bench
   bench_guard.cpp
   bench_plant.cpp
   bench_sweep.cpp
-  bench_cli.cpp)
+  bench_cli.cpp
+  bench_nmpc.cpp)
 target_link_libraries(ntrailer_bench PRIVATE ntrailer::ntrailer benchmark::benchmark
                       Threads::Threads ntrailer_warnings)

@@ -10,15 +10,18 @@ namespace ntrailer::detail {
 
 namespace {
 // Eigen's AutoDiff leaves the derivative vector empty where a result is constant.
-double derivative(const Ad1& a, int j) {
+template <typename A>
+double derivative(const A& a, int j) {
   return j < a.derivatives().size() ? a.derivatives()[j] : 0.0;
 }
 }  // namespace
 
 NmpcProblem::NmpcProblem(const Vehicle<double>& model, const NmpcParams& params)
     : model_(model),
-      model_ad1_(model.cast<Ad1>()),
-      model_ad2_(model.cast<Ad2>()),
+      fixed_ad1_(model.cast<FixedAd::Ad1>()),
+      fixed_ad2_(model.cast<FixedAd::Ad2>()),
+      dynamic_ad1_(model.cast<DynamicAd::Ad1>()),
+      dynamic_ad2_(model.cast<DynamicAd::Ad2>()),
       params_(params),
       N_(model.trailer_count()),
       n_(model.trailer_count() + 3),
@@ -179,7 +182,10 @@ void NmpcProblem::constraint_bounds(double* g_l, double* g_u) const {
   }
 }
 
-void NmpcProblem::constraint_jacobian(const double* z, double* values) const {
+template <typename Ad>
+void NmpcProblem::jacobian_blocks(const Vehicle<typename Ad::Ad1>& v, const double* z,
+                                  double* values) const {
+  using Ad1 = typename Ad::Ad1;
   const int m = n_ + 2;
   int e = 0;
   for (int k = 0; k < H_; ++k) {
@@ -190,15 +196,23 @@ void NmpcProblem::constraint_jacobian(const double* z, double* values) const {
     for (int i = 0; i < n_; ++i) q[i] = Ad1(xk[i], m, i);
     const Velocity<Ad1> u{Ad1(uk[0], m, n_), Ad1(uk[1], m, n_ + 1)};
     const Eigen::Matrix<Ad1, Eigen::Dynamic, 1> next =
-        shoot<Ad1>(model_ad1_, q, u, data.h[k], params_.rk4_substeps);
+        shoot<Ad1>(v, q, u, data.h[k], params_.rk4_substeps);
     for (int i = 0; i < n_; ++i) {
       values[e++] = 1;
       const int first = k == 0 ? n_ : 0;
       for (int j = first; j < m; ++j) values[e++] = -derivative(next[i], j);
     }
   }
+}
+
+void NmpcProblem::constraint_jacobian(const double* z, double* values) const {
+  if (n_ + 2 <= kMaxStackDerivatives)
+    jacobian_blocks<FixedAd>(fixed_ad1_, z, values);
+  else
+    jacobian_blocks<DynamicAd>(dynamic_ad1_, z, values);
   if (wheel_) {
     const double a = wheel_base_ / (2 * wheel_radius_), b = 1 / wheel_radius_;
+    int e = int(jac_row_.size()) - 4 * H_;  // the wheel rows' entries come last
     for (int k = 0; k < H_; ++k) {
       values[e++] = a;
       values[e++] = b;
@@ -241,30 +255,47 @@ void NmpcProblem::lagrangian_hessian(const double* z, double obj_factor, const d
       if (k >= 1) values[rate + 2 * (k - 1) + j] += obj_factor * (-2 * rd[j]);
     }
 
-  // The continuity constraints': -sum_i lambda_(k n + i) d^2 Phi_i / d(x_k, u_k)^2, by
-  // forward-over-forward AutoDiff of the scalar lambda^T Phi.
+  if (n_ + 2 <= kMaxStackDerivatives)
+    hessian_blocks<FixedAd>(fixed_ad2_, z, lambda, values);
+  else
+    hessian_blocks<DynamicAd>(dynamic_ad2_, z, lambda, values);
+}
+
+// The continuity constraints' part of the Hessian: -sum_i lambda_(k n + i) d^2 Phi_i /
+// d(x_k, u_k)^2, by forward-over-forward AutoDiff of the scalar lambda^T Phi, added into the
+// blocks (values already holds the cost's part).
+template <typename Ad>
+void NmpcProblem::hessian_blocks(const Vehicle<typename Ad::Ad2>& v, const double* z,
+                                 const double* lambda, double* values) const {
+  using Ad1 = typename Ad::Ad1;
+  using Ad2 = typename Ad::Ad2;
+  using Inner = typename Ad1::DerType;
+  using Outer = typename Ad2::DerType;
+  const int m = n_ + 2;
+  const int block = m * (m + 1) / 2;
+  auto tri = [](int a, int b) { return a * (a + 1) / 2 + b; };
+  auto block_offset = [&](int k) { return k == 0 ? 0 : 3 + (k - 1) * block; };
   for (int k = 0; k < H_; ++k) {
     const Eigen::VectorXd xk = node_state(z, k);
     const Velocity<double> uk = node_input(z, k);
     auto seed = [m](double value, int j) {
-      Eigen::Matrix<Ad1, Eigen::Dynamic, 1> d(m);
-      for (int l = 0; l < m; ++l) d[l] = Ad1(l == j ? 1.0 : 0.0, Eigen::VectorXd::Zero(m));
+      Outer d(m);
+      for (int l = 0; l < m; ++l) d[l] = Ad1(l == j ? 1.0 : 0.0, Inner::Zero(m));
       return Ad2(Ad1(value, m, j), d);
     };
     Eigen::Matrix<Ad2, Eigen::Dynamic, 1> q(n_);
     for (int i = 0; i < n_; ++i) q[i] = seed(xk[i], i);
     const Velocity<Ad2> u{seed(uk[0], n_), seed(uk[1], n_ + 1)};
     const Eigen::Matrix<Ad2, Eigen::Dynamic, 1> next =
-        shoot<Ad2>(model_ad2_, q, u, data.h[k], params_.rk4_substeps);
-    Ad2 s(Ad1(0.0, Eigen::VectorXd::Zero(m)), Eigen::Matrix<Ad1, Eigen::Dynamic, 1>(m));
-    for (int l = 0; l < m; ++l) s.derivatives()[l] = Ad1(0.0, Eigen::VectorXd::Zero(m));
+        shoot<Ad2>(v, q, u, data.h[k], params_.rk4_substeps);
+    Outer zero(m);
+    for (int l = 0; l < m; ++l) zero[l] = Ad1(0.0, Inner::Zero(m));
+    Ad2 s(Ad1(0.0, Inner::Zero(m)), zero);
     for (int i = 0; i < n_; ++i) s += Ad2(Ad1(-lambda[k * n_ + i])) * next[i];
     const int first = k == 0 ? n_ : 0;
     for (int a = first; a < m; ++a)
-      for (int b = first; b <= a; ++b) {
-        const Ad1& da = s.derivatives()[a];
-        values[block_offset(k) + tri(a - first, b - first)] += derivative(da, b);
-      }
+      for (int b = first; b <= a; ++b)
+        values[block_offset(k) + tri(a - first, b - first)] += derivative(s.derivatives()[a], b);
   }
 }
 

@@ -22,8 +22,19 @@
 
 namespace ntrailer::detail {
 
-using Ad1 = Eigen::AutoDiffScalar<Eigen::VectorXd>;
-using Ad2 = Eigen::AutoDiffScalar<Eigen::Matrix<Ad1, Eigen::Dynamic, 1>>;
+/// Forward-mode AutoDiff scalars with at most MaxSize derivatives (Eigen::Dynamic: any number):
+/// Ad1 carries first derivatives, Ad2 (forward over forward) second ones. A fixed MaxSize keeps
+/// the derivative vectors on the stack, which is most of the evaluation's cost otherwise.
+template <int MaxSize>
+struct AdTypes {
+  using Ad1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxSize, 1>>;
+  using Ad2 = Eigen::AutoDiffScalar<Eigen::Matrix<Ad1, Eigen::Dynamic, 1, 0, MaxSize, 1>>;
+};
+/// The largest n + 2 = N + 5 evaluated with stack-held derivatives (N <= 11); larger chains use
+/// heap-held ones.
+inline constexpr int kMaxStackDerivatives = 16;
+using FixedAd = AdTypes<kMaxStackDerivatives>;
+using DynamicAd = AdTypes<Eigen::Dynamic>;
 
 /// Ipopt's "infinite" bound (its nlp_lower/upper_bound_inf default is +-1e19).
 inline constexpr double kIpoptInfinity = 2e19;
@@ -134,9 +145,17 @@ class NmpcProblem : public Ipopt::TNLP {
   // Weight of node k's state cost: h_(k-1) (stage), + terminal_weight at k = H.
   double node_weight(int k) const noexcept;
 
+  template <typename Ad>
+  void jacobian_blocks(const Vehicle<typename Ad::Ad1>& v, const double* z, double* values) const;
+  template <typename Ad>
+  void hessian_blocks(const Vehicle<typename Ad::Ad2>& v, const double* z, const double* lambda,
+                      double* values) const;
+
   Vehicle<double> model_;
-  Vehicle<Ad1> model_ad1_;
-  Vehicle<Ad2> model_ad2_;
+  Vehicle<FixedAd::Ad1> fixed_ad1_;
+  Vehicle<FixedAd::Ad2> fixed_ad2_;
+  Vehicle<DynamicAd::Ad1> dynamic_ad1_;
+  Vehicle<DynamicAd::Ad2> dynamic_ad2_;
   NmpcParams params_;
   int N_, n_, H_, nz_, m_;
   bool wheel_;

@@ -230,7 +230,8 @@ TEST_P(NmpcDerivatives, GradientJacobianAndHessianMatchCentralDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(OneAndThreeTrailers, NmpcDerivatives, ::testing::Values(1, 3));
+// N = 12 has N + 5 > kMaxStackDerivatives derivatives: the heap-held AutoDiff path.
+INSTANTIATE_TEST_SUITE_P(OneThreeAndTwelveTrailers, NmpcDerivatives, ::testing::Values(1, 3, 12));
 
 // --- closed loops ------------------------------------------------------------------------
 

@@ -38,6 +38,7 @@ nav:
       - Sweeps: sweeps.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md
       - "Posture estimation: delayed frames, EKF": estimation.md
+      - NMPC comparator: nmpc.md
   - Deploying:
       - Microcontroller: embedded.md
       - ROS 2 and Nav2: ros2.md

@@ -30,6 +30,11 @@ std::mutex& solver_mutex() {
 constexpr double kFeasibleViolation = 1e-4;
 // Ipopt takes no infinite max_cpu_time: this stands for "no cap" [s].
 constexpr double kNoCpuCap = 1e20;
+// The barrier parameter a solve starts with: Ipopt's default from a cold start; from a
+// warm start with multipliers, one that matches them (docs/nmpc.md: 1e-5 took 2.4 to 3 times
+// fewer iterations than the primal warm start alone for N = 1, 3, 5; 1e-4 and 1e-6 fewer gains).
+constexpr double kColdMuInit = 0.1;
+constexpr double kWarmMuInit = 1e-5;
 // MUMPS workspace headroom over its estimate [%] (Ipopt raises it itself when short).
 constexpr int kMumpsMemPercent = 10;
 // A reference slower than this [m/s] stands still: no steady turn, beta_r = 0, u_0r = 0.
@@ -47,7 +52,7 @@ struct NmpcController::Impl {
   double period, w, delta;
   Ipopt::SmartPtr<detail::NmpcProblem> nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  bool warm_primal{true}, warm_duals{false};
+  bool warm_primal{true}, warm_duals{true};
   bool initialized{false};  // whether Ipopt has seen the problem once
 
   // The last successful plan: its solve time, node times offset, inputs, states and duals.
@@ -163,6 +168,7 @@ struct NmpcController::Impl {
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
     try {
       app->Options()->SetStringValue("warm_start_init_point", p.data.start_duals ? "yes" : "no");
+      app->Options()->SetNumericValue("mu_init", p.data.start_duals ? kWarmMuInit : kColdMuInit);
       std::lock_guard<std::mutex> lock(solver_mutex());
       // After the first solve the problem's structure is known: ReOptimizeTNLP keeps it (and
       // the linear solver's setup) instead of building them again.

@@ -438,6 +438,7 @@ TEST(NmpcSolver, WarmStartReducesIterations) {
   std::printf("iterations over 14 solves: cold %d, primal %d, primal+duals %d\n", total[0],
               total[1], total[2]);
   EXPECT_LT(total[1], total[0]);
+  EXPECT_LT(total[2], total[1]);
 }
 
 TEST(NmpcSolver, FallbackGivesABoundedCommandAndTheRightStatus) {

@@ -1,7 +1,8 @@
 # Installs the build tree into a scratch prefix, then configures, builds and runs the consumer
 # projects against it, with the same compiler flags (e.g. the sanitizers of an asan build): the
-# full package (find_package(ntrailer)), and the core component alone with yaml-cpp and
-# nlohmann_json made unfindable (find_package(ntrailer COMPONENTS core) needs Eigen only).
+# full package (find_package(ntrailer)), and the core component alone with yaml-cpp,
+# nlohmann_json, Threads and pkg-config (Ipopt's way in) made unfindable
+# (find_package(ntrailer COMPONENTS core) needs Eigen only).
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix"
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -32,6 +33,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/core" -B "${WORK_DIR}
                         -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON
                         -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON
                         -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON
+                        -DCMAKE_DISABLE_FIND_PACKAGE_PkgConfig=ON
                 RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "configure of the core-only consumer failed: ${rc}")

@@ -230,7 +230,8 @@ TEST_P(NmpcDerivatives, GradientJacobianAndHessianMatchCentralDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(OneAndThreeTrailers, NmpcDerivatives, ::testing::Values(1, 3));
+// N = 12 has N + 5 > kMaxStackDerivatives derivatives: the heap-held AutoDiff path.
+INSTANTIATE_TEST_SUITE_P(OneThreeAndTwelveTrailers, NmpcDerivatives, ::testing::Values(1, 3, 12));
 
 // --- closed loops ------------------------------------------------------------------------
 
@@ -437,6 +438,7 @@ TEST(NmpcSolver, WarmStartReducesIterations) {
   std::printf("iterations over 14 solves: cold %d, primal %d, primal+duals %d\n", total[0],
               total[1], total[2]);
   EXPECT_LT(total[1], total[0]);
+  EXPECT_LT(total[2], total[1]);
 }
 
 TEST(NmpcSolver, FallbackGivesABoundedCommandAndTheRightStatus) {

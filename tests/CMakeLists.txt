@@ -243,5 +243,5 @@ if(TARGET ntrailer_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
 endif()
 
 # The comparators of controller.type (compare/): LQR and pure pursuit.
-ntrailer_add_gtest(test_lqr compare/test_lqr.cpp)
-ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp)
+ntrailer_add_gtest(test_lqr compare/test_lqr.cpp compare/allocation_counter.cpp)
+ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp compare/allocation_counter.cpp)

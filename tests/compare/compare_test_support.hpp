@@ -7,6 +7,7 @@
 #include <ntrailer/core/simulation.hpp>
 #include <ntrailer/core/vehicle.hpp>
 #include <ntrailer/core/vfo.hpp>
+#include <ntrailer/path/path.hpp>
 #include <ntrailer/reference/reference.hpp>
 
 #include <algorithm>
@@ -81,6 +82,31 @@ inline Eigen::VectorXd offset_start(const TimedReference& ref, int n, double dth
   q[n + 1] = p.x + dx;
   q[n + 2] = p.y + dy;
   return q;
+}
+
+}  // namespace ntrailer::test
+
+namespace ntrailer::test {
+
+/// A waypoint path for 3 trailers: forward, a cusp at (0.9, 0.35), then backward to
+/// (0.3, -0.9, pi/2) (the path tests' plan).
+inline PathPlan<double> cusp_plan(const Vehicle<double>& v) {
+  using W = Waypoint<double>;
+  const std::vector<W> w{{-0.8, 0, 0.0, {}},
+                         {0, 0, {}, {}},
+                         {0.5, 0.1, {}, {}},
+                         {0.9, 0.35, 0.6, {}},
+                         {0.45, -0.05, {}, {}},
+                         {0.3, -0.5, {}, {}},
+                         {0.3, -0.9, Constants<double>::pi() / 2, {}}};
+  return build_path(w, 1.0, PathLimits<double>{}, v);
+}
+
+/// A backward path without a cusp, ending at (0, 0, 0).
+inline PathPlan<double> backward_plan(const Vehicle<double>& v) {
+  using W = Waypoint<double>;
+  const std::vector<W> w{{1.2, 0.3, 0.0, {}}, {0.6, 0.15, {}, {}}, {0, 0, 0.0, {}}};
+  return build_path(w, -1.0, PathLimits<double>{}, v);
 }
 
 }  // namespace ntrailer::test

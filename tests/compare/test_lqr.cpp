@@ -1,5 +1,6 @@
 // The LQR comparator (compare/lqr.hpp): its linearisation, its Riccati sweep, its closed loop and
 // its refusals.
+#include "allocation_counter.hpp"
 #include "compare_test_support.hpp"
 
 #include <ntrailer/compare/lqr.hpp>
@@ -250,6 +251,104 @@ TEST(LqrStep, WheelLimitHoldsFarFromTheReference) {
     saturated += s.control.saturated;
   }
   EXPECT_GT(saturated, 1000);  // the campaign does reach the limit
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// A path with a cusp (forward, then backward; 3 trailers): the gains are zero and the command is
+// zero wherever the reference stands (the dwell at the cusp and the goal); the first segment
+// ends within 2 cm of the cusp, and the run ends within 2 cm of the goal, there reported by
+// Eq. 43 (||W e|| <= delta = 0.02 m) as goal_reached.
+TEST(LqrPath, ZeroInputWhileTheReferenceStandsAndTheGoalIsReached) {
+  const Vehicle<double> v = e2a(3);
+  const PathPlan<double> plan = test::cusp_plan(v);
+  ASSERT_EQ(plan.segments.size(), 2u);
+  const double dwell = 2;
+  const TimedReference ref(plan, dwell);
+  const double duration = std::ceil(ref.end_time()) + 5;
+  LqrController lqr(v, LqrParams{}, ref, 0.01, duration);
+  Eigen::VectorXd q = test::offset_start(ref, 3, 0, 0, 0);
+  q.head(3) = lqr.reference_joints(0);
+  SimulationParams<double> sim;
+  sim.duration = duration;
+  sim.control_period = 0.01;
+  const double cusp = plan.segments[0].trajectory.duration();
+  double cusp_error = -1, standing_command = 0;
+  int standing = 0;
+  ControlStatus last = ControlStatus::ok;
+  simulate_closed_loop(v, lqr, sim, q, [&](const auto& s, const auto&) {
+    const int k = int(s.k);
+    if (lqr.standing(std::min(k, lqr.steps()))) {
+      ++standing;
+      standing_command = std::max(standing_command, s.control.command.norm());
+      if (k < lqr.steps()) {
+        EXPECT_EQ(lqr.gain(k).norm(), 0) << "t " << s.t;
+      }
+    }
+    if (cusp_error < 0 && s.t >= cusp) {
+      cusp_error = std::hypot(s.control.error[1], s.control.error[2]);
+    }
+    ASSERT_NE(s.control.status, ControlStatus::invalid_input);
+    ASSERT_NE(s.control.status, ControlStatus::numerical_failure);
+    last = s.control.status;
+  });
+  std::printf("cusp error %.3g m, final error %.3g m\n", cusp_error,
+              std::hypot(q[4] - plan.segments[1].end.x, q[5] - plan.segments[1].end.y));
+  EXPECT_GT(standing, int(dwell / 0.01));  // the cusp's dwell and the goal
+  EXPECT_EQ(standing_command, 0);
+  EXPECT_LT(cusp_error, 0.02);
+  EXPECT_EQ(last, ControlStatus::goal_reached);
+  EXPECT_LT(std::hypot(q[4] - plan.segments[1].end.x, q[5] - plan.segments[1].end.y), 0.02);
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// The step allocates nothing: tracking, after the reference's end, and invalid input, on a
+// circle and on a path with a cusp (its dwell included). The counter sees operator new and,
+// outside the sanitizer builds, malloc itself (Eigen's dynamic matrices).
+TEST(LqrStep, AllocatesNothing) {
+  const Vehicle<double> v = e2a(3);
+  const TimedReference circle(Reference<double>(test::circle()), -1);
+  const TimedReference path(test::cusp_plan(v), 1.0);
+  for (const TimedReference* ref_ptr : {&circle, &path}) {
+    const TimedReference& ref = *ref_ptr;
+    LqrController c(v, LqrParams{}, ref, 0.01, 10);
+    const Eigen::Vector3d beta(0.1, -0.2, 0.05);
+    Posture<double> q = ref.sample(0).posture;
+    q.x += 0.02;
+    double sum = 0;
+    test::arm_allocation_counter();
+    for (int k = 0; k <= 1000; ++k) {
+      const LoopStep<double> s = c.step(0.01 * k, q, beta);
+      sum += s.control.command.sum();
+    }
+    sum += c.step(0.01, {std::nan(""), 0, 0}, beta).control.command.sum();
+    const long allocations = test::disarm_allocation_counter();
+    EXPECT_EQ(allocations, 0) << (test::counts_malloc() ? "malloc counted" : "new only");
+    EXPECT_TRUE(std::isfinite(sum));
+  }
+  // The counter does count (a negative control).
+  test::arm_allocation_counter();
+  std::vector<double> grown(100);
+  grown[0] = 1;
+  const long control = test::disarm_allocation_counter();
+  EXPECT_GE(control, 1);
+  EXPECT_EQ(grown[0], 1);
+  if (test::counts_malloc()) {
+    test::arm_allocation_counter();
+    Eigen::VectorXd eigen_heap = Eigen::VectorXd::Ones(100);
+    const long eigen_control = test::disarm_allocation_counter();
+    EXPECT_GE(eigen_control, 1);
+    EXPECT_EQ(eigen_heap.sum(), 100);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The pure-pursuit comparator (compare/pure_pursuit.hpp): its look-ahead law, its closed loop
 // on lines and circles, a path with a cusp, and its refusals.
+#include "allocation_counter.hpp"
 #include "compare_test_support.hpp"
 
 #include <ntrailer/compare/pure_pursuit.hpp>
@@ -187,6 +188,87 @@ TEST(PurePursuitStep, WheelLimitHoldsFarFromTheReference) {
     saturated += s.control.saturated;
   }
   EXPECT_GT(saturated, 100);  // the campaign does reach the limit
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// A backward path to a goal (3 trailers, hitches behind the axles): the law follows it, then
+// approaches the end posture and stops there by Eq. 43: goal_reached with u_0 = 0, the last
+// trailer within delta = 2 cm of the goal.
+TEST(PurePursuitPath, ApproachesTheGoalAndStopsByEq43) {
+  const Vehicle<double> v = e2a(3);
+  const PathPlan<double> plan = test::backward_plan(v);
+  const TimedReference ref(plan, 1.0);
+  PurePursuitController pp(v, PurePursuitParams{}, ref, 0.01);
+  const double duration = std::ceil(ref.end_time()) + 20;
+  const test::Tracking r = test::run(v, pp, test::offset_start(ref, 3, 0, 0, 0), duration, 0);
+  EXPECT_TRUE(r.all_ok);
+  // The last step's status and posture, from a second run that keeps them.
+  PurePursuitController pp2(v, PurePursuitParams{}, ref, 0.01);
+  Eigen::VectorXd q = test::offset_start(ref, 3, 0, 0, 0);
+  SimulationParams<double> sim;
+  sim.duration = duration;
+  ControlStatus last = ControlStatus::ok;
+  double last_norm = 1;
+  simulate_closed_loop(v, pp2, sim, q, [&](const auto& s, const auto&) {
+    last = s.control.status;
+    last_norm = s.control.command.norm();
+  });
+  const double d = std::hypot(q[4] - plan.segments.back().end.x, q[5] - plan.segments.back().end.y);
+  std::printf("final distance to the goal %.3g m, max joint %.3g rad\n", d, r.max_joint_angle);
+  EXPECT_EQ(last, ControlStatus::goal_reached);
+  EXPECT_EQ(last_norm, 0);
+  EXPECT_LE(d, 0.02);
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// The step allocates nothing: tracking, after the reference's end, and invalid input, on a
+// circle and on a path with a cusp (its dwell included). The counter sees operator new and,
+// outside the sanitizer builds, malloc itself (Eigen's dynamic matrices).
+TEST(PurePursuitStep, AllocatesNothing) {
+  const Vehicle<double> v = e2a(3);
+  const TimedReference circle(Reference<double>(test::circle()), -1);
+  const TimedReference path(test::cusp_plan(v), 1.0);
+  for (const TimedReference* ref_ptr : {&circle, &path}) {
+    const TimedReference& ref = *ref_ptr;
+    PurePursuitController c(v, PurePursuitParams{}, ref, 0.01);
+    const Eigen::Vector3d beta(0.1, -0.2, 0.05);
+    Posture<double> q = ref.sample(0).posture;
+    q.x += 0.02;
+    double sum = 0;
+    test::arm_allocation_counter();
+    for (int k = 0; k <= 1000; ++k) {
+      const LoopStep<double> s = c.step(0.01 * k, q, beta);
+      sum += s.control.command.sum();
+    }
+    sum += c.step(0.01, {std::nan(""), 0, 0}, beta).control.command.sum();
+    const long allocations = test::disarm_allocation_counter();
+    EXPECT_EQ(allocations, 0) << (test::counts_malloc() ? "malloc counted" : "new only");
+    EXPECT_TRUE(std::isfinite(sum));
+  }
+  // The counter does count (a negative control).
+  test::arm_allocation_counter();
+  std::vector<double> grown(100);
+  grown[0] = 1;
+  const long control = test::disarm_allocation_counter();
+  EXPECT_GE(control, 1);
+  EXPECT_EQ(grown[0], 1);
+  if (test::counts_malloc()) {
+    test::arm_allocation_counter();
+    Eigen::VectorXd eigen_heap = Eigen::VectorXd::Ones(100);
+    const long eigen_control = test::disarm_allocation_counter();
+    EXPECT_GE(eigen_control, 1);
+    EXPECT_EQ(eigen_heap.sum(), 100);
+  }
 }
 
 }  // namespace

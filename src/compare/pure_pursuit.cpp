@@ -16,9 +16,9 @@ namespace {
 constexpr int kMaxProgressSteps = 400;
 // Look-ahead search: the march covers L in about this many steps of time, at most
 // kMaxMarchSteps of them, then bisects the bracket this many times.
-constexpr double kMarchPerLookahead = 8;
+constexpr double kMarchPerLookahead = 4;
 constexpr int kMaxMarchSteps = 64;
-constexpr int kBisections = 8;
+constexpr int kBisections = 4;
 // Segment boundaries: bisections of the time axis (far below any control period).
 constexpr int kBoundaryBisections = 200;
 

@@ -34,6 +34,7 @@ nav:
       - Python: python.md
       - References and paths: paths.md
       - Joint limits: joint-guard.md
+      - "Comparators: LQR, pure pursuit": comparators.md
       - Testbed: testbed.md
       - Sweeps: sweeps.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md

@@ -96,6 +96,7 @@ add_library(ntrailer
   src/io/scenario_new.cpp
   src/io/scenario_write.cpp
   src/io/sweep.cpp
+  src/io/compare.cpp
   src/testbed/testbed_instantiations.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)

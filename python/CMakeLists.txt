@@ -13,7 +13,8 @@ pybind11_add_module(
   src/bind_path.cpp
   src/bind_guard.cpp
   src/bind_scenario.cpp
-  src/bind_sweep.cpp)
+  src/bind_sweep.cpp
+  src/bind_compare.cpp)
 target_link_libraries(_ntrailer PRIVATE ntrailer::ntrailer ntrailer_warnings)
 # GCC 12 reports a false -Wmaybe-uninitialized inside pybind11 2.10's Eigen caster
 # (pybind11/eigen/matrix.h, a fixed-size vector assigned from its own temporary).

@@ -31,7 +31,8 @@ ntrailer_add_gtest(test_unit
   unit/test_vfo.cpp)
 ntrailer_add_gtest(test_property property/test_properties.cpp)
 ntrailer_add_gtest(test_paper_scenarios regression/test_paper_scenarios.cpp)
-ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp)
+ntrailer_add_gtest(test_scenario_errors scenario/test_scenario_errors.cpp
+  scenario/test_comparator_schema.cpp)
 ntrailer_add_gtest(test_scenario_io io/test_scenario_roundtrip.cpp)
 ntrailer_add_gtest(test_sweep_regression io/test_sweep_regression.cpp)
 if(TARGET ntrailer_cli)
@@ -50,6 +51,9 @@ if(TARGET ntrailer_cli)
   target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(test_cli PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
   add_dependencies(test_cli ntrailer_cli)
+  ntrailer_add_gtest(test_compare io/test_compare.cpp)
+  target_compile_definitions(test_compare PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+  add_dependencies(test_compare ntrailer_cli)
 endif()
 
 # A project outside this tree uses the installed package through find_package(ntrailer).

@@ -24,8 +24,9 @@ struct Command {
 // Each adds its subcommands, in the order `--help` lists them.
 void add_run_commands(CLI::App& app,
                       std::vector<Command>& out);  // simulate, scenarios, show, new, validate
-void add_plot_commands(CLI::App& app, std::vector<Command>& out);   // plot
-void add_sweep_commands(CLI::App& app, std::vector<Command>& out);  // sweep, merge
+void add_plot_commands(CLI::App& app, std::vector<Command>& out);     // plot
+void add_sweep_commands(CLI::App& app, std::vector<Command>& out);    // sweep, merge
+void add_compare_commands(CLI::App& app, std::vector<Command>& out);  // compare
 
 /// A CLI11 check that the option is a finite number within [lo, hi] ((lo, hi] with open_below),
 /// and a whole number with `integer`: NaN, inf, out-of-range values and non-numbers are refused

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   ntrailer::cli::add_run_commands(app, commands);
   ntrailer::cli::add_plot_commands(app, commands);
   ntrailer::cli::add_sweep_commands(app, commands);
+  ntrailer::cli::add_compare_commands(app, commands);
 
   try {
     app.parse(argc, argv);

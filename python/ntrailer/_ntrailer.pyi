@@ -45,6 +45,25 @@ class OdometrySource(enum.IntEnum):
     prediction = 0
     measurement = 1
 
+class ControllerType(enum.IntEnum):
+    vfo = 0
+    nmpc = 1
+    lqr = 2
+    pure_pursuit = 3
+
+class NmpcHessian(enum.IntEnum):
+    exact = 0
+    limited_memory = 1
+
+class SolverStatus(enum.IntEnum):
+    solved = 0
+    acceptable = 1
+    iteration_cap = 2
+    time_cap = 3
+    held = 4
+    fallback_shifted = 5
+    fallback_zero = 6
+
 MAX_NESTING: int
 
 class ParameterError(ValueError): ...
@@ -357,6 +376,60 @@ class JointGuardParams:
     release_check_interval: float
     def __init__(self) -> None: ...
 
+class NmpcParams:
+    horizon: int
+    step: float
+    rk4_substeps: int
+    q_position: float
+    q_orientation: float
+    q_joint: float
+    r_omega: float
+    r_v: float
+    r_domega: float
+    r_dv: float
+    terminal_weight: float
+    max_iterations: int
+    max_cpu_time: float
+    tolerance: float
+    hessian: NmpcHessian
+    joint_limit_margin: float
+    solve_every: int
+    def __init__(self) -> None: ...
+
+class LqrParams:
+    q_position: float
+    q_orientation: float
+    q_joint: float
+    r_omega: float
+    r_v: float
+    terminal_weight: float
+    def __init__(self) -> None: ...
+
+class PurePursuitParams:
+    lookahead_time: float
+    min_lookahead: float
+    max_lookahead: float
+    regulated_min_radius: float
+    k_along: float
+    def __init__(self) -> None: ...
+
+class ComparatorParams:
+    type: ControllerType
+    path_dwell: float
+    nmpc: NmpcParams
+    lqr: LqrParams
+    pure_pursuit: PurePursuitParams
+    def __init__(self) -> None: ...
+
+class SolverReport:
+    @property
+    def status(self) -> SolverStatus: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def cost(self) -> float: ...
+    def __init__(self) -> None: ...
+
 class GuardReport:
     @property
     def mode(self) -> str: ...
@@ -441,6 +514,8 @@ class Scenario:
     def testbed(self) -> TestbedParams: ...
     @property
     def joint_guard(self) -> JointGuardParams: ...
+    @property
+    def comparator(self) -> ComparatorParams: ...
     @property
     def warnings(self) -> list[str]: ...
     @property
@@ -753,3 +828,7 @@ def load_sweep(sweep: SweepLike) -> SweepPlan: ...
 # progress=True).
 def sweep(sweep: SweepLike, *, jobs: int | None = None,
           progress: bool | Callable[[int, int, float], None] = False) -> SweepResult: ...
+
+def compare(scenarios: Sequence[ScenarioLike], controllers: Sequence[str | ControllerType] | None = None,
+            seeds: int = 1, jobs: int = 1, out_dir: str | os.PathLike[str] | None = None,
+            force: bool = False) -> list[dict[str, Any]]: ...

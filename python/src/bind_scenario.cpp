@@ -81,6 +81,8 @@ void bind_scenario(py::module_& m) {
           "(PathFollowerParams, PathPlan) for controller.task: path, else None")
       .def_readonly("testbed", &nt::Scenario::testbed, "sensors, estimator, actuators, seed")
       .def_readonly("joint_guard", &nt::Scenario::joint_guard)
+      .def_readonly("comparator", &nt::Scenario::comparator,
+                    "controller.type and the comparators' blocks (ComparatorParams)")
       .def_readonly("warnings", &nt::Scenario::warnings,
                     "what the file asks for that the paper advises against, one line each")
       .def_property_readonly(

@@ -4,6 +4,7 @@
 // Internal to the module; not installed.
 #pragma once
 
+#include <ntrailer/compare/params.hpp>
 #include <ntrailer/core/cascade.hpp>
 #include <ntrailer/core/estimation.hpp>
 #include <ntrailer/core/kinematics.hpp>
@@ -113,6 +114,7 @@ void bind_path(py::module_& m);
 void bind_guard(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_sweep(py::module_& m);
+void bind_compare(py::module_& m);
 
 }  // namespace ntrailer_python
 
@@ -160,6 +162,12 @@ template <>
 struct type_caster<ntrailer::Guidance> : library_enum_caster<ntrailer::Guidance> {};
 template <>
 struct type_caster<ntrailer::OdometrySource> : library_enum_caster<ntrailer::OdometrySource> {};
+template <>
+struct type_caster<ntrailer::ControllerType> : library_enum_caster<ntrailer::ControllerType> {};
+template <>
+struct type_caster<ntrailer::NmpcHessian> : library_enum_caster<ntrailer::NmpcHessian> {};
+template <>
+struct type_caster<ntrailer::SolverStatus> : library_enum_caster<ntrailer::SolverStatus> {};
 
 // Every bound class goes through this caster: an instance whose C++ object was never constructed
 // raises TypeError instead of being handed to C++ (see require_initialised).
@@ -182,6 +190,11 @@ struct initialised_caster : type_caster_base<T> {
   }
 
 NTRAILER_BOUND_CLASS(ntrailer::Posture<double>)
+NTRAILER_BOUND_CLASS(ntrailer::NmpcParams)
+NTRAILER_BOUND_CLASS(ntrailer::LqrParams)
+NTRAILER_BOUND_CLASS(ntrailer::PurePursuitParams)
+NTRAILER_BOUND_CLASS(ntrailer::ComparatorParams)
+NTRAILER_BOUND_CLASS(ntrailer::SolverReport)
 NTRAILER_BOUND_CLASS(ntrailer::TractorParams<double>)
 NTRAILER_BOUND_CLASS(ntrailer::TrailerParams<double>)
 NTRAILER_BOUND_CLASS(ntrailer::Vehicle<double>)

@@ -51,6 +51,22 @@ const std::vector<std::string>& enum_names<nt::OdometrySource>() {
   return n;
 }
 
+template <>
+const std::vector<std::string>& enum_names<nt::ControllerType>() {
+  static const auto n = names_by_to_string<nt::ControllerType, 4>();
+  return n;
+}
+template <>
+const std::vector<std::string>& enum_names<nt::NmpcHessian>() {
+  static const std::vector<std::string> n{"exact", "limited_memory"};
+  return n;
+}
+template <>
+const std::vector<std::string>& enum_names<nt::SolverStatus>() {
+  static const auto n = names_by_to_string<nt::SolverStatus, 7>();
+  return n;
+}
+
 std::string class_name(const std::type_info& type) {
   if (const py::detail::type_info* t = py::detail::get_type_info(type)) return t->type->tp_name;
   return py::detail::clean_type_id(type.name());
@@ -241,6 +257,16 @@ void bind_enums(py::module_& m) {
   add_enum<nt::OdometrySource>(m, "OdometrySource",
                                "The estimator's odometry input: prediction (PbE, Eq. 11) or "
                                "measurement (MbE, the last trailer's wheel encoders).");
+
+  add_enum<nt::ControllerType>(m, "ControllerType",
+                               "The controller a scenario runs (controller.type): vfo (the "
+                               "paper's cascade), nmpc, lqr or pure_pursuit.");
+  add_enum<nt::NmpcHessian>(m, "NmpcHessian",
+                            "The NMPC's Hessian as Ipopt gets it (controller.nmpc.hessian): "
+                            "exact or limited_memory.");
+  add_enum<nt::SolverStatus>(m, "SolverStatus",
+                             "How one NMPC control instant went (trajectory.csv's "
+                             "solver_status column).");
 
   // One Python error per kind of caller mistake: the library's configuration errors are
   // ValueErrors (ParameterError for parameters, ScenarioError for scenario and sweep files),

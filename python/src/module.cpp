@@ -26,4 +26,5 @@ PYBIND11_MODULE(_ntrailer, m) {
   bind_path(m);
   bind_scenario(m);
   bind_sweep(m);
+  bind_compare(m);
 }

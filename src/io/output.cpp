@@ -110,6 +110,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   json j;
   j["ntrailer_version"] = kVersion;
   j["name"] = s.name;
+  j["controller_type"] = to_string(s.controller);
   j["description"] = sc.description;
   j["task"] = tracking ? "tracking" : "set_point";
   j["sigma"] = s.sigma;

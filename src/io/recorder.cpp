@@ -100,6 +100,7 @@ RunRecorder::RunRecorder(const Scenario& sc)
 
   RunSummary& s = result_.summary;
   s.name = sc.name;
+  s.controller = sc.comparator.type;
   s.task = path_ ? Task::tracking : sc.controller.vfo.task;
   s.sigma = path_ ? sc.path->follower.first_sigma : sc.controller.vfo.sigma;
   s.trailers = n_;

@@ -5,6 +5,8 @@
 #include <ntrailer/io/run_controllers.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
+#include <time.h>
+
 #include <algorithm>
 #include <variant>
 
@@ -32,6 +34,11 @@ using RunController =
 // The scenario's controller: the path follower for a path, else the cascade with its reference;
 // with joint limits either inside the joint guard.
 RunController make_controller(const Scenario& sc) {
+  if (sc.comparator.type != ControllerType::vfo)
+    throw Error(ErrorKind::refused, "controller.type",
+                "this build of the library has no " + std::string(to_string(sc.comparator.type)) +
+                    " controller yet; only vfo runs",
+                "'" + std::string(to_string(sc.comparator.type)) + "'");
   const Vehicle<double> model = sc.controller_model();
   const bool limited = sc.has_joint_limits();
   if (sc.path) {
@@ -44,34 +51,69 @@ RunController make_controller(const Scenario& sc) {
   return CascadeLoopController(model, sc.controller, sc.reference);
 }
 
+// A controller whose steps are timed in this thread's CPU time, each into a reserved slot.
+template <class C>
+class TimedController {
+ public:
+  TimedController(C& c, std::vector<double>& out) : c_(c), out_(out) {}
+  RunStep step(double t, const Posture<double>& q_N,
+               const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept {
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    RunStep s = c_.step(t, q_N, beta);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    if (out_.size() < out_.capacity())
+      out_.push_back(double(b.tv_sec - a.tv_sec) + 1e-9 * double(b.tv_nsec - a.tv_nsec));
+    return s;
+  }
+  const Vehicle<double>& model() const noexcept { return c_.model(); }
+
+ private:
+  C& c_;
+  std::vector<double>& out_;
+};
+
 }  // namespace
 
-RunResult run_scenario(const Scenario& sc) {
+RunResult run_scenario(const Scenario& sc, std::vector<double>* step_cpu_seconds) {
   const Vehicle<double> plant = sc.vehicle();
   StateVector<double, kDynamic> q = sc.initial_state();
   RunRecorder recorder(sc);
   RunController controller = make_controller(sc);
   std::visit(
       [&](auto& ctrl) {
-        if (!sc.testbed.any_enabled()) {
-          simulate_closed_loop(plant, ctrl, sc.simulation, q,
-                               [&](const SimulationSample<double, kDynamic>& x,
-                                   const RunStep& step) { recorder.record(x, step); });
-          return;
+        if (step_cpu_seconds) {
+          step_cpu_seconds->clear();
+          step_cpu_seconds->reserve(std::size_t(sc.simulation.periods()) + 1);
         }
-        // The twin: the same controller fed the true posture (and the same measured joints) at
-        // the same instants, so that omega_0 - omega_0(twin) is the part of the command caused
-        // by the feedback error (estimation, camera noise). It keeps its own memory (theta_a,
-        // guard, path phase).
-        auto twin = ctrl;
-        const int n = sc.trailer_count();
-        simulate_testbed(
-            plant, ctrl, sc.simulation, sc.testbed, q,
-            [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
-              const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
-              const RunStep t = twin.step(x.base.t, truth, x.beta_measured);
-              recorder.record(x, step, t.control);
-            });
+        std::vector<double> unused;
+        TimedController<std::decay_t<decltype(ctrl)>> timed(
+            ctrl, step_cpu_seconds ? *step_cpu_seconds : unused);
+        auto run = [&](auto& c) {
+          if (!sc.testbed.any_enabled()) {
+            simulate_closed_loop(plant, c, sc.simulation, q,
+                                 [&](const SimulationSample<double, kDynamic>& x,
+                                     const RunStep& step) { recorder.record(x, step); });
+            return;
+          }
+          // The twin: the same controller fed the true posture (and the same measured joints) at
+          // the same instants, so that omega_0 - omega_0(twin) is the part of the command caused
+          // by the feedback error (estimation, camera noise). It keeps its own memory (theta_a,
+          // guard, path phase).
+          auto twin = ctrl;
+          const int n = sc.trailer_count();
+          simulate_testbed(
+              plant, c, sc.simulation, sc.testbed, q,
+              [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
+                const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
+                const RunStep t = twin.step(x.base.t, truth, x.beta_measured);
+                recorder.record(x, step, t.control);
+              });
+        };
+        if (step_cpu_seconds)
+          run(timed);
+        else
+          run(ctrl);
       },
       controller);
   return recorder.finish(q);

@@ -231,6 +231,15 @@ void check_plausible(const Scenario& sc) {
         fail("vehicle.trailers[" + std::to_string(i) + "]." + key,
              "must be at most " + got_number(kMaxLength) + " m in magnitude", got_number(v));
     }
+  // Eq. 41: v_0,max = r omega_w,max and omega_0,max = 2 r omega_w,max / b, both > 0; a
+  // subnormal wheel limit makes them underflow to 0.
+  const TractorParams<double>& tr = sc.tractor;
+  if (tr.max_wheel_speed < Constants<double>::infinity() &&
+      !(tr.wheel_radius * tr.max_wheel_speed > 0 &&
+        2 * tr.wheel_radius / tr.wheel_base * tr.max_wheel_speed > 0))
+    fail("vehicle.tractor.max_wheel_speed",
+         "must keep the Eq. 41 limits r omega_max and 2 r omega_max / b above 0",
+         got_number(tr.max_wheel_speed));
   for (std::size_t i = 0; i < sc.initial_beta.size(); ++i)
     if (!(std::abs(sc.initial_beta[i]) <= Constants<double>::pi()))
       fail("initial.beta[" + std::to_string(i) + "]", "must lie in [-pi, pi]",
@@ -244,6 +253,35 @@ void check_plausible(const Scenario& sc) {
            "must be at most " + got_number(kMaxSpeedFactor) +
                " (a drive far faster than its command is a fault, not a model)",
            got_number(k));
+}
+
+// controller.type against the task, and the comparator blocks' rules across fields.
+void resolve_comparator(const Scenario& sc) {
+  const ComparatorParams& cp = sc.comparator;
+  const bool set_point = !sc.path && sc.controller.vfo.task == Task::set_point;
+  if (set_point && cp.type == ControllerType::lqr)
+    fail("controller.type",
+         "lqr cannot do the set_point task: no smooth static feedback stabilises a nonholonomic "
+         "vehicle at a set-point (Brockett); give a path to the goal instead (controller.task: "
+         "path)",
+         "'lqr'");
+  if (set_point && cp.type == ControllerType::pure_pursuit)
+    fail("controller.type",
+         "pure_pursuit cannot do the set_point task: it needs a path to look ahead on; give a "
+         "path to the goal instead (controller.task: path)",
+         "'pure_pursuit'");
+  const PurePursuitParams& pp = cp.pure_pursuit;
+  if (!(pp.max_lookahead >= pp.min_lookahead))
+    fail("controller.pure_pursuit.max_lookahead",
+         "must be >= controller.pure_pursuit.min_lookahead (" + got_number(pp.min_lookahead) + ")",
+         got_number(pp.max_lookahead));
+  for (std::size_t i = 0; i < sc.trailers.size(); ++i)
+    if (sc.trailers[i].joint_limit < Constants<double>::infinity() &&
+        !(cp.nmpc.joint_limit_margin < sc.trailers[i].joint_limit))
+      fail("controller.nmpc.joint_limit_margin",
+           "must be below every joint limit (vehicle.trailers[" + std::to_string(i) +
+               "].joint_limit = " + got_number(sc.trailers[i].joint_limit) + ")",
+           got_number(cp.nmpc.joint_limit_margin));
 }
 
 }  // namespace
@@ -273,6 +311,8 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
         fail(path, "must be non-zero for a non-standard N-trailer", got_number(v[i]));
     }
   }
+
+  resolve_comparator(sc);
 
   // reference
   const double sigma = sc.controller.vfo.sigma;

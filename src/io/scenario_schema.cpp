@@ -142,6 +142,100 @@ const Table<C> kStopRule{
     {"delta", &C::delta, "1", kAny, true},
 };
 
+// The comparators' blocks (compare/params.hpp); each rule as in the field's comment there.
+using Np = NmpcParams;
+const Table<Np> kNmpc{
+    {"horizon", &Np::horizon, "1", kAny, false, 1, 500},
+    {"step", &Np::step, "s", kPositive},
+    {"rk4_substeps", &Np::rk4_substeps, "1", kAny, false, 1, 100},
+    {"q_position", &Np::q_position, "1/m^2/s", kNonNegative},
+    {"q_orientation", &Np::q_orientation, "1/rad^2/s", kNonNegative},
+    {"q_joint", &Np::q_joint, "1/rad^2/s", kNonNegative},
+    {"r_omega", &Np::r_omega, "1", kNonNegative},
+    {"r_v", &Np::r_v, "1", kNonNegative},
+    {"r_domega", &Np::r_domega, "1", kNonNegative},
+    {"r_dv", &Np::r_dv, "1", kNonNegative},
+    {"terminal_weight", &Np::terminal_weight, "1", kNonNegative},
+    {"max_iterations", &Np::max_iterations, "1", kAny, false, 1, 10000},
+    {"max_cpu_time", &Np::max_cpu_time, "s", kPositive},
+    {"tolerance", &Np::tolerance, "1", kPositive},
+    {"joint_limit_margin", &Np::joint_limit_margin, "rad", kNonNegative},
+    {"solve_every", &Np::solve_every, "1", kAny, false, 1, 1e6},
+};
+using Lq = LqrParams;
+const Table<Lq> kLqr{
+    {"q_position", &Lq::q_position, "1", kNonNegative},
+    {"q_orientation", &Lq::q_orientation, "1", kNonNegative},
+    {"q_joint", &Lq::q_joint, "1", kNonNegative},
+    {"r_omega", &Lq::r_omega, "1", kPositive},
+    {"r_v", &Lq::r_v, "1", kPositive},
+    {"terminal_weight", &Lq::terminal_weight, "1", kNonNegative},
+};
+using Pp = PurePursuitParams;
+const Table<Pp> kPurePursuit{
+    {"lookahead_time", &Pp::lookahead_time, "s", kPositive},
+    {"min_lookahead", &Pp::min_lookahead, "m", kPositive},
+    {"max_lookahead", &Pp::max_lookahead, "m", kPositive},
+    {"regulated_min_radius", &Pp::regulated_min_radius, "m", kNonNegative},
+    {"k_along", &Pp::k_along, "1/s", kNonNegative},
+};
+using Cp = ComparatorParams;
+const Table<Cp> kPathDwell{{"path_dwell", &Cp::path_dwell, "s", kNonNegative}};
+
+/// A key whose value is one of `names` (an enum's values in order): its index, or a refusal that
+/// lists them, with a did-you-mean for a near miss.
+std::size_t read_choice(const Section& sec, const std::string& key,
+                        const std::vector<std::string>& names) {
+  const std::string v = sec.text(key);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (v == names[i]) return i;
+  std::string rule = "must be ";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    rule += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  const std::string* best = nullptr;
+  int best_d = 3;
+  for (const std::string& n : names) {
+    const int d = edit_distance(v, n);
+    if (d < best_d) best_d = d, best = &n;
+  }
+  if (best) rule += "; did you mean '" + *best + "'?";
+  fail(sec.child_path(key), rule, "'" + one_line(v) + "'");
+}
+
+const std::vector<std::string> kControllerTypes{"vfo", "nmpc", "lqr", "pure_pursuit"};
+const std::vector<std::string> kNmpcHessians{"exact", "limited_memory"};
+
+void read_comparator(const Section& ctl, ComparatorParams& cp, bool path_task, bool overlay) {
+  if (ctl.has("type")) cp.type = ControllerType(read_choice(ctl, "type", kControllerTypes));
+  if (path_task)
+    read_fields(ctl, kPathDwell, cp, overlay);
+  else if (ctl.has("path_dwell"))
+    fail(ctl.child_path("path_dwell"), "applies to the path task only",
+         shown(ctl.node("path_dwell")));
+  if (ctl.has("nmpc")) {
+    std::vector<std::string> keys = keys_of(kNmpc, {"hessian"}, 14);
+    const Section n = ctl.section("nmpc", keys);
+    read_fields(n, kNmpc, cp.nmpc, overlay);
+    if (n.has("hessian")) cp.nmpc.hessian = NmpcHessian(read_choice(n, "hessian", kNmpcHessians));
+  }
+  if (ctl.has("lqr")) read_fields(ctl.section("lqr", keys_of(kLqr)), kLqr, cp.lqr, overlay);
+  if (ctl.has("pure_pursuit"))
+    read_fields(ctl.section("pure_pursuit", keys_of(kPurePursuit)), kPurePursuit, cp.pure_pursuit,
+                overlay);
+}
+
+void write_comparator(Tree& t, const ComparatorParams& cp, bool path_task) {
+  if (path_task) write_fields(t, kPathDwell, cp);
+  Tree& n = t["nmpc"];
+  for (const Field<Np>& f : kNmpc) {
+    write_fields(n, Table<Np>{f}, cp.nmpc);
+    if (std::string(f.key) == "tolerance")
+      n["hessian"] = kNmpcHessians[std::size_t(cp.nmpc.hessian)];
+  }
+  write_fields(t["lqr"], kLqr, cp.lqr);
+  write_fields(t["pure_pursuit"], kPurePursuit, cp.pure_pursuit);
+}
+
 using G = JointGuardParams<double>;
 const Table<G> kJointGuard{
     {"guard", &G::guard, ""},
@@ -443,14 +537,17 @@ void read_controller(const Section& ctl, Scenario& sc, TaskKind& task, bool over
   if (ctl.has("joint_guard"))
     read_fields(ctl.section("joint_guard", keys_of(kJointGuard)), kJointGuard, sc.joint_guard,
                 overlay);
+  read_comparator(ctl, sc.comparator, task == TaskKind::path, overlay);
 }
 
 const std::vector<std::string> kControllerKeys{
-    "task",  "k_a",     "k_p",           "eta",          "sigma",      "epsilon",    "w",
-    "delta", "lengths", "hitch_offsets", "wheel_radius", "wheel_base", "joint_guard"};
+    "type",       "task",        "k_a",        "k_p",     "eta",           "sigma",
+    "epsilon",    "w",           "delta",      "lengths", "hitch_offsets", "wheel_radius",
+    "wheel_base", "joint_guard", "path_dwell", "nmpc",    "lqr",           "pure_pursuit"};
 
 void write_controller(Tree& t, const Scenario& sc) {
   const TaskKind task = task_of(sc);
+  t["type"] = to_string(sc.comparator.type);
   t["task"] = task_name(task);
   write_fields(t, kVfo, sc.controller.vfo);
   if (task != TaskKind::tracking) {
@@ -462,6 +559,7 @@ void write_controller(Tree& t, const Scenario& sc) {
   if (sc.model_wheel_radius) t["wheel_radius"] = *sc.model_wheel_radius;
   if (sc.model_wheel_base) t["wheel_base"] = *sc.model_wheel_base;
   write_fields(t["joint_guard"], kJointGuard, sc.joint_guard);
+  write_comparator(t, sc.comparator, task == TaskKind::path);
 }
 
 // reference.trajectory: its type picks the table (closed-form kinds) or the data reader.

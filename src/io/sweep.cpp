@@ -6,6 +6,7 @@
 #include <ntrailer/testbed/random.hpp>
 #include <ntrailer/version.hpp>
 
+#include "parallel.hpp"
 #include "scenario_schema.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -788,25 +789,9 @@ std::vector<long> shard_runs(long total, const SweepShard& shard) {
 
 std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<long>& runs, int jobs,
                                      const std::atomic<bool>* stop) {
-  if (jobs <= 0) jobs = int(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = int(std::max<long>(1, std::min<long>(jobs, long(runs.size()))));
   std::vector<std::optional<SweepRow>> slots(runs.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (;;) {
-      if (stop && stop->load()) break;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= runs.size()) break;
-      slots[i] = run_sweep_run(plan, runs[i]);
-    }
-  };
-  if (jobs == 1) {
-    work();
-  } else {
-    std::vector<std::thread> workers;
-    for (int w = 0; w < jobs; ++w) workers.emplace_back(work);
-    for (std::thread& t : workers) t.join();
-  }
+  detail::parallel_for(
+      runs.size(), jobs, [&](std::size_t i) { slots[i] = run_sweep_run(plan, runs[i]); }, stop);
   std::vector<SweepRow> rows;
   rows.reserve(runs.size());
   for (auto& s : slots)

@@ -5,8 +5,8 @@ set(ntrailer_pytest_env ${NTRAILER_PYTHON_TEST_ENV} "NTRAILER_SOURCE_DIR=${PROJE
 if(TARGET ntrailer_cli)
   list(APPEND ntrailer_pytest_env "NTRAILER_CLI=$<TARGET_FILE:ntrailer_cli>")
 endif()
-foreach(name api cli_parity coverage distributed errors hostile leaks package plot_result round_trip
-             sweep)
+foreach(name api cli_parity compare coverage distributed errors hostile leaks package plot_result
+             round_trip sweep)
   add_test(NAME python_${name}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py

@@ -99,6 +99,13 @@ NOT_BOUND = {
     # the reference as the scenario gives it: Scenario.to_dict()['reference']
     "UnicycleSpec": "Scenario.to_dict()['reference']['trajectory']",
     "SamplesSpec": "Scenario.to_dict()['reference']['trajectory']",
+    # the comparators' reference: sampled inside the run loop (controller.type), not bound yet
+    "TimedReference": "simulate() with controller.type nmpc, lqr or pure_pursuit",
+    # ntrailer compare: Python has compare(), whose rows are dicts
+    "CompareOptions": "the keywords of compare()",
+    "CompareRow": "compare()'s rows (dicts)",
+    "CompareResult": "compare()'s rows",
+    "KeptRun": "compare(out_dir=...) writes the kept runs",
 }
 
 # Public free functions and where Python has them (a maintained list: free functions are not
@@ -125,6 +132,7 @@ FUNCTIONS = {
     "run_sweep_run": "sweep", "sweep_scenario": "SweepPlan.scenario",
     "sweep_csv_header": "SweepResult.runs_csv", "sweep_csv_row": "SweepResult.runs_csv",
     "sweep_aggregate_json": "SweepResult.aggregate_json",
+    "run_comparison": "compare", "write_comparison": "compare",
     "check_actuators": "ActuatorParams.check", "check_path_limits": "PathLimits.check",
     "check_path_follower": "PathFollowerParams.check", "check_controller": "ControllerParams.check",
 }
@@ -181,6 +189,11 @@ KEY_HOMES = {
     "controller.wheel_radius": "model_wheel_radius",
     "controller.wheel_base": "model_wheel_base",
     "controller.joint_guard": "joint_guard",
+    "controller.type": "comparator.type",
+    "controller.path_dwell": "comparator.path_dwell",
+    "controller.nmpc": "comparator.nmpc",
+    "controller.lqr": "comparator.lqr",
+    "controller.pure_pursuit": "comparator.pure_pursuit",
     "initial.beta": "initial_beta",
     "initial.theta": "initial_posture.theta",
     "initial.x": "initial_posture.x",

@@ -111,7 +111,7 @@ simulation: {duration: 1}
                           "\nactuators:\n  enabled: false\n", "\n  speed_factor:\n    right: 1\n"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " missing in\n" << text;
   // Absent limits stay absent (they are infinite).
-  EXPECT_EQ(text.find("joint_limit"), std::string::npos);
+  EXPECT_EQ(text.find("joint_limit:"), std::string::npos);
   EXPECT_EQ(text.find("max_wheel_speed:"), text.find("max_wheel_speed:", text.find("actuators")));
 }
 

@@ -61,6 +61,11 @@ std::vector<BadCase> cases() {
        "vehicle.tractor.wheel_radius: must be a finite number > 0 (got 0)"},
       {"negative wheel limit", replace(kValid, "max_wheel_speed: 6.0", "max_wheel_speed: -6"),
        "vehicle.tractor.max_wheel_speed: must be > 0 (got -6)"},
+      // 0.0293 x 4.9e-324 underflows to 0: no speed would be left (Eq. 41).
+      {"subnormal wheel limit",
+       replace(kValid, "max_wheel_speed: 6.0", "max_wheel_speed: 4.9e-324"),
+       "vehicle.tractor.max_wheel_speed: must keep the Eq. 41 limits r omega_max and 2 r "
+       "omega_max / b above 0 (got 5e-324)"},
       {"text for a number", replace(kValid, "wheel_base: 0.15", "wheel_base: wide"),
        "vehicle.tractor.wheel_base: must be a number (got 'wide')"},
       {"infinite number", replace(kValid, "k_a: 2.0", "k_a: .inf"),

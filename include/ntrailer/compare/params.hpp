@@ -134,6 +134,11 @@ struct SolverReport {
 /// Everything a run's controller is chosen and tuned with beyond ControllerParams.
 struct ComparatorParams {
   ControllerType type{ControllerType::vfo};
+  /// The path task with a comparator (type nmpc, lqr or pure_pursuit): the dwell at each
+  /// segment's end posture in the timed path (TimedReference(plan, dwell)) [s], finite >= 0
+  /// (key controller.path_dwell). The cascade (type vfo) settles at cusps by its own rules
+  /// (reference.path.settle_timeout) and ignores it.
+  double path_dwell{2};
   NmpcParams nmpc;
   LqrParams lqr;
   PurePursuitParams pure_pursuit;

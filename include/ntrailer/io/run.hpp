@@ -64,6 +64,7 @@ struct PathRunSummary {
 /// What a user asks first about a run (summary.json). Definitions in the README.
 struct RunSummary {
   std::string name;
+  ControllerType controller{ControllerType::vfo};  ///< controller.type
   Task task{Task::set_point};
   double sigma{-1};
   int trailers{0};
@@ -127,6 +128,10 @@ inline constexpr double kReversalSpeedThreshold = 1e-4;
 /// path errors use the true error, except that a path's `converged` is the follower's goal_reached
 /// (Eq. 43 on what it saw). Throws ScenarioError for a path with joint limits and
 /// controller.joint_guard.recovery (check_path_guard).
-RunResult run_scenario(const Scenario& scenario);
+///
+/// `step_cpu_seconds`, when given, receives the CPU time of this thread spent in each control
+/// step of the controller (CLOCK_THREAD_CPUTIME_ID read around step(), the twin's excluded), one
+/// entry per instant [s]: what `ntrailer compare` reports in timing.json.
+RunResult run_scenario(const Scenario& scenario, std::vector<double>* step_cpu_seconds = nullptr);
 
 }  // namespace ntrailer

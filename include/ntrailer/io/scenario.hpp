@@ -3,6 +3,7 @@
 // throws ScenarioError whose what() is one line "key.path: rule (got value)".
 #pragma once
 
+#include <ntrailer/compare/params.hpp>
 #include <ntrailer/core/cascade.hpp>
 #include <ntrailer/core/error.hpp>
 #include <ntrailer/core/simulation.hpp>
@@ -101,6 +102,9 @@ struct Scenario {
   TractorParams<double> tractor;
   std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
   ControllerParams<double> controller;
+  /// Which controller runs (controller.type) and every comparator's block (controller.nmpc,
+  /// controller.lqr, controller.pure_pursuit), kept whichever type is chosen.
+  ComparatorParams comparator;
   /// The controller's model; empty means "the true value". Sizes N when given.
   std::vector<double> model_lengths;
   std::vector<double> model_hitch_offsets;

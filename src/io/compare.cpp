@@ -1,0 +1,451 @@
+#include <ntrailer/io/compare.hpp>
+
+#include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/sweep.hpp>
+#include <ntrailer/testbed/random.hpp>
+
+#include "parallel.hpp"
+#include "scenario_schema.hpp"
+#include "yaml_reader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace ntrailer {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Noise seeds k >= 1 of a comparison: a stream of their own (k = 0 is the scenario's seed).
+constexpr std::uint64_t kCompareSeedStream = 0xc0a1be5eedULL;
+
+const std::vector<ControllerType> kAllTypes{ControllerType::vfo, ControllerType::nmpc,
+                                            ControllerType::lqr, ControllerType::pure_pursuit};
+
+std::uint64_t seed_of(const Scenario& sc, int k) {
+  return k == 0 ? sc.testbed.seed : derive_seed(sc.testbed.seed ^ kCompareSeedStream, k);
+}
+
+std::string settling_of(const Scenario& sc) {
+  if (sc.path) return "the path's tracking instants (cusps and goal excluded)";
+  if (sc.controller.vfo.task == Task::set_point) return "none (set-point task: no tracking error)";
+  return "t >= " + format_number(sc.summary.settling_time.value_or(sc.simulation.duration / 2)) +
+         " s";
+}
+
+void fill(CompareRow& row, const RunSummary& s) {
+  const bool failed = s.status_counts[int(ControlStatus::invalid_input)] +
+                          s.status_counts[int(ControlStatus::numerical_failure)] >
+                      0;
+  row.convergence_time = s.convergence_time;
+  row.rms_error = s.rms_position_error;
+  row.max_error = s.max_position_error;
+  for (double b : s.max_abs_beta) row.max_abs_beta = std::max(row.max_abs_beta, b);
+  row.joint_limit_violations = s.joint_limit_violations;
+  row.saturation_fraction = s.saturation_fraction;
+  row.omega_0_variation = s.omega_0_variation;
+  row.final_error_norm = s.final_error_norm;
+  row.success = s.converged && !s.folded && !failed && s.joint_limit_violations == 0;
+}
+
+std::string num(double v) {
+  return format_number(v);
+}
+std::string opt(const std::optional<double>& v) {
+  return v ? format_number(*v) : std::string();
+}
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+// Four significant digits for the tables a reader compares by eye.
+std::string short_num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// The runs of one scenario x controller.
+struct Group {
+  std::vector<const CompareRow*> rows;
+  const CompareRow* refused{nullptr};
+};
+std::vector<std::vector<Group>> groups(const CompareResult& r) {
+  std::vector<std::vector<Group>> g(r.scenarios.size(), std::vector<Group>(r.controllers.size()));
+  for (const CompareRow& row : r.rows) {
+    const std::size_t s = std::size_t(
+        std::find(r.scenarios.begin(), r.scenarios.end(), row.scenario) - r.scenarios.begin());
+    const std::size_t c =
+        std::size_t(std::find(r.controllers.begin(), r.controllers.end(), row.controller) -
+                    r.controllers.begin());
+    if (!row.refused.empty())
+      g[s][c].refused = &row;
+    else
+      g[s][c].rows.push_back(&row);
+  }
+  return g;
+}
+
+std::string md_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+  return o;
+}
+
+}  // namespace
+
+std::vector<ControllerType> parse_controller_list(const std::string& text, const std::string& key) {
+  std::vector<ControllerType> out;
+  std::vector<std::string> names;
+  for (ControllerType t : kAllTypes) names.emplace_back(to_string(t));
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', start);
+    const std::string name = text.substr(start, end == std::string::npos ? end : end - start);
+    if (name.empty())
+      throw ScenarioError(
+          key,
+          "must be a comma-separated list of vfo, nmpc, lqr, pure_pursuit without empty "
+          "entries",
+          "'" + one_line(shorten(text)) + "'");
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      std::string rule = "must name vfo, nmpc, lqr or pure_pursuit";
+      const std::string* best = nullptr;
+      int best_d = 3;
+      for (const std::string& n : names) {
+        const int d = detail::edit_distance(name, n);
+        if (d < best_d) best_d = d, best = &n;
+      }
+      if (best) rule += "; did you mean '" + *best + "'?";
+      throw ScenarioError(key, rule, "'" + one_line(shorten(name)) + "'");
+    }
+    const ControllerType t = kAllTypes[std::size_t(it - names.begin())];
+    if (std::find(out.begin(), out.end(), t) != out.end())
+      throw ScenarioError(key, "must name each controller once", "'" + name + "' twice");
+    out.push_back(t);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+CompareResult run_comparison(const std::vector<Scenario>& scenarios, const CompareOptions& options,
+                             std::vector<KeptRun>* keep_runs) {
+  if (scenarios.empty()) throw ScenarioError("SCENARIO", "must name at least one scenario", "none");
+  if (options.controllers.empty())
+    throw ScenarioError("--controllers", "must name at least one controller", "none");
+  if (options.seeds < 1 || options.seeds > kMaxCompareSeeds)
+    throw ScenarioError("--seeds",
+                        "must be an integer in [1, " + std::to_string(kMaxCompareSeeds) + "]",
+                        std::to_string(options.seeds));
+  CompareResult result;
+  result.controllers = options.controllers;
+  std::set<std::string> names;
+  for (const Scenario& sc : scenarios) {
+    if (!names.insert(sc.name).second)
+      throw ScenarioError("SCENARIO", "must name each scenario once (the tables are keyed by name)",
+                          "'" + one_line(shorten(sc.name)) + "' twice");
+    result.scenarios.push_back(sc.name);
+    result.settling.push_back(settling_of(sc));
+  }
+
+  // Each scenario x controller, its type applied and checked once (a refusal is a row).
+  struct Variant {
+    std::size_t scenario;
+    ControllerType type;
+    std::optional<Scenario> sc;
+    std::string refused;
+    int seeds;
+  };
+  std::vector<Variant> variants;
+  detail::PlanCache plans;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    for (ControllerType t : options.controllers) {
+      Variant v{s, t, std::nullopt, "", scenarios[s].testbed.any_enabled() ? options.seeds : 1};
+      Scenario sc = scenarios[s];
+      sc.comparator.type = t;
+      try {
+        detail::resolve_scenario(sc, &plans);
+        v.sc = std::move(sc);
+      } catch (const ScenarioError& e) {
+        v.refused = e.what();
+      }
+      variants.push_back(std::move(v));
+    }
+  }
+  // The runs: variant x seed, in the tables' order.
+  struct Task {
+    std::size_t variant;
+    int seed;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t v = 0; v < variants.size(); ++v)
+    for (int k = 0; k < (variants[v].sc ? variants[v].seeds : 1); ++k) tasks.push_back({v, k});
+  std::vector<CompareRow> rows(tasks.size());
+  std::vector<std::optional<KeptRun>> kept(variants.size());
+  detail::parallel_for(tasks.size(), options.jobs, [&](std::size_t i) {
+    const Variant& v = variants[tasks[i].variant];
+    CompareRow& row = rows[i];
+    row.scenario = scenarios[v.scenario].name;
+    row.controller = v.type;
+    row.seed_index = tasks[i].seed;
+    row.seed = seed_of(scenarios[v.scenario], tasks[i].seed);
+    if (!v.sc) {
+      row.refused = v.refused;
+      return;
+    }
+    Scenario sc = *v.sc;
+    sc.testbed.seed = row.seed;
+    try {
+      RunResult r = run_scenario(sc, &row.step_cpu_seconds);
+      fill(row, r.summary);
+      if (keep_runs && tasks[i].seed == 0) {
+        sc.name = to_string(v.type);  // the overlay figures' label
+        KeptRun k;
+        k.scenario = row.scenario;
+        k.controller = v.type;
+        k.run_scenario = std::move(sc);
+        k.result = std::move(r);
+        kept[tasks[i].variant] = std::move(k);
+      }
+    } catch (const Error& e) {
+      // A type this build cannot run, or a check only the controller's constructor makes.
+      if (e.kind() != ErrorKind::refused && e.kind() != ErrorKind::invalid_input) throw;
+      CompareRow refused;
+      refused.scenario = row.scenario;
+      refused.controller = row.controller;
+      refused.seed_index = row.seed_index;
+      refused.seed = row.seed;
+      refused.refused = e.what();
+      row = std::move(refused);
+    }
+  });
+  result.rows = std::move(rows);
+  if (keep_runs)
+    for (auto& k : kept)
+      if (k) keep_runs->push_back(std::move(*k));
+  return result;
+}
+
+std::string comparison_csv(const CompareResult& r) {
+  std::string s =
+      "scenario,controller,seed_index,seed,refused,success,convergence_time,rms_error,max_error,"
+      "max_abs_beta,joint_limit_violations,saturation_fraction,omega_0_variation,"
+      "final_error_norm,solver_failures\n";
+  for (const CompareRow& row : r.rows) {
+    s += csv_field(row.scenario) + "," + to_string(row.controller) + "," +
+         std::to_string(row.seed_index) + "," + std::to_string(row.seed) + "," +
+         csv_field(row.refused);
+    if (!row.refused.empty()) {
+      s += ",0,,,,,,,,,\n";
+      continue;
+    }
+    s += std::string(",") + (row.success ? "1" : "0") + "," + opt(row.convergence_time) + "," +
+         opt(row.rms_error) + "," + opt(row.max_error) + "," + num(row.max_abs_beta) + "," +
+         std::to_string(row.joint_limit_violations) + "," + num(row.saturation_fraction) + "," +
+         num(row.omega_0_variation) + "," + num(row.final_error_norm) + "," +
+         std::to_string(row.solver_failures) + "\n";
+  }
+  return s;
+}
+
+std::string comparison_markdown(const CompareResult& r) {
+  const auto g = groups(r);
+  std::string s = "# Comparison\n\n";
+  s += "Each scenario run with every controller on the same plant, sensors, drives and wheel "
+       "scaling; over the same noise seeds (common random numbers) when the scenario has "
+       "testbed models. Success: converged, no fold, no failed step, no joint-limit violation. "
+       "Convergence time over the successful runs; RMS error: mean over the seeds of each run's "
+       "RMS position error after the settling time; max error, max |beta|: the largest over the "
+       "seeds; violations: instants with some |beta_i| above its limit, summed; saturation and "
+       "omega_0 variation: means. CPU time per control step: timing.md.\n";
+  for (std::size_t si = 0; si < r.scenarios.size(); ++si) {
+    s += "\n## " + md_escape(r.scenarios[si]) + "\n\nSettling time: " + r.settling[si] + ".\n\n";
+    s +=
+        "| controller | runs | success | convergence p50 [s] | convergence p95 [s] | RMS error [m] "
+        "| max error [m] | max \\|beta\\| [rad] | violations | saturation | omega_0 variation "
+        "[rad/s^2] | solver failures |\n";
+    s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      const Group& gr = g[si][ci];
+      const std::string name = to_string(r.controllers[ci]);
+      if (gr.refused) {
+        s += "| " + name + " | refused: " + md_escape(gr.refused->refused) +
+             " | | | | | | | | | | |\n";
+        continue;
+      }
+      const double n = double(gr.rows.size());
+      std::vector<double> conv;
+      double rms = 0, max_err = 0, beta = 0, sat = 0, var = 0;
+      std::size_t ok = 0, viol = 0, fails = 0, with_rms = 0;
+      bool has_err = false;
+      for (const CompareRow* row : gr.rows) {
+        if (row->success) {
+          ++ok;
+          if (row->convergence_time) conv.push_back(*row->convergence_time);
+        }
+        if (row->rms_error) rms += *row->rms_error, ++with_rms;
+        if (row->max_error) max_err = std::max(max_err, *row->max_error), has_err = true;
+        beta = std::max(beta, row->max_abs_beta);
+        viol += row->joint_limit_violations;
+        sat += row->saturation_fraction;
+        var += row->omega_0_variation;
+        fails += row->solver_failures;
+      }
+      const auto pct = [&](double p) {
+        return conv.empty() ? std::string("-") : short_num(percentile(conv, p));
+      };
+      s += "| " + name + " | " + std::to_string(gr.rows.size()) + " | " +
+           short_num(100.0 * double(ok) / n) + " % | " + pct(50) + " | " + pct(95) + " | " +
+           (with_rms ? short_num(rms / double(with_rms)) : std::string("-")) + " | " +
+           (has_err ? short_num(max_err) : std::string("-")) + " | " + short_num(beta) + " | " +
+           std::to_string(viol) + " | " + short_num(sat / n) + " | " + short_num(var / n) + " | " +
+           std::to_string(fails) + " |\n";
+    }
+  }
+  return s;
+}
+
+namespace {
+struct Cpu {
+  std::size_t steps{0};
+  double p50{0}, p99{0}, max{0};
+};
+Cpu cpu_of(const Group& g) {
+  std::vector<double> all;
+  for (const CompareRow* row : g.rows)
+    all.insert(all.end(), row->step_cpu_seconds.begin(), row->step_cpu_seconds.end());
+  Cpu c;
+  c.steps = all.size();
+  if (all.empty()) return c;
+  c.p50 = percentile(all, 50);
+  c.p99 = percentile(all, 99);
+  c.max = *std::max_element(all.begin(), all.end());
+  return c;
+}
+}  // namespace
+
+std::string comparison_timing_json(const CompareResult& r) {
+  using nlohmann::ordered_json;
+  const auto g = groups(r);
+  ordered_json j;
+  j["clock"] = "CLOCK_THREAD_CPUTIME_ID around each control step";
+  j["unit"] = "s";
+  ordered_json list = ordered_json::array();
+  for (std::size_t si = 0; si < r.scenarios.size(); ++si)
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      const Group& gr = g[si][ci];
+      ordered_json e{{"scenario", r.scenarios[si]}, {"controller", to_string(r.controllers[ci])}};
+      if (gr.refused) {
+        e["refused"] = gr.refused->refused;
+      } else {
+        const Cpu c = cpu_of(gr);
+        e["steps"] = c.steps;
+        e["p50"] = c.p50;
+        e["p99"] = c.p99;
+        e["max"] = c.max;
+      }
+      list.push_back(e);
+    }
+  j["timing"] = list;
+  return j.dump(2) + "\n";
+}
+
+std::string comparison_timing_markdown(const CompareResult& r) {
+  const auto g = groups(r);
+  std::string s =
+      "# CPU time per control step\n\nThis thread's CPU time (CLOCK_THREAD_CPUTIME_ID) around "
+      "each controller step, over every seed; it depends on the machine and its load.\n";
+  for (std::size_t si = 0; si < r.scenarios.size(); ++si) {
+    s += "\n## " + md_escape(r.scenarios[si]) + "\n\n";
+    s += "| controller | steps | p50 [us] | p99 [us] | max [us] |\n|---|---|---|---|---|\n";
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      const Group& gr = g[si][ci];
+      const std::string name = to_string(r.controllers[ci]);
+      if (gr.refused) {
+        s += "| " + name + " | refused | | | |\n";
+        continue;
+      }
+      const Cpu c = cpu_of(gr);
+      s += "| " + name + " | " + std::to_string(c.steps) + " | " + short_num(1e6 * c.p50) + " | " +
+           short_num(1e6 * c.p99) + " | " + short_num(1e6 * c.max) + " |\n";
+    }
+  }
+  return s;
+}
+
+namespace {
+// A directory name from a scenario or controller name: path separators and dots replaced.
+std::string dir_name(const std::string& name) {
+  std::string o;
+  for (char c : name)
+    o += (c == '/' || c == '\\' || c == '\0' || static_cast<unsigned char>(c) < 0x20) ? '_' : c;
+  if (o.empty() || o == "." || o == "..") o = "_" + o;
+  return o;
+}
+}  // namespace
+
+std::vector<std::string> kept_run_dirs(const std::string& dir, const CompareResult& r,
+                                       const std::string& scenario) {
+  std::vector<std::string> out;
+  const auto g = groups(r);
+  const std::size_t si = std::size_t(std::find(r.scenarios.begin(), r.scenarios.end(), scenario) -
+                                     r.scenarios.begin());
+  if (si >= r.scenarios.size()) return out;
+  for (std::size_t ci = 0; ci < r.controllers.size(); ++ci)
+    if (!g[si][ci].refused && !g[si][ci].rows.empty())
+      out.push_back(
+          (fs::path(dir) / "runs" / dir_name(scenario) / to_string(r.controllers[ci])).string());
+  return out;
+}
+
+void check_comparison_dir(const std::string& dir, bool force, const std::string& key) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (fs::exists(d / "comparison.csv", ec) && !force)
+    throw OutputError(ErrorKind::refused,
+                      dir + ": holds an earlier comparison; pass --force to replace it");
+  fs::create_directories(d, ec);
+  if (ec || ::access(d.c_str(), W_OK | X_OK) != 0)
+    throw OutputError(ErrorKind::refused,
+                      key + ": cannot write into '" + one_line(shorten(dir)) + "' (" +
+                          (ec ? ec.message() : std::string(strerror(errno))) + ")");
+}
+
+std::string comparison_figure_dir(const std::string& dir, const std::string& scenario) {
+  return (fs::path(dir) / "figures" / dir_name(scenario)).string();
+}
+
+void write_comparison(const std::string& dir, const CompareResult& result,
+                      const std::vector<KeptRun>& kept, bool force) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (fs::exists(d / "comparison.csv", ec) && !force)
+    throw OutputError(ErrorKind::refused,
+                      dir + ": holds an earlier comparison; pass --force to replace it");
+  fs::create_directories(d, ec);
+  if (ec) throw OutputError(dir + ": cannot be created (" + ec.message() + ")");
+  for (const KeptRun& k : kept)
+    write_run((d / "runs" / dir_name(k.scenario) / to_string(k.controller)).string(),
+              k.run_scenario, k.result, true);
+  write_file_atomically((d / "timing.json").string(), comparison_timing_json(result));
+  write_file_atomically((d / "timing.md").string(), comparison_timing_markdown(result));
+  write_file_atomically((d / "comparison.md").string(), comparison_markdown(result));
+  write_file_atomically((d / "comparison.csv").string(), comparison_csv(result));
+}
+
+}  // namespace ntrailer

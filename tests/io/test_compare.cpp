@@ -1,0 +1,232 @@
+// ntrailer compare (io/compare.hpp): the controller list's messages, refusals as rows, common
+// random numbers, byte-determinism across threads, the files, and the CLI's exit codes.
+#include <ntrailer/io/compare.hpp>
+#include <ntrailer/io/run.hpp>
+
+#include "../cli/cli_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+namespace {
+using namespace ntrailer;
+using ntrailer::test::run_cli;
+using ntrailer::test::ScratchDir;
+
+// A short set-point run (1 s) and a short tracking run on the testbed (1 s, camera noise).
+const std::string kSetPoint = R"(name: sp
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048}
+controller:
+  task: set_point
+  k_a: 2.0
+  k_p: 1.0
+  eta: 0.8
+  sigma: -1
+  epsilon: 0.01
+  w: 0.0316227766
+  delta: 0.02
+reference:
+  set_point: {theta: 0.0, x: -0.7, y: 0.0}
+initial: {beta: [0], theta: 0.5, x: 0.3, y: 0.4}
+simulation: {duration: 1.0, control_period: 0.01, substeps: 2}
+)";
+const std::string kNoisy = R"(name: noisy
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048}
+controller:
+  task: tracking
+  k_a: 2.0
+  k_p: 1.0
+  sigma: -1
+  epsilon: 0.02
+reference:
+  trajectory: {type: circle, radius: 0.5, omega: 0.2}
+initial: {beta: [0], theta: 0.0, x: 0.5, y: 0.05}
+simulation: {duration: 1.0, control_period: 0.01, substeps: 2}
+seed: 7
+sensors:
+  vision: {period: 0.04, position_noise: 0.003, orientation_noise: 0.02}
+)";
+
+std::string message_of(const std::string& list) {
+  try {
+    parse_controller_list(list);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::invalid_input);
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Compare, ControllerListMessages) {
+  EXPECT_EQ(message_of("vfo,nmpc,lqr,pure_pursuit"), "(accepted)");
+  EXPECT_EQ(parse_controller_list("lqr,vfo"),
+            (std::vector<ControllerType>{ControllerType::lqr, ControllerType::vfo}));
+  EXPECT_EQ(message_of("vfo,nmcp"),
+            "--controllers: must name vfo, nmpc, lqr or pure_pursuit; did you mean 'nmpc'? (got "
+            "'nmcp')");
+  EXPECT_EQ(message_of("mpc-ipopt"),
+            "--controllers: must name vfo, nmpc, lqr or pure_pursuit (got 'mpc-ipopt')");
+  EXPECT_EQ(message_of(""),
+            "--controllers: must be a comma-separated list of vfo, nmpc, lqr, pure_pursuit "
+            "without empty entries (got '')");
+  EXPECT_EQ(message_of("vfo,,lqr"),
+            "--controllers: must be a comma-separated list of vfo, nmpc, lqr, pure_pursuit "
+            "without empty entries (got 'vfo,,lqr')");
+  EXPECT_EQ(message_of("vfo,lqr,vfo"),
+            "--controllers: must name each controller once (got 'vfo' twice)");
+}
+
+TEST(Compare, ATypeThatRefusesTheTaskIsARowWithItsReason) {
+  CompareOptions o;
+  o.controllers = {ControllerType::vfo, ControllerType::lqr, ControllerType::pure_pursuit};
+  const CompareResult r = run_comparison({parse_scenario(kSetPoint)}, o);
+  ASSERT_EQ(r.rows.size(), 3u);
+  EXPECT_EQ(r.rows[0].refused, "");
+  EXPECT_EQ(r.rows[0].step_cpu_seconds.size(), 101u);  // t = 0, 0.01, ..., 1
+  EXPECT_EQ(r.rows[1].refused,
+            "controller.type: lqr cannot do the set_point task: no smooth static feedback "
+            "stabilises a nonholonomic vehicle at a set-point (Brockett); give a path to the goal "
+            "instead (controller.task: path) (got 'lqr')");
+  EXPECT_NE(r.rows[2].refused.find("pure_pursuit cannot do the set_point task"), std::string::npos);
+  // The refused rows say so in the CSV and carry no metrics.
+  const std::string csv = comparison_csv(r);
+  EXPECT_NE(csv.find("\nsp,lqr,0,0,controller.type: lqr cannot"), std::string::npos) << csv;
+  EXPECT_NE(comparison_markdown(r).find("| lqr | refused: controller.type: lqr cannot"),
+            std::string::npos);
+}
+
+TEST(Compare, OptionsAreChecked) {
+  const std::vector<Scenario> one{parse_scenario(kSetPoint)};
+  auto message = [&](const std::vector<Scenario>& s, const CompareOptions& o) {
+    try {
+      run_comparison(s, o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  CompareOptions o;
+  o.seeds = 0;
+  EXPECT_EQ(message(one, o), "--seeds: must be an integer in [1, 100000] (got 0)");
+  o.seeds = 1;
+  o.controllers.clear();
+  EXPECT_EQ(message(one, o), "--controllers: must name at least one controller (got none)");
+  o = CompareOptions{};
+  EXPECT_EQ(message({}, o), "SCENARIO: must name at least one scenario (got none)");
+  EXPECT_EQ(message({one[0], one[0]}, o),
+            "SCENARIO: must name each scenario once (the tables are keyed by name) (got 'sp' "
+            "twice)");
+}
+
+// Common random numbers: seed k is the same for every controller, distinct across k (k = 0 the
+// scenario's own); a scenario without testbed models has no noise and runs once.
+TEST(Compare, SeedsAreCommonToTheControllersAndOnlyNoisyScenariosRepeat) {
+  CompareOptions o;
+  o.controllers = {ControllerType::vfo, ControllerType::nmpc};
+  o.seeds = 3;
+  const CompareResult r = run_comparison({parse_scenario(kSetPoint), parse_scenario(kNoisy)}, o);
+  std::size_t sp = 0;
+  std::set<std::uint64_t> seeds;
+  for (const CompareRow& row : r.rows) {
+    if (row.scenario == "sp") {
+      ++sp;
+      continue;
+    }
+    seeds.insert(row.seed);
+    for (const CompareRow& other : r.rows)
+      if (other.scenario == "noisy" && other.seed_index == row.seed_index) {
+        EXPECT_EQ(other.seed, row.seed);
+      }
+    if (row.seed_index == 0) {
+      EXPECT_EQ(row.seed, 7u);
+    }
+  }
+  EXPECT_EQ(sp, 2u);  // vfo and nmpc, one seed each
+  EXPECT_EQ(seeds.size(), 3u);
+  // Different noise gives different runs of the same controller.
+  std::set<double> finals;
+  for (const CompareRow& row : r.rows)
+    if (row.scenario == "noisy" && row.controller == ControllerType::vfo)
+      finals.insert(row.final_error_norm);
+  EXPECT_EQ(finals.size(), 3u);
+}
+
+TEST(Compare, TablesAreTheSameBytesWhateverTheThreads) {
+  CompareOptions o;
+  o.controllers = {ControllerType::vfo, ControllerType::lqr};
+  o.seeds = 4;
+  const std::vector<Scenario> s{parse_scenario(kNoisy), parse_scenario(kSetPoint)};
+  o.jobs = 1;
+  const CompareResult a = run_comparison(s, o);
+  o.jobs = 3;
+  const CompareResult b = run_comparison(s, o);
+  EXPECT_EQ(comparison_csv(a), comparison_csv(b));
+  EXPECT_EQ(comparison_markdown(a), comparison_markdown(b));
+  EXPECT_EQ(a.rows.size(), 4u * 2 + 2u);
+}
+
+TEST(Compare, TheCommandWritesItsFilesAndRefusesHostileInput) {
+  const ScratchDir dir("compare");
+  ntrailer::test::write_text(dir / "sp.yaml", kSetPoint);
+  ntrailer::test::write_text(dir / "noisy.yaml", kNoisy);
+  const std::string out = (dir / "out").string();
+  const std::string sp = (dir / "sp.yaml").string(), noisy = (dir / "noisy.yaml").string();
+  auto r = run_cli(dir, {"compare", "-o", out, "--no-figures", "--seeds", "2", "--jobs", "2",
+                         "--controllers", "vfo,lqr", sp, noisy});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"comparison.csv", "comparison.md", "timing.json", "timing.md",
+                        "runs/sp/vfo/summary.json", "runs/noisy/vfo/trajectory.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / ("out/" + std::string(f)))) << f;
+  // lqr refuses the set-point task: no run of it is kept.
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/runs/sp/lqr"));
+  const std::string csv = ntrailer::test::read_text(dir / "out/comparison.csv");
+  // The same command again into another directory: the same bytes.
+  r = run_cli(dir, {"compare", "-o", (dir / "again").string(), "--no-figures", "--seeds", "2",
+                    "--controllers", "vfo,lqr", sp, noisy});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ntrailer::test::read_text(dir / "again/comparison.csv"), csv);
+  EXPECT_EQ(ntrailer::test::read_text(dir / "again/comparison.md"),
+            ntrailer::test::read_text(dir / "out/comparison.md"));
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad{
+      {{"compare", "-o", out, "--force", "--controllers", "vfo,nmcp", sp},
+       "--controllers: must name vfo, nmpc, lqr or pure_pursuit; did you mean 'nmpc'? (got "
+       "'nmcp')"},
+      {{"compare", "-o", out, "--force", "--controllers", "", sp},
+       "--controllers: must be a comma-separated list of vfo, nmpc, lqr, pure_pursuit without "
+       "empty entries (got '')"},
+      {{"compare", "-o", out, "--force", "--controllers", "lqr,lqr", sp},
+       "--controllers: must name each controller once (got 'lqr' twice)"},
+      {{"compare", "-o", out, "--force", "--seeds", "0", sp},
+       "ntrailer: --seeds: must be a whole number in [1, 100000] (got '0')"},
+      {{"compare", "-o", out, "--force", "--seeds", "-1", sp},
+       "ntrailer: --seeds: must be a whole number in [1, 100000] (got '-1')"},
+      {{"compare", "-o", out, "--force", "--seeds", "1e12", sp},
+       "ntrailer: --seeds: must be a whole number in [1, 100000] (got '1e12')"},
+      {{"compare", "-o", out, "--force", (dir / "missing.yaml").string()},
+       (dir / "missing.yaml").string() + ": cannot be opened"},
+      {{"compare", "-o", out, "--force", sp, sp},
+       "SCENARIO: must name each scenario once (the tables are keyed by name) (got 'sp' "
+       "twice)"},
+      {{"compare", "-o", out, sp},
+       "ntrailer: " + out + ": holds an earlier comparison; pass --force to replace it"},
+      {{"compare", "-o", "/proc/ntrailer-compare", sp},
+       "ntrailer: -o: cannot write into '/proc/ntrailer-compare' (No such file or directory)"},
+  };
+  for (const auto& [args, line] : bad) {
+    const auto b = run_cli(dir, args);
+    EXPECT_EQ(b.exit_code, 2) << line;
+    EXPECT_EQ(b.err_lines(), std::vector<std::string>{line}) << b.err;
+  }
+}
+
+}  // namespace

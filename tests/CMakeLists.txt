@@ -66,6 +66,7 @@ add_test(NAME consumer.find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS "install" TIMEOUT 300)
 ntrailer_add_gtest(test_joint_guard guard/test_joint_guard.cpp)
+add_subdirectory(compare)
 ntrailer_add_gtest(test_plotting unit/test_plotting.cpp)
 
 # Figures and animation: runs of every paper scenario (plus 1- and 20-trailer vehicles) made once,
@@ -245,3 +246,7 @@ endif()
 if(TARGET ntrailer_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_subdirectory(docs)
 endif()
+
+# The comparators of controller.type (compare/): LQR and pure pursuit.
+ntrailer_add_gtest(test_lqr compare/test_lqr.cpp)
+ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp)

@@ -29,18 +29,43 @@ std::vector<double> TrajectoryTable::column_values(const std::string& name) cons
 namespace {
 
 using RunController =
-    std::variant<CascadeLoopController, GuardedCascadeLoopController, PathLoopController>;
+    std::variant<CascadeLoopController, GuardedCascadeLoopController, PathLoopController,
+                 NmpcLoopController, LqrLoopController, PurePursuitLoopController>;
 
-// The scenario's controller: the path follower for a path, else the cascade with its reference;
-// with joint limits either inside the joint guard.
+// The comparators' reference: the path laid out in time (a dwell at each segment end), else the
+// scenario's set-point or trajectory with the strategy sigma.
+TimedReference timed_reference(const Scenario& sc) {
+  if (sc.path) return TimedReference(sc.path->plan, sc.comparator.path_dwell);
+  return TimedReference(sc.reference, sc.controller.vfo.sigma);
+}
+
+// The scenario's controller: for controller.type vfo the path follower for a path, else the
+// cascade with its reference, with joint limits either inside the joint guard; the comparators
+// on the timed reference.
 RunController make_controller(const Scenario& sc) {
-  if (sc.comparator.type != ControllerType::vfo)
-    throw Error(ErrorKind::refused, "controller.type",
-                "this build of the library has no " + std::string(to_string(sc.comparator.type)) +
-                    " controller yet; only vfo runs",
-                "'" + std::string(to_string(sc.comparator.type)) + "'");
   const Vehicle<double> model = sc.controller_model();
   const bool limited = sc.has_joint_limits();
+  const double period = sc.simulation.control_period, w = sc.controller.w,
+               delta = sc.controller.delta;
+  const std::optional<JointGuardParams<double>> guard =
+      limited ? std::optional<JointGuardParams<double>>(sc.joint_guard) : std::nullopt;
+  switch (sc.comparator.type) {
+    case ControllerType::vfo:
+      break;
+    case ControllerType::nmpc:
+      return NmpcLoopController(model, sc.comparator.nmpc, timed_reference(sc), period, w, delta);
+    case ControllerType::lqr: {
+      const TimedReference r = timed_reference(sc);
+      return LqrLoopController(
+          LqrController(model, sc.comparator.lqr, r, period, sc.simulation.duration, w, delta), r,
+          guard);
+    }
+    case ControllerType::pure_pursuit: {
+      const TimedReference r = timed_reference(sc);
+      return PurePursuitLoopController(
+          PurePursuitController(model, sc.comparator.pure_pursuit, r, period, w, delta), r, guard);
+    }
+  }
   if (sc.path) {
     // The loader refuses the pull-up with a path (resolve_scenario); the guard's factor remains.
     if (limited) return PathLoopController(model, sc.path->follower, sc.path->plan, sc.joint_guard);

@@ -4,6 +4,44 @@
 
 namespace ntrailer {
 
+namespace {
+
+// As JointLimitedController without recovery: k_g u_0 held over the period.
+GuardReport<double> apply_guard(const Vehicle<double>& m, const JointGuardParams<double>& guard,
+                                const Eigen::Ref<const Eigen::VectorXd>& beta,
+                                ControlOutput<double>& control) noexcept {
+  GuardReport<double> g;
+  if (control.status == ControlStatus::invalid_input) return g;
+  const JointGuardFactor<double> f =
+      guard.guard
+          ? joint_guard_factor(m, beta, control.command, guard.control_period, guard.reserve)
+          : JointGuardFactor<double>{};
+  control.command = f.factor * control.command;
+  control.wheels = wheel_speeds(m.tractor(), control.command);
+  g.factor = f.factor;
+  g.limiting_joint = f.limiting_joint;
+  g.mode = f.factor < 1 ? GuardMode::guarded : GuardMode::task;
+  return g;
+}
+
+// A comparator on a timed path: the segment in progress, settling in its dwell, the goal once
+// the stop rule holds after the last segment's end.
+std::optional<PathReport> timed_path_report(const TimedReference& r, double t,
+                                            const ControlOutput<double>& c) noexcept {
+  if (!r.is_path()) return std::nullopt;
+  PathReport p;
+  p.segment = r.segment_at(t);
+  p.sigma = r.sigma_at(t);
+  p.cusps_passed = p.segment;
+  p.goal_reached = c.status == ControlStatus::goal_reached && t >= r.end_time();
+  p.mode = p.goal_reached  ? FollowerMode::goal_reached
+           : r.dwelling(t) ? FollowerMode::settling
+                           : FollowerMode::tracking;
+  return p;
+}
+
+}  // namespace
+
 CascadeLoopController::CascadeLoopController(const Vehicle<double>& model,
                                              const ControllerParams<double>& params,
                                              const Reference<double>& reference)
@@ -66,24 +104,46 @@ RunStep PathLoopController::step(double t, const Posture<double>& q_N,
   const Progress p = follower_.progress();
   out.path = PathReport{s.mode,     s.segment,      s.sigma,         s.distance,
                         s.guidance, p.cusps_passed, p.cusp_timeouts, p.goal_reached};
-  if (guard_) {
-    // As JointLimitedController without recovery: k_g u_0 held over the period.
-    GuardReport<double> g;
-    if (out.control.status != ControlStatus::invalid_input) {
-      const Vehicle<double>& m = *follower_.model();
-      const JointGuardFactor<double> f =
-          guard_->guard ? joint_guard_factor(m, beta, out.control.command, guard_->control_period,
-                                             guard_->reserve)
-                        : JointGuardFactor<double>{};
-      out.control.command = f.factor * out.control.command;
-      out.control.wheels = wheel_speeds(m.tractor(), out.control.command);
-      g.factor = f.factor;
-      g.limiting_joint = f.limiting_joint;
-      g.mode = f.factor < 1 ? GuardMode::guarded : GuardMode::task;
-    }
-    out.guard = g;
-  }
+  if (guard_) out.guard = apply_guard(*follower_.model(), *guard_, beta, out.control);
   return out;
 }
+
+NmpcLoopController::NmpcLoopController(const Vehicle<double>& model, const NmpcParams& params,
+                                       const TimedReference& reference, double control_period,
+                                       double w, double delta)
+    : recipe_(std::make_shared<const Recipe>(
+          Recipe{model, params, reference, control_period, w, delta})),
+      controller_(model, params, reference, control_period, w, delta) {}
+
+NmpcLoopController::NmpcLoopController(const NmpcLoopController& other)
+    : recipe_(other.recipe_),
+      controller_(recipe_->model, recipe_->params, recipe_->reference, recipe_->control_period,
+                  recipe_->w, recipe_->delta) {}
+
+RunStep NmpcLoopController::step(double t, const Posture<double>& q_N,
+                                 const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept {
+  const NmpcStep s = controller_.step(t, q_N, beta);
+  RunStep out;
+  out.control = s.control;
+  out.reference = s.reference;
+  out.solver = s.solver;
+  out.path = timed_path_report(recipe_->reference, t, out.control);
+  return out;
+}
+
+template <class C>
+RunStep ComparatorLoopController<C>::step(double t, const Posture<double>& q_N,
+                                          const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept {
+  const LoopStep<double> s = controller_.step(t, q_N, beta);
+  RunStep out;
+  out.control = s.control;
+  out.reference = s.reference;
+  if (guard_) out.guard = apply_guard(controller_.model(), *guard_, beta, out.control);
+  out.path = timed_path_report(reference_, t, out.control);
+  return out;
+}
+
+template class ComparatorLoopController<LqrController>;
+template class ComparatorLoopController<PurePursuitController>;
 
 }  // namespace ntrailer

@@ -2,6 +2,9 @@
 // join sections and the objects the run uses (resolve_scenario).
 #include <ntrailer/io/scenario.hpp>
 
+#include <ntrailer/compare/lqr.hpp>
+#include <ntrailer/compare/pure_pursuit.hpp>
+
 #include <ntrailer/io/recorder.hpp>
 
 #include "csv_input.hpp"
@@ -260,16 +263,17 @@ void resolve_comparator(const Scenario& sc) {
   const ComparatorParams& cp = sc.comparator;
   const bool set_point = !sc.path && sc.controller.vfo.task == Task::set_point;
   if (set_point && cp.type == ControllerType::lqr)
-    fail("controller.type",
-         "lqr cannot do the set_point task: no smooth static feedback stabilises a nonholonomic "
-         "vehicle at a set-point (Brockett); give a path to the goal instead (controller.task: "
-         "path)",
-         "'lqr'");
+    fail("controller.type", LqrController::kSetPointRefusal, "'lqr'");
   if (set_point && cp.type == ControllerType::pure_pursuit)
-    fail("controller.type",
-         "pure_pursuit cannot do the set_point task: it needs a path to look ahead on; give a "
-         "path to the goal instead (controller.task: path)",
-         "'pure_pursuit'");
+    fail("controller.type", PurePursuitController::kSetPointRefusal, "'pure_pursuit'");
+  // The pull-up resumes the cascade's task; LQR and pure pursuit run inside k_g only.
+  if ((cp.type == ControllerType::lqr || cp.type == ControllerType::pure_pursuit) &&
+      sc.has_joint_limits() && sc.joint_guard.recovery && !sc.path)
+    fail("controller.joint_guard.recovery",
+         std::string("must be false with controller.type ") + to_string(cp.type) +
+             ": the pull-up resumes the cascade's task only; the guard's factor k_g holds the "
+             "joint limits",
+         "true");
   const PurePursuitParams& pp = cp.pure_pursuit;
   if (!(pp.max_lookahead >= pp.min_lookahead))
     fail("controller.pure_pursuit.max_lookahead",

@@ -36,7 +36,7 @@ def test_rows_match_the_command(cli, tmp_path):
     assert len(rows) == 6
     assert [r["controller"] for r in rows[:2]] == [nt.ControllerType.vfo, nt.ControllerType.vfo]
     refused = [r for r in rows if r["scenario"] == "short-set_point" and r["controller"] == nt.ControllerType.lqr]
-    assert refused[0]["refused"].startswith("controller.type: lqr cannot do the set_point task")
+    assert refused[0]["refused"].startswith("controller.type: lqr cannot do the set-point task")
     assert rows[0]["refused"] is None and rows[0]["seed"] == 5
     assert rows[0]["seed"] == rows[2]["seed"]  # common random numbers: vfo and lqr, seed 0
 

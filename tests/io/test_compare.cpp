@@ -93,10 +93,10 @@ TEST(Compare, ATypeThatRefusesTheTaskIsARowWithItsReason) {
   EXPECT_EQ(r.rows[0].refused, "");
   EXPECT_EQ(r.rows[0].step_cpu_seconds.size(), 101u);  // t = 0, 0.01, ..., 1
   EXPECT_EQ(r.rows[1].refused,
-            "controller.type: lqr cannot do the set_point task: no smooth static feedback "
-            "stabilises a nonholonomic vehicle at a set-point (Brockett); give a path to the goal "
-            "instead (controller.task: path) (got 'lqr')");
-  EXPECT_NE(r.rows[2].refused.find("pure_pursuit cannot do the set_point task"), std::string::npos);
+            "controller.type: lqr cannot do the set-point task: no smooth static feedback "
+            "stabilises a nonholonomic vehicle at a point (Brockett); give a path to the goal "
+            "(controller.task: path) (got 'lqr')");
+  EXPECT_NE(r.rows[2].refused.find("pure_pursuit cannot do the set-point task"), std::string::npos);
   // The refused rows say so in the CSV and carry no metrics.
   const std::string csv = comparison_csv(r);
   EXPECT_NE(csv.find("\nsp,lqr,0,0,controller.type: lqr cannot"), std::string::npos) << csv;
@@ -131,7 +131,7 @@ TEST(Compare, OptionsAreChecked) {
 // scenario's own); a scenario without testbed models has no noise and runs once.
 TEST(Compare, SeedsAreCommonToTheControllersAndOnlyNoisyScenariosRepeat) {
   CompareOptions o;
-  o.controllers = {ControllerType::vfo, ControllerType::nmpc};
+  o.controllers = {ControllerType::vfo, ControllerType::pure_pursuit};
   o.seeds = 3;
   const CompareResult r = run_comparison({parse_scenario(kSetPoint), parse_scenario(kNoisy)}, o);
   std::size_t sp = 0;
@@ -150,7 +150,7 @@ TEST(Compare, SeedsAreCommonToTheControllersAndOnlyNoisyScenariosRepeat) {
       EXPECT_EQ(row.seed, 7u);
     }
   }
-  EXPECT_EQ(sp, 2u);  // vfo and nmpc, one seed each
+  EXPECT_EQ(sp, 2u);  // vfo and pure_pursuit (refused), one seed each
   EXPECT_EQ(seeds.size(), 3u);
   // Different noise gives different runs of the same controller.
   std::set<double> finals;
@@ -227,6 +227,63 @@ TEST(Compare, TheCommandWritesItsFilesAndRefusesHostileInput) {
     EXPECT_EQ(b.exit_code, 2) << line;
     EXPECT_EQ(b.err_lines(), std::vector<std::string>{line}) << b.err;
   }
+}
+
+// Every type runs every task it accepts through `ntrailer simulate` (0.5 s at 20 Hz; a short NMPC
+// horizon), and summary.json names it; the types that refuse the set-point exit 2 with one line.
+TEST(Compare, EveryTypeSimulatesEveryTaskItAcceptsThroughTheCli) {
+  const ScratchDir dir("compare-types");
+  const std::string timing = "simulation: {duration: 0.5, control_period: 0.05, substeps: 2}\n";
+  auto quick = [&](std::string text) {
+    text = text.substr(0, text.find("simulation:")) + timing;
+    const std::string at = "controller:\n";
+    return text.insert(text.find(at) + at.size(), "  nmpc: {horizon: 6, step: 0.2}\n");
+  };
+  const std::string path = R"(name: pa
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048}
+controller:
+  task: path
+  k_a: 2.0
+  k_p: 1.0
+  eta: 0.8
+  sigma: 1
+  epsilon: 0.01
+  w: 0.0316227766
+  delta: 0.02
+reference:
+  path: {waypoints: [[-0.8, 0.0, 0.0], [-0.6, 0.0], [-0.5, 0.02]]}
+initial: {beta: [0], theta: 0.0, x: -0.8, y: 0.0}
+simulation: {duration: 1.0}
+)";
+  const std::vector<std::pair<std::string, std::string>> tasks{
+      {"set_point", quick(kSetPoint)}, {"tracking", quick(kNoisy)}, {"path", quick(path)}};
+  for (const auto& [task, text] : tasks)
+    for (const char* type : {"vfo", "nmpc", "lqr", "pure_pursuit"}) {
+      std::string t = text;
+      t.insert(t.find("controller:\n") + 12, std::string("  type: ") + type + "\n");
+      const std::string file = (dir / (task + "-" + type + ".yaml")).string();
+      ntrailer::test::write_text(file, t);
+      const std::string out = (dir / (task + "-" + type)).string();
+      const auto r = run_cli(dir, {"simulate", file, "-q", "-o", out});
+      const bool refused = task == "set_point" &&
+                           (std::string(type) == "lqr" || std::string(type) == "pure_pursuit");
+      if (refused) {
+        EXPECT_EQ(r.exit_code, 2) << type;
+        ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+        EXPECT_EQ(r.err_lines()[0].rfind(std::string("controller.type: ") + type + " cannot", 0),
+                  0u)
+            << r.err;
+        continue;
+      }
+      ASSERT_EQ(r.exit_code, 0) << task << " " << type << ": " << r.err;
+      const std::string summary = ntrailer::test::read_text(out + "/summary.json");
+      EXPECT_NE(summary.find(std::string("\"controller_type\": \"") + type + "\""),
+                std::string::npos)
+          << task << " " << type;
+    }
 }
 
 }  // namespace

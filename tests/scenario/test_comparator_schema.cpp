@@ -176,19 +176,31 @@ TEST(ComparatorSchema, EachBrokenKeyGetsItsExactMessage) {
       {with(kPath, "  path_dwell: -1\n"), "controller.path_dwell: must be >= 0 (got -1)"},
       // Brockett: no smooth static feedback stabilises a nonholonomic set-point.
       {with(kSetPoint, "  type: lqr\n"),
-       "controller.type: lqr cannot do the set_point task: no smooth static feedback stabilises "
-       "a nonholonomic vehicle at a set-point (Brockett); give a path to the goal instead "
-       "(controller.task: path) (got 'lqr')"},
+       "controller.type: lqr cannot do the set-point task: no smooth static feedback stabilises "
+       "a nonholonomic vehicle at a point (Brockett); give a path to the goal (controller.task: "
+       "path) (got 'lqr')"},
       {with(kSetPoint, "  type: pure_pursuit\n"),
-       "controller.type: pure_pursuit cannot do the set_point task: it needs a path to look "
-       "ahead on; give a path to the goal instead (controller.task: path) (got 'pure_pursuit')"},
+       "controller.type: pure_pursuit cannot do the set-point task: it needs a path to look "
+       "ahead on; give a path to the goal (controller.task: path) (got 'pure_pursuit')"},
+      // The pull-up resumes the cascade's task; LQR and pure pursuit run inside k_g only.
+      {with(kTracking, "  type: lqr\n"),
+       "controller.joint_guard.recovery: must be false with controller.type lqr: the pull-up "
+       "resumes the cascade's task only; the guard's factor k_g holds the joint limits (got "
+       "true)"},
+      {with(kTracking, "  type: pure_pursuit\n"),
+       "controller.joint_guard.recovery: must be false with controller.type pure_pursuit: the "
+       "pull-up resumes the cascade's task only; the guard's factor k_g holds the joint limits "
+       "(got true)"},
   };
   for (const BadCase& c : cases) EXPECT_EQ(message_of(c.text), c.message) << c.text;
 }
 
 TEST(ComparatorSchema, EveryTaskAcceptsTheTypesThatCanDoIt) {
   for (const char* t : {"vfo", "nmpc", "lqr", "pure_pursuit"}) {
-    EXPECT_EQ(message_of(with(kTracking, std::string("  type: ") + t + "\n")), "(accepted)") << t;
+    EXPECT_EQ(message_of(with(
+                  kTracking, std::string("  type: ") + t + "\n  joint_guard: {recovery: false}\n")),
+              "(accepted)")
+        << t;
     EXPECT_EQ(message_of(with(kPath, std::string("  type: ") + t + "\n")), "(accepted)") << t;
   }
   for (const char* t : {"vfo", "nmpc"})

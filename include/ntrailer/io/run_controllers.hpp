@@ -9,15 +9,28 @@
 //                                 the joint guard: its command is scaled by k_g
 //                                 (joint_guard_factor) exactly as JointLimitedController scales
 //                                 the cascade's; no pull-up (see check_path_guard).
-// A comparator controller (NMPC, LQR, pure pursuit) is one more class with the same two calls,
+//   NmpcLoopController            the NMPC (controller.type nmpc) on a TimedReference: its joint
+//                                 limits are constraints of its problem (no guard); fills
+//                                 RunStep::solver;
+//   LqrLoopController, PurePursuitLoopController
+//                                 the LQR and pure pursuit on a TimedReference, with joint limits
+//                                 inside the guard's factor k_g as PathLoopController (no
+//                                 pull-up).
+// Every controller has the same two calls,
 //   RunStep step(double t, const Posture<double>& q_N,
 //                const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
 //   const Vehicle<double>& model() const noexcept;
-// reporting what it adds per instant in a member of RunStep of its own. Constructors allocate
-// and throw InvalidParameter; step() is noexcept, allocates nothing and is not virtual.
+// reporting what it adds per instant in a member of RunStep of its own. On a path the comparators
+// report the timed path's segment in RunStep::path (mode tracking or settling in a dwell).
+// Constructors allocate and throw InvalidParameter; step() is noexcept, allocates nothing and is
+// not virtual.
 #pragma once
 
+#include <ntrailer/compare/lqr.hpp>
+#include <ntrailer/compare/nmpc.hpp>
 #include <ntrailer/compare/params.hpp>
+#include <ntrailer/compare/pure_pursuit.hpp>
+#include <ntrailer/compare/timed_reference.hpp>
 #include <ntrailer/core/cascade.hpp>
 #include <ntrailer/core/loop_controller.hpp>
 #include <ntrailer/guard/joint_guard.hpp>
@@ -26,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <optional>
 
 namespace ntrailer {
@@ -110,5 +124,57 @@ class PathLoopController {
   PathFollower follower_;
   std::optional<JointGuardParams<double>> guard_;
 };
+
+/// The NMPC on its reference. Copying gives a fresh controller of the same construction (the
+/// testbed's twin, copied before the first step): NmpcController itself is not copyable.
+class NmpcLoopController {
+ public:
+  /// Throws InvalidParameter on bad parameters (NmpcController's constructor).
+  NmpcLoopController(const Vehicle<double>& model, const NmpcParams& params,
+                     const TimedReference& reference, double control_period, double w,
+                     double delta);
+  NmpcLoopController(const NmpcLoopController& other);
+  NmpcLoopController(NmpcLoopController&&) noexcept = default;
+  NmpcLoopController& operator=(const NmpcLoopController&) = delete;
+  NmpcLoopController& operator=(NmpcLoopController&&) noexcept = default;
+  /// noexcept; allocates (Ipopt, see nmpc.hpp).
+  RunStep step(double t, const Posture<double>& q_N,
+               const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
+  const Vehicle<double>& model() const noexcept { return controller_.model(); }
+
+ private:
+  struct Recipe {
+    Vehicle<double> model;
+    NmpcParams params;
+    TimedReference reference;
+    double control_period, w, delta;
+  };
+  std::shared_ptr<const Recipe> recipe_;
+  NmpcController controller_;
+};
+
+/// A comparator whose step returns LoopStep (LqrController, PurePursuitController) on its timed
+/// reference, optionally inside the joint guard's factor (as PathLoopController: k_g u_0, no
+/// pull-up; the loader refuses controller.joint_guard.recovery with these types).
+template <class C>
+class ComparatorLoopController {
+ public:
+  ComparatorLoopController(C controller, const TimedReference& reference,
+                           const std::optional<JointGuardParams<double>>& guard)
+      : controller_(std::move(controller)), reference_(reference), guard_(guard) {}
+  /// noexcept, no allocation.
+  RunStep step(double t, const Posture<double>& q_N,
+               const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
+  const Vehicle<double>& model() const noexcept { return controller_.model(); }
+
+ private:
+  C controller_;
+  TimedReference reference_;
+  std::optional<JointGuardParams<double>> guard_;
+};
+using LqrLoopController = ComparatorLoopController<LqrController>;
+using PurePursuitLoopController = ComparatorLoopController<PurePursuitController>;
+extern template class ComparatorLoopController<LqrController>;
+extern template class ComparatorLoopController<PurePursuitController>;
 
 }  // namespace ntrailer

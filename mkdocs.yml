@@ -36,6 +36,7 @@ nav:
       - Joint limits: joint-guard.md
       - Testbed: testbed.md
       - Sweeps: sweeps.md
+      - Comparing controllers: compare.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md
       - "Posture estimation: delayed frames, EKF": estimation.md
   - Deploying:

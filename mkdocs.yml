@@ -37,6 +37,7 @@ nav:
       - "Comparators: LQR, pure pursuit": comparators.md
       - Testbed: testbed.md
       - Sweeps: sweeps.md
+      - Comparing controllers: compare.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md
       - "Posture estimation: delayed frames, EKF": estimation.md
       - NMPC comparator: nmpc.md

@@ -1,0 +1,39 @@
+# Comparison study, N = 1: bay-parking's waypoint path (forward along the aisle, one cusp,
+# backward into a perpendicular bay) with the paper's sensing.
+name: n1-bay-path
+description: N = 1, waypoint path with one cusp into a bay, L_h = +0.048 m; paper's sensing
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048}
+controller:
+  task: path
+  k_a: 2.0
+  k_p: 1.0
+  eta: 0.8
+  sigma: 1          # the first segment runs forward; the cusp flips it
+  epsilon: 0.01
+  w: 0.0316227766016838
+  delta: 0.02
+reference:
+  path:
+    waypoints:
+      - [-0.8, 0.0, 0.0]     # x, y, theta_N: in the aisle, heading east
+      - [0.0, 0.0]
+      - [0.5, 0.1]
+      - [0.9, 0.35, 0.6]     # the cusp: stop heading north-east, then reverse
+      - [0.45, -0.05]
+      - [0.3, -0.5]
+      - [0.3, -0.9, 1.5707963267948966]  # in the bay, heading north (entered backward)
+    limits: {max_speed: 0.06, min_speed: 0.01, max_acceleration: 0.02}
+    settle_timeout: 20
+initial: {beta: [0.0], theta: -0.1, x: -0.85, y: 0.04}   # a little off the path
+simulation: {duration: 75.0, control_period: 0.01, substeps: 10}
+seed: 1
+sensors:
+  vision: {period: 0.04, latency: 0.008, position_resolution: 0.0004,
+           orientation_resolution: 0.0052359877559829887, position_noise: 0.0003,
+           orientation_noise: 0.002}
+  joint_encoders: {bits: 14}
+estimation: {odometry: pbe, vision_weight: 0.02}
+actuators: {time_constant: 0.02}

@@ -1,0 +1,28 @@
+# Comparison study, N = 3: E4's eight (Lissajous 0.6 x 0.6 m, 0.2 / 0.1 rad/s) followed backward
+# from E4's start, with the paper's sensing (e4-paper's testbed blocks); one lap is 63 s.
+name: n3-eight
+description: N = 3, backward eight-shaped tracking, last L_h = 0.032 m; paper's sensing
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 10.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048}
+    - {length: 0.229, hitch_offset: 0.048}
+    - {length: 0.229, hitch_offset: 0.032}
+controller:
+  task: tracking
+  k_a: 2.0
+  k_p: 1.0
+  sigma: -1
+  epsilon: 0.02
+reference:
+  trajectory: {type: lissajous, ax: 0.6, ay: 0.6, wx: 0.2, wy: 0.1}
+initial: {beta: [0.0, 0.0, 0.0], theta: 3.3, x: -0.2, y: 0.0}
+simulation: {duration: 65.0, control_period: 0.01, substeps: 10}
+seed: 1
+sensors:
+  vision: {period: 0.04, latency: 0.008, position_resolution: 0.0004,
+           orientation_resolution: 0.0052359877559829887, position_noise: 0.0003,
+           orientation_noise: 0.002}
+  joint_encoders: {bits: 14}
+estimation: {odometry: pbe, vision_weight: 0.02}
+actuators: {time_constant: 0.02}

@@ -8,8 +8,8 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.048}
 controller:
   task: path
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   eta: 0.8
   sigma: 1          # the first segment runs forward; the cusp flips it
   epsilon: 0.01

@@ -8,8 +8,8 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.048}
 controller:
   task: set_point
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   eta: 0.8
   sigma: -1
   epsilon: 0.01

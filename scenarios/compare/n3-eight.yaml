@@ -10,8 +10,8 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.032}
 controller:
   task: tracking
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   sigma: -1
   epsilon: 0.02
 reference:

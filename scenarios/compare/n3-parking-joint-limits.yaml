@@ -1,24 +1,24 @@
-# Comparison study, N = 3: n3-parking with every joint limited to |beta_i| <= 0.6 rad; VFO runs inside
+# Comparison study, N = 3: n3-parking with every joint limited to |beta_i| <= 0.35 rad; VFO runs inside
 # the joint guard with its pull-up recovery (as e2a-joint-limits), NMPC with the limits as
-# constraints.
+# constraints. The limit binds: the unguarded parking reaches more (docs/comparison.md).
 name: n3-parking-joint-limits
-description: N = 3, backward parking with |beta_i| <= 0.6 rad; paper's sensing
+description: N = 3, backward parking with |beta_i| <= 0.35 rad; paper's sensing
 vehicle:
   tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
   trailers:
-    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.6}
-    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.6}
-    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.6}
+    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.35}
+    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.35}
+    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.35}
 controller:
   task: set_point
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   eta: 0.8
   sigma: -1
   epsilon: 0.01
   w: 0.0316227766016838    # sqrt(0.001)
   delta: 0.02
-  joint_guard: {guard: true, recovery: true}
+  joint_guard: {guard: true, recovery: true, reserve: 0.05}
 reference:
   set_point: {theta: 0.0, x: -0.7, y: 0.0}
 initial: {beta: [0.0, 0.0, 0.0], theta: 0.5, x: 0.3, y: 0.4}

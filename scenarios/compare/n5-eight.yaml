@@ -1,7 +1,7 @@
 # Comparison study, N = 5: E4's eight (Lissajous 0.6 x 0.6 m, 0.2 / 0.1 rad/s) followed backward
 # from E4's start, with the paper's sensing (e4-paper's testbed blocks); one lap is 63 s.
 # N = 5 uses 0.1 m drawbars (0.067 m on the last hitch of the eight, E4's 2:3 ratio): with the
-# testbed's 0.048 m the cascade folds the five-trailer chain on all three tasks.
+# testbed's 0.048 m the cascade folds the five-trailer chain in parking and on the eight.
 name: n5-eight
 description: N = 5, backward eight-shaped tracking, last L_h = 0.067 m; paper's sensing
 vehicle:
@@ -14,8 +14,8 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.067}
 controller:
   task: tracking
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   sigma: -1
   epsilon: 0.02
 reference:

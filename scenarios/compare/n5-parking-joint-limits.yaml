@@ -1,32 +1,32 @@
-# Comparison study, N = 5: n5-parking with every joint limited to |beta_i| <= 0.8 rad; VFO runs inside
+# Comparison study, N = 5: n5-parking with every joint limited to |beta_i| <= 0.3 rad; VFO runs inside
 # the joint guard with its pull-up recovery (as e2a-joint-limits), NMPC with the limits as
-# constraints.
+# constraints. The limit binds: the unguarded parking reaches more (docs/comparison.md).
 # N = 5 uses 0.1 m drawbars (0.067 m on the last hitch of the eight, E4's 2:3 ratio): with the
-# testbed's 0.048 m the cascade folds the five-trailer chain on all three tasks.
+# testbed's 0.048 m the cascade folds the five-trailer chain in parking and on the eight.
 name: n5-parking-joint-limits
-description: N = 5, backward parking with |beta_i| <= 0.8 rad; paper's sensing
+description: N = 5, backward parking with |beta_i| <= 0.3 rad; paper's sensing
 vehicle:
   tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
   trailers:
-    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.8}
-    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.8}
-    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.8}
-    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.8}
-    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.8}
+    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.3}
+    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.3}
+    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.3}
+    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.3}
+    - {length: 0.229, hitch_offset: 0.1, joint_limit: 0.3}
 controller:
   task: set_point
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   eta: 0.8
   sigma: -1
   epsilon: 0.01
   w: 0.0316227766016838    # sqrt(0.001)
   delta: 0.02
-  joint_guard: {guard: true, recovery: true}
+  joint_guard: {guard: true, recovery: true, reserve: 0.04}
 reference:
   set_point: {theta: 0.0, x: -0.7, y: 0.0}
-initial: {beta: [0.0, 0.0, 0.0, 0.0, 0.0], theta: 0.3, x: 0.6, y: 0.3}
-simulation: {duration: 100.0, control_period: 0.01, substeps: 10}
+initial: {beta: [0.0, 0.0, 0.0, 0.0, 0.0], theta: 0.5, x: 0.3, y: 0.4}
+simulation: {duration: 120.0, control_period: 0.01, substeps: 10}
 seed: 1
 sensors:
   vision: {period: 0.04, latency: 0.008, position_resolution: 0.0004,

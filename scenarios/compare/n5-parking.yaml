@@ -1,7 +1,7 @@
 # Comparison study, N = 5: E2A-like backward perpendicular parking (set-point (0, -0.7, 0)
-# from (0.6, 0.3, 0.3)) with the paper's sensing (e2a-paper's testbed blocks).
+# from (0.3, 0.4, 0.5)) with the paper's sensing (e2a-paper's testbed blocks).
 # N = 5 uses 0.1 m drawbars (0.067 m on the last hitch of the eight, E4's 2:3 ratio): with the
-# testbed's 0.048 m the cascade folds the five-trailer chain on all three tasks.
+# testbed's 0.048 m the cascade folds the five-trailer chain in parking and on the eight.
 name: n5-parking
 description: N = 5, backward parking to (0, -0.7, 0), L_h = +0.1 m; paper's sensing
 vehicle:
@@ -14,8 +14,8 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.1}
 controller:
   task: set_point
-  k_a: 2.0
-  k_p: 1.0
+  k_a: 1.0
+  k_p: 2.0
   eta: 0.8
   sigma: -1
   epsilon: 0.01
@@ -23,7 +23,7 @@ controller:
   delta: 0.02
 reference:
   set_point: {theta: 0.0, x: -0.7, y: 0.0}
-initial: {beta: [0.0, 0.0, 0.0, 0.0, 0.0], theta: 0.3, x: 0.6, y: 0.3}
+initial: {beta: [0.0, 0.0, 0.0, 0.0, 0.0], theta: 0.5, x: 0.3, y: 0.4}
 simulation: {duration: 40.0, control_period: 0.01, substeps: 10}
 seed: 1
 sensors:

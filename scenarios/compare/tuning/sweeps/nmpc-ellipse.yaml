@@ -1,0 +1,16 @@
+# Fair tuning of the comparison study (docs/comparison.md): nmpc on the training scenario
+# train-ellipse (N = 3), 8 grid points x 2 noise seeds; scripts/comparison-tune.sh runs it and
+# picks the point by the study's score.
+name: nmpc-ellipse
+base: ../train-ellipse.yaml
+draws: 2
+seed: 15
+grid:
+  - path: controller.type
+    values: [nmpc]
+  - path: controller.nmpc.q_position
+    values: [10.0, 30.0]
+  - path: controller.nmpc.q_orientation
+    values: [1.0, 3.0]
+  - paths: [controller.nmpc.r_omega, controller.nmpc.r_v]
+    values: [0.03, 0.1]

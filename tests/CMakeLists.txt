@@ -212,6 +212,18 @@ add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed/sweep_cli_te
 ntrailer_add_gtest(test_findings testbed/test_findings.cpp)
 ntrailer_add_gtest(test_references unit/test_references.cpp unit/allocation_counter.cpp)
 ntrailer_add_gtest(test_path unit/test_path.cpp)
+# The comparison study's scripts (docs/comparison.md): the report generator and the tuning
+# scorer on fixture data, and the CI-size study through `ntrailer compare` (skipped, exit 77,
+# by a build without it).
+if(TARGET ntrailer_cli)
+  add_test(NAME comparison_scripts
+           COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/study)
+  add_test(NAME comparison_study_smoke
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/comparison_study_smoke.sh
+                   $<TARGET_FILE:ntrailer_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(comparison_study_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 # What a ROS 2 / Nav2 adapter needs from the library (integrations/ros2/, docs/ros2.md).
 ntrailer_add_gtest(test_path_adapter path/test_plan_update.cpp path/test_plan_frames.cpp
                    path/test_goal_check.cpp)

@@ -1,0 +1,179 @@
+#!/usr/bin/env bash
+# The comparison study (docs/comparison.md): VFO against NMPC, LQR and pure pursuit on the study's
+# scenarios (scenarios/compare/: N = 1, 3, 5 x backward parking, parking with joint limits, E4's
+# eight backward, a path with a cusp), all with the paper's sensing and common noise seeds, through
+# `ntrailer compare`; then docs/comparison.md from its outputs (scripts/comparison_report.py) and
+# the overlay figures under docs/figures/comparison/. Runs outside ctest; the release build first
+# (cmake --preset release && cmake --build build/release --target ntrailer_cli).
+#
+#   scripts/comparison-study.sh [--seeds K] [--nmpc-seeds K] [--nmpc-period S] [--jobs J]
+#                               [--no-figures] [--docs FILE] [--smoke] OUT
+#
+#   --seeds K        noise seeds of VFO, LQR and pure pursuit (default 100)
+#   --nmpc-seeds K   noise seeds of NMPC (default 20; the first K of the others': paired)
+#   --nmpc-period S  NMPC's control period [s] (default 0.01, the paper's); any other value also
+#                    runs VFO at that period, as its own rows (vfo@<S in ms>ms)
+#   --smoke          the CI-size study: two N = 1 scenarios cut to 6 s, 1 seed, all four
+#                    controllers, no figures, the page written to OUT/comparison.md
+#   OUT              the compare runs, meta.json and (smoke) the page
+# Exit 77 when this build has no `ntrailer compare`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src=$PWD
+bin=${NTRAILER_BIN:-$src/build/release/bin/ntrailer}
+python=/usr/bin/python3
+seeds=100
+nmpc_seeds=20
+nmpc_period=0.01
+jobs=()
+figures=1
+smoke=0
+docs=
+out=
+usage() { sed -n '8,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seeds) seeds=$2; shift 2 ;;
+    --nmpc-seeds) nmpc_seeds=$2; shift 2 ;;
+    --nmpc-period) nmpc_period=$2; shift 2 ;;
+    --jobs) jobs=(--jobs "$2"); shift 2 ;;
+    --no-figures) figures=0; shift ;;
+    --docs) docs=$2; shift 2 ;;
+    --smoke) smoke=1; shift ;;
+    -h|--help) usage ;;
+    -*) echo "comparison-study.sh: unknown option $1" >&2; exit 2 ;;
+    *) [ -z "$out" ] || { echo "comparison-study.sh: one OUT only (got $out and $1)" >&2; exit 2; }
+       out=$1; shift ;;
+  esac
+done
+[ -n "$out" ] || { echo "comparison-study.sh: OUT is required" >&2; exit 2; }
+for k in "seeds=$seeds" "nmpc-seeds=$nmpc_seeds"; do
+  [[ ${k#*=} =~ ^[1-9][0-9]*$ ]] || { echo "comparison-study.sh: --${k%%=*}: must be a positive integer (got ${k#*=})" >&2; exit 2; }
+done
+[[ $nmpc_period =~ ^0?\.[0-9]+$|^[1-9][0-9]*(\.[0-9]+)?$ ]] && "$python" -c "import sys; sys.exit(not float('$nmpc_period') > 0)" ||
+  { echo "comparison-study.sh: --nmpc-period: must be a number > 0 [s] (got $nmpc_period)" >&2; exit 2; }
+if ! "$bin" --help 2> /dev/null | grep -qE "^ +compare( |$)"; then
+  echo "comparison-study.sh: $bin has no compare command" >&2
+  exit 77
+fi
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+
+if [ "$smoke" = 1 ]; then
+  seeds=1 nmpc_seeds=1 figures=0
+  mkdir -p "$out/scenarios"
+  for s in n1-parking n1-eight; do
+    sed -E 's/^simulation: \{duration: [0-9.]+,/simulation: {duration: 6.0,/' \
+      "scenarios/compare/$s.yaml" > "$out/scenarios/$s.yaml"
+  done
+  scenarios=("$out"/scenarios/*.yaml)
+  docs=${docs:-$out/comparison.md}
+else
+  scenarios=(scenarios/compare/n*.yaml)
+  docs=${docs:-docs/comparison.md}
+fi
+
+# The same scenarios at another control period (the plant's substeps per period unchanged).
+period_ms=$("$python" -c "print(f'{1000 * float(\"$nmpc_period\"):g}')")
+slow=0
+if [ "$nmpc_period" != 0.01 ] && [ "$period_ms" != 10 ]; then
+  slow=1
+  mkdir -p "$out/scenarios-${period_ms}ms"
+  for f in "${scenarios[@]}"; do
+    sed -E "s/control_period: [0-9.]+/control_period: $nmpc_period/" "$f" \
+      > "$out/scenarios-${period_ms}ms/$(basename "$f")"
+  done
+  nmpc_scenarios=("$out/scenarios-${period_ms}ms"/*.yaml)
+else
+  nmpc_scenarios=("${scenarios[@]}")
+fi
+
+timings=()
+run_compare() {  # run_compare NAME CONTROLLERS SEEDS SCENARIO...
+  local name=$1 ctl=$2 k=$3 start
+  shift 3
+  start=$(date +%s)
+  "$bin" compare -o "$out/$name" --controllers "$ctl" --seeds "$k" "${jobs[@]}" --no-figures \
+    --force "$@"
+  timings+=("$name=$(( $(date +%s) - start ))")
+  echo "compare $name ($ctl, $k seeds): $(( $(date +%s) - start )) s" >&2
+}
+
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+runs=()
+if [ "$smoke" = 1 ]; then
+  run_compare all vfo,nmpc,lqr,pure_pursuit 1 "${scenarios[@]}"
+  runs=("$out/all")
+else
+  run_compare fast vfo,lqr,pure_pursuit "$seeds" "${scenarios[@]}"
+  runs=("$out/fast")
+  if [ "$slow" = 1 ]; then
+    run_compare nmpc nmpc "$nmpc_seeds" "${nmpc_scenarios[@]}"
+    run_compare "vfo-${period_ms}ms" vfo "$seeds" "${nmpc_scenarios[@]}"
+    runs+=("$out/nmpc=@${period_ms}ms" "$out/vfo-${period_ms}ms=@${period_ms}ms")
+  else
+    run_compare nmpc nmpc "$nmpc_seeds" "${scenarios[@]}"
+    runs+=("$out/nmpc")
+  fi
+fi
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+
+# Overlay figures: seed 1 of each controller on three N = 3 scenarios (80 dpi, small files).
+figs=()
+if [ "$figures" = 1 ]; then
+  figdir=docs/figures/comparison
+  mkdir -p "$figdir"
+  for s in n3-parking-joint-limits n3-eight n3-bay-path; do
+    dirs=()
+    for ctl in vfo nmpc lqr pure_pursuit; do
+      f=scenarios/compare/$s.yaml
+      [ "$ctl" = nmpc ] && [ "$slow" = 1 ] && f=$out/scenarios-${period_ms}ms/$s.yaml
+      mkdir -p "$out/figure-runs"
+      sed -E "s/^name: .*/name: $ctl/; s/^controller:$/controller:\n  type: $ctl/" "$f" \
+        > "$out/figure-runs/$s-$ctl.yaml"
+      if "$bin" simulate "$out/figure-runs/$s-$ctl.yaml" -o "$out/figure-runs/$s-$ctl" -q \
+        --force 2> "$out/figure-runs/$s-$ctl.err"; then
+        dirs+=("$out/figure-runs/$s-$ctl")
+      fi
+    done
+    "$bin" plot "${dirs[@]}" -o "$figdir/$s" --format png --dpi 80 -q
+    figs+=("$s")
+  done
+fi
+
+commit=$(git rev-parse --short HEAD 2> /dev/null || echo unknown)
+cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
+MODE=$([ "$smoke" = 1 ] && echo smoke || echo full) SEEDS=$seeds NMPC_SEEDS=$nmpc_seeds \
+NMPC_PERIOD=$nmpc_period SLOW=$slow CPU="$cpu" CORES=$(nproc) COMMIT=$commit \
+LOAD_BEFORE="$load_before" LOAD_AFTER="$load_after" TIMINGS="${timings[*]}" \
+FIGS="${figs[*]:-}" SCENARIOS="${scenarios[*]}" "$python" - "$out/meta.json" << 'EOF'
+import json, os, sys, datetime
+e = os.environ
+period_ms = f"{1000 * float(e['NMPC_PERIOD']):g}"
+nmpc_label = f"nmpc@{period_ms}ms" if e["SLOW"] == "1" else "nmpc"
+scen = [os.path.basename(s)[:-5] for s in e["SCENARIOS"].split()]
+walls = dict(x.split("=") for x in e["TIMINGS"].split())
+periods = "vfo, lqr and pure_pursuit at 10 ms; " + (
+    f"NMPC at {period_ms} ms, and VFO again at {period_ms} ms (rows vfo@{period_ms}ms)"
+    if e["SLOW"] == "1" else "NMPC at 10 ms")
+figs = e["FIGS"].split()
+figure_md = "\n\n".join(
+    f"![{s}: the last trailer's path for every controller](figures/comparison/{s}/overlay_task_space.png)\n"
+    f"![{s}: errors and joint angles over time](figures/comparison/{s}/overlay_time_plots.png)"
+    for s in figs) if figs else "(no figures in this run)"
+fields = {
+    "mode": e["MODE"],
+    "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+    "machine": f"{e['CPU']}, {e['CORES']} cores (shared), load average {e['LOAD_BEFORE']} before and {e['LOAD_AFTER']} after",
+    "commit": e["COMMIT"],
+    "seeds": e["SEEDS"], "nmpc_seeds": e["NMPC_SEEDS"], "nmpc_label": nmpc_label,
+    "periods": periods,
+    "scenarios": ", ".join(f"`{s}`" for s in scen),
+    "wall_times": ", ".join(f"{k} {v} s" for k, v in walls.items()),
+    "figures": figure_md,
+}
+json.dump({"fields": fields}, open(sys.argv[1], "w"), indent=2, sort_keys=True)
+EOF
+"$python" scripts/comparison_report.py --meta "$out/meta.json" \
+  --template scripts/comparison-template.md -o "$docs" "${runs[@]}"
+echo "wrote $docs" >&2

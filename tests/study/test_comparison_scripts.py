@@ -1,0 +1,192 @@
+"""The comparison study's scripts on fixture data: the report generator (scripts/
+comparison_report.py) and the tuning scorer (scripts/comparison_tune.py). The study itself runs
+in comparison_study_smoke.sh; these check the arithmetic and the refusals without a compare run.
+"""
+
+import csv
+import json
+import math
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+SOURCE = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(SOURCE / "scripts"))
+
+import comparison_report as report  # noqa: E402
+import comparison_tune as tune  # noqa: E402
+
+PY = "/usr/bin/python3"
+
+
+def write_csv(path, rows):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def test_quantile_interpolates_between_order_statistics():
+    # [1, 2, 3, 4]: h = 3 q; q = 0.5 -> between the 2nd and 3rd: 2.5; q = 0.95 -> 3 + 0.85 = 3.85
+    assert report.quantile([4, 1, 3, 2], 0.5) == pytest.approx(2.5)
+    assert report.quantile([4, 1, 3, 2], 0.95) == pytest.approx(3.85)
+    assert report.quantile([], 0.5) is None
+
+
+def row(sc, ctl, seed, success=1, conv="5", rms="0.001", sat="0.1", **extra):
+    r = {"scenario": sc, "controller": ctl, "seed": seed, "success": success,
+         "convergence_time": conv, "rms_position_error": rms, "max_position_error": "0.004",
+         "max_abs_beta": "0.5", "joint_limit_violations": "0", "saturation_fraction": sat,
+         "omega_0_variation": "2.0", "status": "", "reason": ""}
+    r.update(extra)
+    return r
+
+
+def test_aggregate_counts_success_and_keeps_failed_runs_out_of_the_errors():
+    # Three seeds, one failed with a huge error: success 2/3; the error mean over the two
+    # successful runs only, (1 + 3) / 2 = 2 mm; saturation over all three, (0.1 + 0.2 + 0.6) / 3.
+    rows = [row("n1-eight", "vfo", 0, rms="0.001", sat="0.1"),
+            row("n1-eight", "vfo", 1, rms="0.003", sat="0.2"),
+            row("n1-eight", "vfo", 2, success=0, conv="", rms="0.9", sat="0.6")]
+    a = report.aggregate(rows, "")[("n1-eight", "vfo")]
+    assert a["runs"] == 3 and a["success"] == pytest.approx(2 / 3)
+    assert a["rms_mean"] == pytest.approx(0.002)
+    assert a["saturation"] == pytest.approx(0.3)
+    assert a["conv_p50"] == pytest.approx(5.0)
+
+
+def test_refused_rows_and_suffixes_become_their_own_entries():
+    rows = [row("n1-parking", "lqr", 0, status="refused", reason="set-point: Brockett"),
+            row("n1-parking", "vfo", 0)]
+    agg = report.aggregate(rows, "@40ms")
+    assert agg[("n1-parking", "lqr@40ms")]["refused"]
+    assert agg[("n1-parking", "lqr@40ms")]["refusal"] == "set-point: Brockett"
+    assert not agg[("n1-parking", "vfo@40ms")]["refused"]
+
+
+def test_step_times_read_lists_and_nested_maps_in_seconds_or_microseconds():
+    t = report.step_times({"runs": [{"scenario": "a", "controller": "vfo", "p50": 1e-5,
+                                     "p99": 2e-5, "max": 3e-5}],
+                           "b": {"nmpc": {"p50_us": 4000, "p99_us": 9000, "max_us": 12000}}})
+    assert t[("a", "vfo")] == {"p50": 1e-5, "p99": 2e-5, "max": 3e-5}
+    assert t[("b", "nmpc")]["p99"] == pytest.approx(9e-3)
+
+
+def make_study(tmp_path, nan=False):
+    fast = tmp_path / "fast"
+    rows = [row("n1-eight", c, s, rms=str(0.001 * (1 + s) * (2 if c == "lqr" else 1)))
+            for c in ("vfo", "lqr") for s in range(2)]
+    rows += [row("n1-parking", "vfo", s) for s in range(2)]
+    rows += [row("n1-parking", "lqr", s, status="refused", reason="no set-point") for s in range(2)]
+    if nan:
+        rows[0]["convergence_time"] = "nan"
+    write_csv(fast / "comparison.csv", rows)
+    (fast / "timing.json").write_text(json.dumps(
+        {"n1-eight": {"vfo": {"p50": 2e-6, "p99": 5e-6, "max": 1e-5},
+                      "lqr": {"p50": 1e-5, "p99": 2e-5, "max": 4e-5}}}))
+    meta = tmp_path / "meta.json"
+    meta.write_text(json.dumps({"fields": {"mode": "smoke"}}))
+    template = tmp_path / "t.md"
+    template.write_text("# T\n\n{{mode}}\n\n## Results\n\n{{results}}\n\n## CPU\n\n{{cpu_table}}\n"
+                        "\n## Wins\n\n{{verdicts}}\n")
+    return fast, meta, template
+
+
+def test_report_fills_every_field_and_says_who_wins(tmp_path):
+    fast, meta, template = make_study(tmp_path)
+    out = tmp_path / "page.md"
+    assert report.main([str(fast), "--meta", str(meta), "--template", str(template),
+                        "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "{{" not in text and "nan" not in text.lower()
+    assert "### N = 1" in text
+    # n1-eight: VFO's mean RMS (1 + 2) / 2 = 1.5 mm, LQR's twice that: 3 mm.
+    assert "- `n1-eight`: VFO wins on RMS error against lqr (1.5 vs 3 mm)." in text
+    assert "- `n1-parking`: lqr refuses the task." in text
+    assert "| lqr | refused: no set-point |" in text
+    # CPU: p50 2 us for VFO, as written in timing.json (s) times 1e6.
+    assert "| vfo | 1 | 2 | 5 | 10 |" in text
+
+
+def test_report_refuses_a_template_field_without_a_value(tmp_path):
+    fast, meta, template = make_study(tmp_path)
+    template.write_text("{{nothing}}\n")
+    with pytest.raises(SystemExit, match=r"no value for \{\{nothing\}\}"):
+        report.main([str(fast), "--meta", str(meta), "--template", str(template),
+                     "-o", str(tmp_path / "p.md")])
+
+
+def test_report_never_writes_nan(tmp_path):
+    # A non-finite cell in comparison.csv is treated as missing: the table shows '-'.
+    fast, meta, template = make_study(tmp_path, nan=True)
+    out = tmp_path / "page.md"
+    report.main([str(fast), "--meta", str(meta), "--template", str(template), "-o", str(out)])
+    assert "nan" not in out.read_text().lower()
+
+
+def sweep_rows(values, outcomes):
+    """runs.csv rows as `ntrailer sweep` writes them: grid columns between seed and success."""
+    rows = []
+    run = 0
+    for g, (v, outs) in enumerate(zip(values, outcomes)):
+        for d, (ok, fig, sat) in enumerate(outs):
+            rows.append({"run": run, "group": g, "draw": d, "seed": 7 + d,
+                         "controller.type": "lqr", "controller.lqr.q_position": v,
+                         "success": ok, "converged": ok, "convergence_time": fig,
+                         "rms_position_error": fig, "saturation_fraction": sat, "error": ""})
+            run += 1
+    return rows
+
+
+def test_tuning_score_is_success_then_geometric_mean_then_saturation(tmp_path):
+    # Point 0: 3/4 successes. Points 1 and 2: 4/4; errors (1, 4) and (2, 2) on the two scenarios
+    # have the same geometric mean, 2, so saturation decides: point 2 (0.1) over point 1 (0.3).
+    values = ["10", "20", "40"]
+    write_csv(tmp_path / "lqr-ellipse" / "runs.csv", sweep_rows(values, [
+        [(1, "0.1", "0"), (0, "", "0")], [(1, "1", "0.3"), (1, "1", "0.3")],
+        [(1, "2", "0.1"), (1, "2", "0.1")]]))
+    write_csv(tmp_path / "lqr-path" / "runs.csv", sweep_rows(values, [
+        [(1, "0.1", "0"), (1, "0.1", "0")], [(1, "4", "0.3"), (1, "4", "0.3")],
+        [(1, "2", "0.1"), (1, "2", "0.1")]]))
+    res = tune.score_controller(tmp_path, "lqr")
+    assert [p["successes"] for p in res["table"]] == [3, 4, 4]
+    assert res["table"][1]["geomean"] == pytest.approx(2.0)
+    assert res["table"][2]["geomean"] == pytest.approx(2.0)
+    assert res["best"]["group"] == 2
+    assert tune.tuned_values(res) == {"q_position": 40}
+
+
+def test_tuning_apply_replaces_the_block_and_keeps_other_keys(tmp_path):
+    f = tmp_path / "s.yaml"
+    f.write_text("controller:\n  task: tracking\n  k_a: 2.0\n  k_p: 1.0\n"
+                 "  lqr: {q_position: 20, r_v: 1}\n")
+    tune.apply(f, {"vfo": {"k_p": 2.0, "k_a": 1.0}, "lqr": {"q_position": 40.0}})
+    assert f.read_text() == ("controller:\n  task: tracking\n  k_a: 1.0\n  k_p: 2.0\n"
+                             "  lqr: {q_position: 40.0, r_v: 1}\n")
+
+
+def test_tuning_apply_refuses_a_file_without_the_block(tmp_path):
+    f = tmp_path / "s.yaml"
+    f.write_text("controller:\n  k_a: 2.0\n  k_p: 1.0\n")
+    with pytest.raises(SystemExit, match=r"no one-line controller.nmpc block"):
+        tune.apply(f, {"nmpc": {"q_position": 10}})
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--seeds", "0", "o"], "comparison-study.sh: --seeds: must be a positive integer (got 0)"),
+    (["--nmpc-seeds", "x", "o"],
+     "comparison-study.sh: --nmpc-seeds: must be a positive integer (got x)"),
+    (["--nmpc-period", "-1", "o"],
+     "comparison-study.sh: --nmpc-period: must be a number > 0 [s] (got -1)"),
+    (["--bogus", "o"], "comparison-study.sh: unknown option --bogus"),
+    ([], "comparison-study.sh: OUT is required"),
+    (["a", "b"], "comparison-study.sh: one OUT only (got a and b)"),
+])
+def test_study_script_refuses_bad_options(args, message):
+    p = subprocess.run(["bash", str(SOURCE / "scripts" / "comparison-study.sh"), *args],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    assert p.stderr.strip() == message

@@ -44,6 +44,7 @@ nav:
   - Quality:
       - Guarantees and numerical contract: guarantees.md
       - Performance: performance.md
+      - "Comparison: NMPC, LQR, pure pursuit": comparison.md
       - Tests: testing.md
       - Documentation tests: docs-tests.md
   - Architecture: architecture.md

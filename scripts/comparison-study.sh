@@ -7,7 +7,7 @@
 # (cmake --preset release && cmake --build build/release --target ntrailer_cli).
 #
 #   scripts/comparison-study.sh [--seeds K] [--nmpc-seeds K] [--nmpc-period S] [--jobs J]
-#                               [--no-figures] [--docs FILE] [--smoke] OUT
+#                               [--no-figures] [--docs FILE] [--smoke | --vfo-only] OUT
 #
 #   --seeds K        noise seeds of VFO, LQR and pure pursuit (default 100)
 #   --nmpc-seeds K   noise seeds of NMPC (default 20; the first K of the others': paired)
@@ -15,6 +15,8 @@
 #                    runs VFO at that period, as its own rows (vfo@<S in ms>ms)
 #   --smoke          the CI-size study: two N = 1 scenarios cut to 6 s, 1 seed, all four
 #                    controllers, no figures, the page written to OUT/comparison.md
+#   --vfo-only       VFO alone through `ntrailer sweep` (one sweep of K seeds per scenario), for
+#                    a build without `ntrailer compare`; no CPU times
 #   OUT              the compare runs, meta.json and (smoke) the page
 # Exit 77 when this build has no `ntrailer compare`.
 set -euo pipefail
@@ -28,9 +30,10 @@ nmpc_period=0.01
 jobs=()
 figures=1
 smoke=0
+vfo_only=0
 docs=
 out=
-usage() { sed -n '8,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '8,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
@@ -40,6 +43,7 @@ while [ $# -gt 0 ]; do
     --no-figures) figures=0; shift ;;
     --docs) docs=$2; shift 2 ;;
     --smoke) smoke=1; shift ;;
+    --vfo-only) vfo_only=1; shift ;;
     -h|--help) usage ;;
     -*) echo "comparison-study.sh: unknown option $1" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "comparison-study.sh: one OUT only (got $out and $1)" >&2; exit 2; }
@@ -52,7 +56,9 @@ for k in "seeds=$seeds" "nmpc-seeds=$nmpc_seeds"; do
 done
 [[ $nmpc_period =~ ^0?\.[0-9]+$|^[1-9][0-9]*(\.[0-9]+)?$ ]] && "$python" -c "import sys; sys.exit(not float('$nmpc_period') > 0)" ||
   { echo "comparison-study.sh: --nmpc-period: must be a number > 0 [s] (got $nmpc_period)" >&2; exit 2; }
-if ! "$bin" --help 2> /dev/null | grep -qE "^ +compare( |$)"; then
+[ "$smoke" = 0 ] || [ "$vfo_only" = 0 ] ||
+  { echo "comparison-study.sh: --smoke and --vfo-only exclude each other" >&2; exit 2; }
+if [ "$vfo_only" = 0 ] && ! "$bin" --help 2> /dev/null | grep -qE "^ +compare( |$)"; then
   echo "comparison-study.sh: $bin has no compare command" >&2
   exit 77
 fi
@@ -99,9 +105,28 @@ run_compare() {  # run_compare NAME CONTROLLERS SEEDS SCENARIO...
   echo "compare $name ($ctl, $k seeds): $(( $(date +%s) - start )) s" >&2
 }
 
+run_sweeps() {  # run_sweeps NAME SUFFIX SCENARIO...: one sweep of $seeds draws per scenario
+  local name=$1 suffix=$2 f n start
+  shift 2
+  start=$(date +%s)
+  mkdir -p "$out/sweeps-$name"
+  for f in "$@"; do
+    n=$(basename "$f" .yaml)
+    printf 'name: %s\nbase: %s\ndraws: %s\nseed: 0\n' "$n" "$(realpath "$f")" "$seeds" \
+      > "$out/sweeps-$name/$n.yaml"
+    "$bin" sweep "$out/sweeps-$name/$n.yaml" -o "$out/$name/$n" --force --quiet "${jobs[@]}"
+    runs+=("$out/$name/$n$suffix")
+  done
+  timings+=("$name=$(( $(date +%s) - start ))")
+  echo "sweeps $name ($seeds seeds): $(( $(date +%s) - start )) s" >&2
+}
+
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 runs=()
-if [ "$smoke" = 1 ]; then
+if [ "$vfo_only" = 1 ]; then
+  run_sweeps vfo "" "${scenarios[@]}"
+  [ "$slow" = 0 ] || run_sweeps "vfo-${period_ms}ms" "=@${period_ms}ms" "${nmpc_scenarios[@]}"
+elif [ "$smoke" = 1 ]; then
   run_compare all vfo,nmpc,lqr,pure_pursuit 1 "${scenarios[@]}"
   runs=("$out/all")
 else
@@ -129,39 +154,56 @@ if [ "$figures" = 1 ]; then
       f=scenarios/compare/$s.yaml
       [ "$ctl" = nmpc ] && [ "$slow" = 1 ] && f=$out/scenarios-${period_ms}ms/$s.yaml
       mkdir -p "$out/figure-runs"
-      sed -E "s/^name: .*/name: $ctl/; s/^controller:$/controller:\n  type: $ctl/" "$f" \
-        > "$out/figure-runs/$s-$ctl.yaml"
+      if [ "$ctl" = vfo ]; then
+        sed -E "s/^name: .*/name: $ctl/" "$f" > "$out/figure-runs/$s-$ctl.yaml"
+      else
+        sed -E "s/^name: .*/name: $ctl/; s/^controller:$/controller:\n  type: $ctl/" "$f" \
+          > "$out/figure-runs/$s-$ctl.yaml"
+      fi
       if "$bin" simulate "$out/figure-runs/$s-$ctl.yaml" -o "$out/figure-runs/$s-$ctl" -q \
         --force 2> "$out/figure-runs/$s-$ctl.err"; then
         dirs+=("$out/figure-runs/$s-$ctl")
       fi
     done
-    "$bin" plot "${dirs[@]}" -o "$figdir/$s" --format png --dpi 80 -q
+    rm -rf "${figdir:?}/$s"
+    "$bin" plot "${dirs[@]}" -o "$figdir/$s" --format png --dpi 80 --no-animation -q
     figs+=("$s")
   done
 fi
 
 commit=$(git rev-parse --short HEAD 2> /dev/null || echo unknown)
 cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
-MODE=$([ "$smoke" = 1 ] && echo smoke || echo full) SEEDS=$seeds NMPC_SEEDS=$nmpc_seeds \
+MODE=$([ "$smoke" = 1 ] && echo smoke || { [ "$vfo_only" = 1 ] && echo VFO-only || echo full; }) SEEDS=$seeds NMPC_SEEDS=$nmpc_seeds \
 NMPC_PERIOD=$nmpc_period SLOW=$slow CPU="$cpu" CORES=$(nproc) COMMIT=$commit \
 LOAD_BEFORE="$load_before" LOAD_AFTER="$load_after" TIMINGS="${timings[*]}" \
 FIGS="${figs[*]:-}" SCENARIOS="${scenarios[*]}" "$python" - "$out/meta.json" << 'EOF'
-import json, os, sys, datetime
+import json, os, pathlib, sys, datetime
 e = os.environ
 period_ms = f"{1000 * float(e['NMPC_PERIOD']):g}"
 nmpc_label = f"nmpc@{period_ms}ms" if e["SLOW"] == "1" else "nmpc"
 scen = [os.path.basename(s)[:-5] for s in e["SCENARIOS"].split()]
 walls = dict(x.split("=") for x in e["TIMINGS"].split())
-periods = "vfo, lqr and pure_pursuit at 10 ms; " + (
-    f"NMPC at {period_ms} ms, and VFO again at {period_ms} ms (rows vfo@{period_ms}ms)"
-    if e["SLOW"] == "1" else "NMPC at 10 ms")
+slow_rows = f" (rows vfo@{period_ms}ms)"
+if e["MODE"] == "VFO-only":
+    periods = "VFO at 10 ms" + (f", and at {period_ms} ms{slow_rows}" if e["SLOW"] == "1" else "")
+else:
+    periods = "vfo, lqr and pure_pursuit at 10 ms; " + (
+        f"NMPC at {period_ms} ms, and VFO again at {period_ms} ms{slow_rows}"
+        if e["SLOW"] == "1" else "NMPC at 10 ms")
 figs = e["FIGS"].split()
 figure_md = "\n\n".join(
-    f"![{s}: the last trailer's path for every controller](figures/comparison/{s}/overlay_task_space.png)\n"
-    f"![{s}: errors and joint angles over time](figures/comparison/{s}/overlay_time_plots.png)"
-    for s in figs) if figs else "(no figures in this run)"
+    f"![{s}: {f.stem.replace('_', ' ')}](figures/comparison/{s}/{f.name})"
+    for s in figs for f in sorted(pathlib.Path("docs/figures/comparison", s).glob("*.png"))
+) if figs else "(no figures in this run)"
+notes = {
+    "full": "",
+    "smoke": "**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 6 s, one seed; the "
+             "numbers check the pipeline, not the controllers.",
+    "VFO-only": "**VFO alone** (`--vfo-only`: `ntrailer sweep`, no `ntrailer compare` in this "
+                "build): the comparators' rows and the CPU times come with the full study.",
+}
 fields = {
+    "status_note": notes[e["MODE"]],
     "mode": e["MODE"],
     "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
     "machine": f"{e['CPU']}, {e['CORES']} cores (shared), load average {e['LOAD_BEFORE']} before and {e['LOAD_AFTER']} after",

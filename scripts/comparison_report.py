@@ -71,8 +71,14 @@ def fmt(x, scale=1.0, digits=3):
 
 
 def read_runs(spec):
+    """A compare directory's rows, or (VFO only) an `ntrailer sweep` directory's runs.csv, whose
+    rows are the draws of the scenario the directory is named after."""
     path, _, suffix = spec.partition("=")
     d = pathlib.Path(path)
+    if not (d / "comparison.csv").exists() and (d / "runs.csv").exists():
+        with open(d / "runs.csv", newline="") as f:
+            rows = [dict(r, scenario=d.name, controller="vfo") for r in csv.DictReader(f)]
+        return rows, {}, suffix
     with open(d / "comparison.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     timing = {}

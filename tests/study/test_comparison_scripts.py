@@ -190,3 +190,19 @@ def test_study_script_refuses_bad_options(args, message):
                        capture_output=True, text=True)
     assert p.returncode == 2
     assert p.stderr.strip() == message
+
+
+def test_a_sweep_directory_reads_as_the_vfo_rows_of_its_scenario(tmp_path):
+    # `ntrailer sweep` writes runs.csv without scenario and controller columns: the directory's
+    # name is the scenario, the controller VFO; 1 of 2 draws succeeded.
+    d = tmp_path / "n3-eight"
+    write_csv(d / "runs.csv", [
+        {"run": 0, "seed": 5, "success": 1, "convergence_time": 2, "rms_position_error": 0.001,
+         "saturation_fraction": 0.1, "error": ""},
+        {"run": 1, "seed": 6, "success": 0, "convergence_time": "", "rms_position_error": 0.5,
+         "saturation_fraction": 0.3, "error": ""}])
+    rows, timing, suffix = report.read_runs(str(d))
+    a = report.aggregate(rows, suffix)[("n3-eight", "vfo")]
+    assert a["runs"] == 2 and a["success"] == pytest.approx(0.5)
+    assert a["rms_mean"] == pytest.approx(0.001)
+    assert timing == {}

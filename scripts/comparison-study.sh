@@ -11,10 +11,11 @@
 #
 #   --seeds K        noise seeds of VFO, LQR and pure pursuit (default 100)
 #   --nmpc-seeds K   noise seeds of NMPC (default 20; the first K of the others': paired)
-#   --nmpc-period S  NMPC's control period [s] (default 0.01, the paper's); any other value also
-#                    runs VFO at that period, as its own rows (vfo@<S in ms>ms)
-#   --smoke          the CI-size study: two N = 1 scenarios cut to 6 s, 1 seed, all four
-#                    controllers, no figures, the page written to OUT/comparison.md
+#   --nmpc-period S  NMPC's control period [s] (default 0.04: the longest the paper's 25 Hz camera
+#                    allows, docs/comparison.md says why); any period other than the paper's
+#                    0.01 also runs VFO at it, as its own rows (vfo@<S in ms>ms)
+#   --smoke          the CI-size study: two N = 1 scenarios cut to 6 s, all four controllers at
+#                    NMPC's period, 1 seed, no figures, the page written to OUT/comparison.md
 #   --vfo-only       VFO alone through `ntrailer sweep` (one sweep of K seeds per scenario), for
 #                    a build without `ntrailer compare`; no CPU times
 #   OUT              the compare runs, meta.json and (smoke) the page
@@ -26,7 +27,7 @@ bin=${NTRAILER_BIN:-$src/build/release/bin/ntrailer}
 python=/usr/bin/python3
 seeds=100
 nmpc_seeds=20
-nmpc_period=0.01
+nmpc_period=0.04
 jobs=()
 figures=1
 smoke=0
@@ -127,7 +128,7 @@ if [ "$vfo_only" = 1 ]; then
   run_sweeps vfo "" "${scenarios[@]}"
   [ "$slow" = 0 ] || run_sweeps "vfo-${period_ms}ms" "=@${period_ms}ms" "${nmpc_scenarios[@]}"
 elif [ "$smoke" = 1 ]; then
-  run_compare all vfo,nmpc,lqr,pure_pursuit 1 "${scenarios[@]}"
+  run_compare all vfo,nmpc,lqr,pure_pursuit 1 "${nmpc_scenarios[@]}"
   runs=("$out/all")
 else
   run_compare fast vfo,lqr,pure_pursuit "$seeds" "${scenarios[@]}"
@@ -184,7 +185,9 @@ nmpc_label = f"nmpc@{period_ms}ms" if e["SLOW"] == "1" else "nmpc"
 scen = [os.path.basename(s)[:-5] for s in e["SCENARIOS"].split()]
 walls = dict(x.split("=") for x in e["TIMINGS"].split())
 slow_rows = f" (rows vfo@{period_ms}ms)"
-if e["MODE"] == "VFO-only":
+if e["MODE"] == "smoke":
+    periods = f"every controller at {period_ms} ms"
+elif e["MODE"] == "VFO-only":
     periods = "VFO at 10 ms" + (f", and at {period_ms} ms{slow_rows}" if e["SLOW"] == "1" else "")
 else:
     periods = "vfo, lqr and pure_pursuit at 10 ms; " + (
@@ -197,8 +200,8 @@ figure_md = "\n\n".join(
 ) if figs else "(no figures in this run)"
 notes = {
     "full": "",
-    "smoke": "**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 6 s, one seed; the "
-             "numbers check the pipeline, not the controllers.",
+    "smoke": f"**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 6 s, every controller "
+             f"at {period_ms} ms, one seed; the numbers check the pipeline, not the controllers.",
     "VFO-only": "**VFO alone** (`--vfo-only`: `ntrailer sweep`, no `ntrailer compare` in this "
                 "build): the comparators' rows and the CPU times come with the full study.",
 }

@@ -142,10 +142,14 @@ def aggregate(rows, suffix):
     result = {}
     for key, g in groups.items():
         rs = g["rows"]
-        refused = [r for r in rs if truthy(col(r, "refused")) or col(r, "status") == "refused"]
+        # `refused` holds the reason the type refused the task (empty for a run).
+        refused = [r for r in rs if str(col(r, "refused") or "").strip().lower() not in ("", "0",
+                                                                                         "false")
+                   or col(r, "status") == "refused"]
         ran = [r for r in rs if r not in refused]
         a = {"controller": g["controller"], "seeds": len(rs), "refused": len(refused) == len(rs),
-             "refusal": col(refused[0], "reason", "error", "message") if refused else None}
+             "refusal": (col(refused[0], "reason", "error", "message") or
+                         col(refused[0], "refused")) if refused else None}
         if ran:
             ok = [r for r in ran if truthy(col(r, "success"))]
             conv = [num(col(r, "convergence_time")) for r in ok]

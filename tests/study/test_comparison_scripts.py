@@ -206,3 +206,19 @@ def test_a_sweep_directory_reads_as_the_vfo_rows_of_its_scenario(tmp_path):
     assert a["runs"] == 2 and a["success"] == pytest.approx(0.5)
     assert a["rms_mean"] == pytest.approx(0.001)
     assert timing == {}
+
+
+def test_compare_columns_refused_reason_and_rms_error_are_read():
+    # ntrailer compare writes the refusal's reason into `refused` (empty for a run) and the
+    # errors as rms_error / max_error [m]: 2 mm and 5 mm read as such.
+    rows = [{"scenario": "n1-parking", "controller": "lqr", "seed_index": 0, "seed": 1,
+             "refused": "lqr cannot hold a set-point (Brockett)", "success": "", "rms_error": ""},
+            {"scenario": "n1-eight", "controller": "lqr", "seed_index": 0, "seed": 1,
+             "refused": "", "success": "1", "rms_error": "0.002", "max_error": "0.005",
+             "saturation_fraction": "0"}]
+    agg = report.aggregate(rows, "")
+    assert agg[("n1-parking", "lqr")]["refused"]
+    assert agg[("n1-parking", "lqr")]["refusal"] == "lqr cannot hold a set-point (Brockett)"
+    ran = agg[("n1-eight", "lqr")]
+    assert not ran["refused"] and ran["success"] == 1
+    assert ran["rms_mean"] == pytest.approx(0.002) and ran["max_err"] == pytest.approx(0.005)

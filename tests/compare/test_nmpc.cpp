@@ -63,8 +63,6 @@ std::string message_for(const NmpcParams& p, const Vehicle<double>& v = vehicle(
 }
 
 TEST(NmpcParams, EveryRuleHasItsMessage) {
-  const double nan = std::nan("");
-  const double inf = Constants<double>::infinity();
   struct Case {
     void (*edit)(NmpcParams&);
     const char* message;
@@ -109,8 +107,6 @@ TEST(NmpcParams, EveryRuleHasItsMessage) {
       {[](NmpcParams& p) { p.solve_every = 0; },
        "controller.nmpc.solve_every: must be an integer >= 1 (got 0)"},
   };
-  (void)nan;
-  (void)inf;
   for (const Case& c : cases) {
     NmpcParams p;
     c.edit(p);

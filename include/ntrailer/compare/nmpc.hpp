@@ -27,7 +27,7 @@ namespace ntrailer {
 
 /// Checks every NmpcParams rule of params.hpp that needs no vehicle (the joint-limit margin is
 /// checked against the vehicle by the controller's constructor). Failures name the field as
-/// controller.nmpc.<field>. noexcept, no allocation.
+/// controller.nmpc.horizon and so on. noexcept, no allocation.
 inline CheckResult check_nmpc(const NmpcParams& p) noexcept {
   using std::isfinite;
   constexpr const char* g = "controller.nmpc";

@@ -48,6 +48,12 @@ NOT_BOUND = {
     "SteadyTurn": "the planner's steady-turn kernel; build_path exposes its result",
     "JointGuardFactor": "joint_guard_factor returns (factor, limiting_joint)",
     "ControllerInterface": "abstract; PathFollower carries all its methods",
+    # the LQR and pure-pursuit comparators (compare/): run through controller.type
+    "LqrController": "not bound yet: a run reaches it through controller.type",
+    "PurePursuitController": "not bound yet: a run reaches it through controller.type",
+    "DiscreteLinearization": "a kernel of LqrController's construction (linearize_rk4)",
+    "RiccatiStep": "a kernel of LqrController's construction (riccati_step)",
+    "JointIntegration": "a construction-time option of integrate_joint_reference",
     # observer arguments of the C++ loops; Python runs whole loops with simulate()
     "SimulationSample": "SimulationResult.trajectory",
     "TestbedSample": "SimulationResult.trajectory (the testbed columns)",

@@ -56,6 +56,7 @@ void fill(CompareRow& row, const RunSummary& s) {
   row.saturation_fraction = s.saturation_fraction;
   row.omega_0_variation = s.omega_0_variation;
   row.final_error_norm = s.final_error_norm;
+  if (s.solver) row.solver_failures = s.solver->failures();
   row.success = s.converged && !s.folded && !failed && s.joint_limit_violations == 0;
 }
 

@@ -169,6 +169,13 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                         {"goal_reached", s.status_counts[1]},
                         {"invalid_input", s.status_counts[2]},
                         {"numerical_failure", s.status_counts[3]}};
+  if (s.solver) {
+    json counts = json::object();
+    for (int k = 0; k < 7; ++k) counts[to_string(SolverStatus(k))] = s.solver->status_counts[k];
+    j["solver"] = {{"status_counts", counts},
+                   {"max_iterations", s.solver->max_iterations},
+                   {"mean_iterations", s.solver->mean_iterations}};
+  }
   j["final_state"] = s.final_state;
   j["warnings"] = sc.warnings;
   // trajectory.csv's header, each column with its unit and meaning, in the file's order.

@@ -214,6 +214,13 @@ void RunRecorder::record_ingredients(const SimulationSample<double, kDynamic>& x
       max_pos_ = std::max(max_pos_, pos);
     }
   }
+  if (step.solver) {
+    const SolverReport& r = *step.solver;
+    if (!solver_) solver_.emplace();
+    ++solver_->status_counts[int(r.status)];
+    solver_->max_iterations = std::max(solver_->max_iterations, r.iterations);
+    if (r.status != SolverStatus::held) sum_iterations_ += r.iterations, ++solves_;
+  }
   if (step.guard) {
     const GuardReport<double>& g = *step.guard;
     tab.values.push_back(g.factor);
@@ -312,6 +319,10 @@ RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
       s.rms_orientation_error = std::sqrt(sum_theta2_ / double(settled_));
       s.max_position_error = max_pos_;
     }
+  }
+  if (solver_) {
+    if (solves_) solver_->mean_iterations = sum_iterations_ / double(solves_);
+    s.solver = solver_;
   }
   s.final_state.assign(q.data(), q.data() + q.size());
   return std::move(result_);

@@ -283,6 +283,13 @@ simulation: {duration: 1.0}
       EXPECT_NE(summary.find(std::string("\"controller_type\": \"") + type + "\""),
                 std::string::npos)
           << task << " " << type;
+      // The NMPC adds its solver outcome (instants per status, iterations); the others do not.
+      if (std::string(type) == "nmpc") {
+        EXPECT_NE(summary.find("\"solver\": {"), std::string::npos) << summary;
+        EXPECT_NE(summary.find("\"max_iterations\": "), std::string::npos);
+      } else {
+        EXPECT_EQ(summary.find("\"solver\": {"), std::string::npos) << type;
+      }
     }
 }
 

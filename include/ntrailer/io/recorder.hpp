@@ -83,6 +83,10 @@ class RunRecorder {
   // last reports, for the totals
   std::optional<PathReport> last_path_;
   std::optional<GuardReport<double>> last_guard_;
+  // NMPC
+  std::optional<SolverRunSummary> solver_;
+  double sum_iterations_{0};
+  std::size_t solves_{0};
 };
 
 }  // namespace ntrailer

@@ -61,6 +61,19 @@ struct PathRunSummary {
   std::vector<double> end_errors;            ///< ||e*|| when each segment's set-point was left [m]
 };
 
+/// What an NMPC run adds to its summary (controller.type nmpc): its instants per SolverStatus
+/// and the iterations of its solves.
+struct SolverRunSummary {
+  std::size_t status_counts[7]{0, 0, 0, 0, 0, 0, 0};  ///< indexed by SolverStatus
+  int max_iterations{0};                              ///< over the instants
+  double mean_iterations{0};                          ///< over the instants that solved
+  /// Instants whose solve failed and fell back (fallback_shifted, fallback_zero).
+  std::size_t failures() const noexcept {
+    return status_counts[int(SolverStatus::fallback_shifted)] +
+           status_counts[int(SolverStatus::fallback_zero)];
+  }
+};
+
 /// What a user asks first about a run (summary.json). Definitions in the README.
 struct RunSummary {
   std::string name;
@@ -106,8 +119,9 @@ struct RunSummary {
   int pull_ups{0}, pull_up_timeouts{0};
   // instants per status
   std::size_t status_counts[4]{0, 0, 0, 0};
-  std::vector<double> final_state;     ///< q at the end
-  std::optional<PathRunSummary> path;  ///< path runs only
+  std::vector<double> final_state;         ///< q at the end
+  std::optional<PathRunSummary> path;      ///< path runs only
+  std::optional<SolverRunSummary> solver;  ///< controller.type nmpc only
 };
 
 /// A whole run.

@@ -16,6 +16,10 @@ get_filename_component(root ${PROJECT_SOURCE_DIR} DIRECTORY)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# The run loop builds the comparators (controller.type); the NMPC solves with Ipopt.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Threads REQUIRED)
 if(TARGET yaml-cpp::yaml-cpp)
   set(yaml_target yaml-cpp::yaml-cpp)
 else()
@@ -35,11 +39,13 @@ add_custom_command(
 
 add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/input.cpp ${root}/src/io/scenario.cpp ${root}/src/io/scenario_schema.cpp ${root}/src/io/scenario_warnings.cpp ${root}/src/io/yaml_reader.cpp ${root}/src/io/csv_input.cpp ${root}/src/io/recorder.cpp ${root}/src/io/scenario_write.cpp ${root}/src/path/path_follower.cpp
             ${root}/src/io/run.cpp ${root}/src/io/run_controllers.cpp
+            ${root}/src/compare/lqr.cpp ${root}/src/compare/nmpc.cpp
+            ${root}/src/compare/nmpc_problem.cpp ${root}/src/compare/pure_pursuit.cpp
             ${root}/src/core/instantiations.cpp ${root}/src/testbed/testbed_instantiations.cpp
             ${builtin_cpp})
 target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
-target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PRIVATE ${yaml_target}
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PkgConfig::IPOPT Threads::Threads
+                      PRIVATE ${yaml_target} nlohmann_json::nlohmann_json)
 target_compile_options(ntrailer_fuzz_scenario PUBLIC ${sanitize} -fsanitize=fuzzer-no-link)
 target_link_options(ntrailer_fuzz_scenario PUBLIC ${sanitize})
 

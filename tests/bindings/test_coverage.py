@@ -106,6 +106,17 @@ NOT_BOUND = {
     "CompareRow": "compare()'s rows (dicts)",
     "CompareResult": "compare()'s rows",
     "KeptRun": "compare(out_dir=...) writes the kept runs",
+    # the comparator controllers: Python runs them through simulate() and compare()
+    "NmpcController": "simulate() with controller.type nmpc",
+    "NmpcStep": "SimulationResult.summary['solver']",
+    "LqrController": "simulate() with controller.type lqr",
+    "PurePursuitController": "simulate() with controller.type pure_pursuit",
+    "NmpcLoopController": "simulate() with controller.type nmpc",
+    "ComparatorLoopController": "simulate() with controller.type lqr or pure_pursuit",
+    "SolverRunSummary": "SimulationResult.summary['solver']",
+    "DiscreteLinearization": "a kernel of LqrController's Riccati sweep",
+    "RiccatiStep": "a kernel of LqrController's Riccati sweep",
+    "JointIntegration": "a kernel of the comparators' reference joint angles",
 }
 
 # Public free functions and where Python has them (a maintained list: free functions are not

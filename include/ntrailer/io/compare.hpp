@@ -90,7 +90,7 @@ std::string comparison_timing_json(const CompareResult& result);
 std::string comparison_timing_markdown(const CompareResult& result);
 
 /// Writes comparison.csv, comparison.md, timing.json, timing.md and, from `kept`, one run
-/// directory per scenario x controller under runs/<scenario>/<controller> into `dir` (created
+/// directory per scenario x controller under runs/SCENARIO/CONTROLLER into `dir` (created
 /// if needed), each file atomically. Refuses (OutputError, refused) a `dir` that holds an earlier
 /// comparison.csv unless `force`.
 void write_comparison(const std::string& dir, const CompareResult& result,
@@ -101,7 +101,7 @@ void write_comparison(const std::string& dir, const CompareResult& result,
 /// earlier comparison.csv unless `force`. The message names `key` (the CLI's -o).
 void check_comparison_dir(const std::string& dir, bool force, const std::string& key = "-o");
 
-/// Where the overlay figures of `scenario` go: DIR/figures/<scenario>.
+/// Where the overlay figures of `scenario` go: DIR/figures/SCENARIO.
 std::string comparison_figure_dir(const std::string& dir, const std::string& scenario);
 
 /// The run directories write_comparison kept for `scenario`, one per controller that ran, in

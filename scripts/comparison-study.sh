@@ -14,7 +14,7 @@
 #   --nmpc-period S  NMPC's control period [s] (default 0.04: the longest the paper's 25 Hz camera
 #                    allows, docs/comparison.md says why); any period other than the paper's
 #                    0.01 also runs VFO at it, as its own rows (vfo@<S in ms>ms)
-#   --smoke          the CI-size study: two N = 1 scenarios cut to 6 s, all four controllers at
+#   --smoke          the CI-size study: two N = 1 scenarios cut to 4 s, all four controllers at
 #                    NMPC's period, 1 seed, no figures, the page written to OUT/comparison.md
 #   --vfo-only       VFO alone through `ntrailer sweep` (one sweep of K seeds per scenario), for
 #                    a build without `ntrailer compare`; no CPU times
@@ -70,7 +70,7 @@ if [ "$smoke" = 1 ]; then
   seeds=1 nmpc_seeds=1 figures=0
   mkdir -p "$out/scenarios"
   for s in n1-parking n1-eight; do
-    sed -E 's/^simulation: \{duration: [0-9.]+,/simulation: {duration: 6.0,/' \
+    sed -E 's/^simulation: \{duration: [0-9.]+,/simulation: {duration: 4.0,/' \
       "scenarios/compare/$s.yaml" > "$out/scenarios/$s.yaml"
   done
   scenarios=("$out"/scenarios/*.yaml)
@@ -200,7 +200,7 @@ figure_md = "\n\n".join(
 ) if figs else "(no figures in this run)"
 notes = {
     "full": "",
-    "smoke": f"**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 6 s, every controller "
+    "smoke": f"**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 4 s, every controller "
              f"at {period_ms} ms, one seed; the numbers check the pipeline, not the controllers.",
     "VFO-only": "**VFO alone** (`--vfo-only`: `ntrailer sweep`, no `ntrailer compare` in this "
                 "build): the comparators' rows and the CPU times come with the full study.",

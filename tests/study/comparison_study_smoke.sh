@@ -26,9 +26,12 @@ done < <(grep '^## ' "$src/scripts/comparison-template.md")
 for s in n1-parking n1-eight; do
   grep -qF "\`$s\`" "$page" || fail "no table for $s"
 done
+sed -n '/^## Results$/,/^## Per-step CPU time$/p' "$page" > "$work/results"
+sed -n '/^## Per-step CPU time$/,/^## Where VFO wins/p' "$page" > "$work/cpu"
 for c in vfo nmpc lqr pure_pursuit; do
-  [ "$(grep -cE "^\| $c \|" "$page")" -eq 2 ] ||
-    fail "controller $c has $(grep -cE "^\| $c \|" "$page") rows, expected one per scenario"
+  [ "$(grep -cE "^\| $c \|" "$work/results")" -eq 2 ] ||
+    fail "controller $c has $(grep -cE "^\| $c \|" "$work/results") result rows, expected one per scenario"
+  grep -qE "^\| $c \| [12] \| [0-9.e+]+ \|" "$work/cpu" || fail "no CPU time for $c"
 done
 grep -qE '^\| mode|smoke study' "$page" || fail "the page does not say it is the smoke study"
 echo "ok: $(wc -l < "$page") lines"

@@ -92,7 +92,10 @@ def number(text):
 
 
 def tuned_values(result):
-    return {k.rsplit(".", 1)[1]: number(v) for k, v in result["best"]["values"].items()}
+    """{field: value} of the chosen point; a `paths:` axis (runs.csv column `a.x|a.y`) sets
+    every key it names."""
+    return {key.rsplit(".", 1)[1]: number(v) for k, v in result["best"]["values"].items()
+            for key in k.split("|")}
 
 
 def write_report(out, results):
@@ -102,7 +105,7 @@ def write_report(out, results):
              "convergence time for set-point), then the mean saturation fraction.", ""]
     for ctl, res in results.items():
         lines += [f"## {ctl}", "", f"training scenarios: {', '.join(res['tasks'])}", ""]
-        lines.append("| " + " | ".join(res["keys"]) +
+        lines.append("| " + " | ".join(k.replace("|", " = ") for k in res["keys"]) +
                      " | successes | geomean error figure | mean saturation | |")
         lines.append("|" + "---|" * (len(res["keys"]) + 4))
         for p in res["table"]:

@@ -222,3 +222,16 @@ def test_compare_columns_refused_reason_and_rms_error_are_read():
     ran = agg[("n1-eight", "lqr")]
     assert not ran["refused"] and ran["success"] == 1
     assert ran["rms_mean"] == pytest.approx(0.002) and ran["max_err"] == pytest.approx(0.005)
+
+
+def test_a_paths_axis_sets_every_key_it_names(tmp_path):
+    # runs.csv names an axis of `paths: [a, b]` as `a|b`; the chosen value goes to both keys,
+    # and the report's table shows the axis as `a = b`, not as two cells.
+    rows = [{"run": 0, "group": 0, "draw": 0, "seed": 1, "controller.lqr.r_omega|controller.lqr.r_v": "0.3",
+             "success": 1, "rms_position_error": 0.01, "saturation_fraction": 0, "error": ""}]
+    write_csv(tmp_path / "lqr-path" / "runs.csv", rows)
+    res = tune.score_controller(tmp_path, "lqr")
+    assert tune.tuned_values(res) == {"r_omega": 0.3, "r_v": 0.3}
+    tune.write_report(tmp_path, {"lqr": res})
+    assert "| controller.lqr.r_omega = controller.lqr.r_v | successes |" in (
+        tmp_path / "tuning.md").read_text()

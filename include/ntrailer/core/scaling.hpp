@@ -61,19 +61,11 @@ inline constexpr int kMaxShrinkSteps = 16;
 inline constexpr long kExponentClamp = 1L << 20;
 }  // namespace detail
 
-/// Eq. 38-40 for u_0c = u * 2^exponent (the form in which an inner loop that overflowed the
-/// floating-point range delivers it, see propagate_from_last_trailer_normalized; exponent 0 for a
-/// plain vector): s = max{1, |omega_R|/omega_w,max, |omega_L|/omega_w,max}, u_0s = u_0c / s,
-/// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept.
-/// Numerical contract: for any finite u, `wheels` = T^-1 `command` as evaluated by
-/// wheel_speeds() satisfies |omega_R|, |omega_L| <= omega_w,max exactly (a rounding excess of a
-/// few ulps is removed by shrinking the command by 2 ulps at a time), and no intermediate
-/// overflows (the wheel speeds of a huge u_0c are computed on its power-of-two normalised
-/// direction). Without a wheel limit (max_wheel_speed = +inf) the command is u_0c unchanged;
-/// `bounded` is false when that, or anything else, is not finite. noexcept, no allocation.
+namespace detail {
+// Eq. 38-40 in every case, the overflowing and the non-finite ones included (see scale_command).
 template <typename Scalar>
-ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Velocity<Scalar>& u,
-                                    int exponent) noexcept {
+ScaledCommand<Scalar> scale_command_general(const TractorParams<Scalar>& t,
+                                            const Velocity<Scalar>& u, int exponent) noexcept {
   using std::abs;
   using std::ilogb;
   using std::isfinite;
@@ -81,16 +73,6 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
   ScaledCommand<Scalar> out;
   const Scalar limit = t.max_wheel_speed;
   Velocity<Scalar> cmd = u;
-  if (exponent == 0) {
-    // The common case, a command already within the limit: s = 1 and u_0s = u_0c exactly, the
-    // wheel speeds are the ones just computed (|.| <= limit also rejects NaN).
-    const WheelSpeeds<Scalar> w = wheel_speeds(t, u);
-    if (t.has_wheel_limit() && detail::within_wheel_limit(w, limit) && u.allFinite()) {
-      out.command = u;
-      out.wheels = w;
-      return out;
-    }
-  }
   if (!t.has_wheel_limit()) {
     if (exponent != 0) cmd = {ldexp(u[0], exponent), ldexp(u[1], exponent)};
   } else {
@@ -110,8 +92,8 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
       const WheelSpeeds<Scalar> wd = wheel_speeds(t, d);
       const Scalar s_d = std::max(abs(wd.right), abs(wd.left)) / limit;
       // 2^-E with E = exponent + e, clamped far beyond the range where ldexp saturates.
-      const int minus_E = int(
-          std::clamp(-(long(exponent) + long(e)), -detail::kExponentClamp, detail::kExponentClamp));
+      const int minus_E =
+          int(std::clamp(-(long(exponent) + long(e)), -kExponentClamp, kExponentClamp));
       // s = s_d 2^E <= 1 means no scaling: the plain u_0c, representable in that case.
       if (!(s_d <= ldexp(Scalar(1), minus_E))) {
         cmd = d / s_d;
@@ -127,8 +109,7 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
   WheelSpeeds<Scalar> wheels = wheel_speeds(t, cmd);
   if (t.has_wheel_limit()) {
     const Scalar shrink = Scalar(1) - Scalar(2) * Constants<Scalar>::epsilon();
-    for (int i = 0; i < detail::kMaxShrinkSteps && cmd.allFinite() &&
-                    !detail::within_wheel_limit(wheels, limit);
+    for (int i = 0; i < kMaxShrinkSteps && cmd.allFinite() && !within_wheel_limit(wheels, limit);
          ++i) {
       cmd *= shrink;
       wheels = wheel_speeds(t, cmd);
@@ -137,8 +118,66 @@ ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t, const Veloci
   out.command = cmd;
   out.wheels = wheels;
   out.bounded = cmd.allFinite() && isfinite(wheels.right) && isfinite(wheels.left) &&
-                (!t.has_wheel_limit() || detail::within_wheel_limit(wheels, limit));
+                (!t.has_wheel_limit() || within_wheel_limit(wheels, limit));
   return out;
+}
+
+}  // namespace detail
+
+/// Eq. 38-40 for u_0c = u * 2^exponent (the form in which an inner loop that overflowed the
+/// floating-point range delivers it, see propagate_from_last_trailer_normalized; exponent 0 for a
+/// plain vector): s = max{1, |omega_R|/omega_w,max, |omega_L|/omega_w,max}, u_0s = u_0c / s,
+/// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept.
+/// Numerical contract: for any finite u, `wheels` = T^-1 `command` as evaluated by
+/// wheel_speeds() satisfies |omega_R|, |omega_L| <= omega_w,max exactly (a rounding excess of a
+/// few ulps is removed by shrinking the command by 2 ulps at a time), and no intermediate
+/// overflows (the wheel speeds of a huge u_0c are computed on its power-of-two normalised
+/// direction). Without a wheel limit (max_wheel_speed = +inf) the command is u_0c unchanged;
+/// `bounded` is false when that, or anything else, is not finite. noexcept, no allocation.
+template <typename Scalar>
+inline ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
+                                           const Velocity<Scalar>& u, int exponent) noexcept {
+  using std::abs;
+  const Scalar limit = t.max_wheel_speed;
+  // x * 0 is 0 for a finite x and NaN otherwise (IEEE-754, no -ffinite-math-only).
+  if (exponent == 0 && t.has_wheel_limit() && u[0] * 0 + u[1] * 0 == 0) {
+    const WheelSpeeds<Scalar> w = wheel_speeds(t, u);
+    const Scalar a_r = abs(w.right), a_l = abs(w.left);
+    // The common case, a command already within the limit: s = 1 and u_0s = u_0c exactly, the
+    // wheel speeds are the ones just computed. (u finite makes w NaN-free: only +-inf.)
+    if (a_r <= limit && a_l <= limit) {
+      ScaledCommand<Scalar> out;
+      out.command = u;
+      out.wheels = w;
+      return out;
+    }
+    // Saturated, wheel speeds finite: s = max(|omega_R|, |omega_L|) / omega_w,max in one
+    // division, the same number as the general path's max{1, |omega_R|/.., |omega_L|/..}
+    // (correctly rounded division by a positive number is monotone), u_0s = u_0c / s and
+    // k_s = 1/s as there (Eq. 38-40), bit for bit. The exact bound is then checked on T^-1 u_0s
+    // itself; an s that is not finite (a huge u_0c or a tiny limit) takes the general path.
+    const Scalar m = a_r > a_l ? a_r : a_l;  // > limit here
+    const Scalar s = std::max(Scalar(1), m / limit);
+    if (s < Constants<Scalar>::infinity()) {
+      Velocity<Scalar> cmd = u / s;
+      WheelSpeeds<Scalar> ws = wheel_speeds(t, cmd);
+      // A rounding excess of a few ulps: shrink by 2 ulps at a time, as the general path does.
+      const Scalar shrink = Scalar(1) - Scalar(2) * Constants<Scalar>::epsilon();
+      for (int i = 0; i < detail::kMaxShrinkSteps && !detail::within_wheel_limit(ws, limit); ++i) {
+        cmd *= shrink;
+        ws = wheel_speeds(t, cmd);
+      }
+      if (detail::within_wheel_limit(ws, limit)) {
+        ScaledCommand<Scalar> out;
+        out.command = cmd;
+        out.wheels = ws;
+        out.scale = Scalar(1) / s;
+        out.saturated = s > 1;
+        return out;
+      }
+    }
+  }
+  return detail::scale_command_general(t, u, exponent);
 }
 
 /// Eq. 38-40 for a plain u_0c (see the overload above).

@@ -97,6 +97,78 @@ TEST(JointGuardProperty, BoundHoldsOverThePeriodForRandomStatesAndCommands) {
   EXPECT_GT(limited, 1000);  // the property was exercised where it matters
 }
 
+// The skip of the guard far from the limits (joint_guard_inactive) never changes the command:
+// over seeded random vehicles, states (far from, near and at random distances to the limits),
+// commands up to 100 x E2A's and periods, wherever the cheap test says "inactive" the full
+// guard gives k_g = 1 exactly and names no joint. Both scalar types, with and without reserve
+// and with some joints unlimited.
+template <typename Scalar>
+void skip_never_changes_the_command(std::uint64_t s) {
+  SCOPED_TRACE("seed " + std::to_string(s));
+  std::mt19937_64 rng(s);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int skipped = 0, limited = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const int n = 1 + k % 7;
+    std::vector<TrailerParams<Scalar>> t;
+    for (int i = 0; i < n; ++i) {
+      const double limit = k % 11 == 0 && i == 0 ? HUGE_VAL : 0.3 + 1.2 * std::abs(U(rng));
+      t.push_back({Scalar(0.25 + 0.2 * U(rng)),
+                   Scalar((U(rng) < 0 ? -1 : 1) * (0.02 + 0.1 * std::abs(U(rng)))), Scalar(limit)});
+    }
+    const Vehicle<Scalar> v(TractorParams<Scalar>{Scalar(0.03), Scalar(0.15), Scalar(10)}, t);
+    Scalar smallest = Constants<Scalar>::infinity();
+    for (int i = 0; i < n; ++i) smallest = std::min(smallest, v.joint_limits()[i]);
+    const Scalar reserve = k % 3 ? Scalar(0) : Scalar(0.2 * std::abs(U(rng))) * smallest;
+    JointVector<Scalar, kDynamic> beta(n);
+    // A third far from the limits (the common case), a third within 5 % of them, a third anywhere.
+    for (int i = 0; i < n; ++i) {
+      const double lim = std::isfinite(double(v.joint_limits()[i])) ? v.joint_limits()[i] : 1.5;
+      const double f = k % 3 == 0   ? 0.5 * U(rng)
+                       : k % 3 == 1 ? (U(rng) < 0 ? -1 : 1) * (1 - 0.05 * std::abs(U(rng)))
+                                    : U(rng);
+      beta[i] = Scalar(f * (lim - double(reserve)));
+    }
+    const double mag = std::pow(10.0, 2 * U(rng));  // 0.01 to 100 x E2A's scale
+    const Velocity<Scalar> u(Scalar(2 * mag * U(rng)), Scalar(0.2 * mag * U(rng)));
+    const Scalar T = Scalar(0.001 + 0.05 * std::abs(U(rng)));
+    const JointGuardFactor<Scalar> g = joint_guard_factor(v, beta, u, T, reserve);
+    if (g.factor < 1) ++limited;
+    if (!joint_guard_inactive(v, beta, u, T, reserve)) continue;
+    ++skipped;
+    ASSERT_EQ(g.factor, Scalar(1)) << "k " << k << ": skipped, but the guard scales";
+    ASSERT_EQ(g.limiting_joint, -1) << "k " << k;
+  }
+  // Both sides exercised: the skip fires often, and the guard has work in many other cases.
+  EXPECT_GT(skipped, 4000);
+  EXPECT_GT(limited, 2000);
+}
+
+TEST(JointGuardSkip, InactiveNeverChangesTheCommandDouble) {
+  skip_never_changes_the_command<double>(seed());
+}
+
+TEST(JointGuardSkip, InactiveNeverChangesTheCommandFloat) {
+  skip_never_changes_the_command<float>(seed() + 1);
+}
+
+// Derivation by hand, one trailer L = 0.25, L_h = 0.05, beta_max = 1, T = 0.01, u = (1, 0.1):
+// V' = 0.05 * 1 + 0.1 = 0.15, Om' = 0.6, B' = 1.6, num' = 0.05 * 1.6 + 1.6 * 0.1 = 0.24,
+// D' = 0.96, a' + b' = 0.96e-4 / 2 + 0.016 = 0.016048. Inactive iff 2 * 0.016048 <= c, i.e.
+// |beta| <= 1 - 1e-9 * 2 - 0.032096 = 0.967904 (to 1e-6).
+TEST(JointGuardSkip, ThresholdByHand) {
+  const Vehicle<double> v(TractorParams<double>{},
+                          std::vector<TrailerParams<double>>{{0.25, 0.05, 1.0}});
+  const Velocity<double> u(1, 0.1);
+  EXPECT_TRUE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, 0.9679), u, 0.01));
+  EXPECT_TRUE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, -0.9679), u, 0.01));
+  EXPECT_FALSE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, 0.9680), u, 0.01));
+  // A reserve of 0.1 moves the threshold by 0.1 (and the margin by 1e-10).
+  EXPECT_FALSE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, 0.9), u, 0.01, 0.1));
+  EXPECT_TRUE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, 0.867), u, 0.01, 0.1));
+  EXPECT_FALSE(joint_guard_inactive(v, Eigen::VectorXd::Constant(1, NAN), u, 0.01));
+}
+
 TEST(JointGuardProperty, FloatBoundHolds) {
   std::mt19937_64 rng(seed());
   std::uniform_real_distribution<float> U(-1, 1);

@@ -114,6 +114,47 @@ JointGuardFactor<Scalar> joint_guard_factor(const Vehicle<Scalar, N>& model,
   return out;
 }
 
+/// A sufficient test, without trigonometry, that joint_guard_factor(model, beta, u, period,
+/// reserve) returns k_g = 1 (and no limiting joint): every joint is so far from its limit that
+/// the whole command is admissible. false says nothing (the guard must then be evaluated).
+/// Derivation: joint_guard_factor returns 1 for joint i when, on both sides, the slack
+/// c_i = beta_i,max - reserve - margin_i -+ beta_i is > 0 and a_i + |b_i| <= c_i, with
+/// a_i = D_i T^2 / 2 and b_i = beta_i' T (largest_admissible_factor's first exit). Its bounds
+/// use hypot(L_h Om, V) for |omega_i| L and |v_i|; hypot(x, y) <= |x| + |y|, so replacing every
+/// hypot by the sum gives bounds Om', V', dOm', dV', B' >= Om, V, dOm, dV, B along the whole
+/// chain (every other operation is +, * or / of non-negative numbers, monotone in each
+/// argument), and |beta_i'| = |omega_(i-1) - omega_i| <= Om_(i-1) + Om_i = B <= B'. Hence
+/// a_i + |b_i| <= a'_i + b'_i. Rounding: the guard's and this test's values are each within a
+/// relative (1 + eps)^(12 N) of the exact ones (at most twelve roundings per joint, hypot
+/// within one ulp); requiring 2 (a'_i + b'_i) <= c'_i, with c'_i = beta_i,max - reserve - margin_i
+/// - |beta_i| (<= both c_i, rounding being monotone), covers that as long as
+/// (1 + eps)^(24 N) < 2: N < 1.4e6 in float and far more in double. noexcept, no allocation.
+template <typename Scalar, int N, typename Derived>
+bool joint_guard_inactive(const Vehicle<Scalar, N>& model, const Eigen::MatrixBase<Derived>& beta,
+                          const Velocity<Scalar>& u, Scalar period, Scalar reserve = 0) noexcept {
+  using std::abs;
+  Scalar Om = abs(u[0]), V = abs(u[1]), dOm = 0, dV = 0;
+  const Scalar half_T2 = period * period / Scalar(2);
+  bool inactive = true;  // no early exit: the loop is short and branch-free
+  for (int i = 0; i < model.trailer_count(); ++i) {
+    const Scalar L = model.lengths()[i], Lh = abs(model.hitch_offsets()[i]);
+    const Scalar V_i = Lh * Om + V, Om_i = V_i / L;  // hypot replaced by the sum
+    const Scalar B = Om + Om_i;
+    const Scalar num = Lh * (dOm + B * Om) + dV + B * V;
+    const Scalar dOm_i = num / L;
+    const Scalar D = dOm + dOm_i;
+    Om = Om_i, V = V_i, dOm = dOm_i, dV = num;
+    const Scalar limit = model.joint_limits()[i] - reserve;
+    const Scalar margin = kJointGuardNumericMargin<Scalar> * (Scalar(1) + limit);
+    const Scalar c = limit - margin - abs(beta[i]);
+    // A joint without a limit is skipped, as by the guard; a non-finite beta_i never passes.
+    const bool unlimited = !(limit < Constants<Scalar>::infinity());
+    inactive &= abs(beta[i]) <= std::numeric_limits<Scalar>::max() &&
+                (unlimited || (c > 0 && Scalar(2) * (D * half_T2 + B * period) <= c));
+  }
+  return inactive;
+}
+
 /// Which law the guarded controller applies at an instant.
 enum class GuardMode : unsigned char {
   task = 0,  ///< the cascaded VFO command, unguarded (k_g = 1)
@@ -405,8 +446,12 @@ class JointLimitedController {
   JointGuardFactor<Scalar> guard(const Vehicle<Scalar, N>& model,
                                  const Eigen::Ref<const Joints>& beta,
                                  const Velocity<Scalar>& u) const noexcept {
-    return guard_.guard ? joint_guard_factor(model, beta, u, guard_.control_period, guard_.reserve)
-                        : JointGuardFactor<Scalar>{};
+    // Far from every limit the guard's answer is k_g = 1 (joint_guard_inactive's derivation),
+    // found without its N sine-cosine pairs and 2 N hypot.
+    if (!guard_.guard ||
+        joint_guard_inactive(model, beta, u, guard_.control_period, guard_.reserve))
+      return JointGuardFactor<Scalar>{};
+    return joint_guard_factor(model, beta, u, guard_.control_period, guard_.reserve);
   }
 
   // Whether the pull-up ends now. With predictive_release, for a set-point or a tracking task

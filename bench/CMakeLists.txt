@@ -13,3 +13,6 @@ add_executable(ntrailer_bench
   bench_cli.cpp)
 target_link_libraries(ntrailer_bench PRIVATE ntrailer::ntrailer benchmark::benchmark
                       Threads::Threads ntrailer_warnings)
+# cli_e4/process starts the CLI built alongside.
+target_compile_definitions(ntrailer_bench PRIVATE NTRAILER_CLI_PATH="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(ntrailer_bench ntrailer_cli)

@@ -1,15 +1,22 @@
 // What `ntrailer simulate e4 -o DIR` spends its time on, phase by phase, in the library calls the
 // command makes: loading the built-in scenario, running it (closed loop + log + summary), and
-// writing trajectory.csv and summary.json. Process start-up is measured apart (README).
+// writing trajectory.csv and summary.json; and the whole process, `ntrailer simulate e4 -o DIR
+// -f -q` started as a child, its CPU time (user + system, from wait4) as the figure.
 #include "bench_common.hpp"
 
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/scenario.hpp>
 
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
 #include <filesystem>
 #include <string>
+
+extern char** environ;
 
 namespace ntrailer::bench {
 namespace {
@@ -47,7 +54,41 @@ void cli_write(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
+// CPU seconds (user + system) of one `ntrailer simulate e4 -o dir -f -q`; < 0 if it failed.
+double process_cpu(const std::string& dir) {
+  std::string argv_s[] = {NTRAILER_CLI_PATH, "simulate", "e4", "-o", dir, "-f", "-q"};
+  char* argv[8];
+  for (int i = 0; i < 7; ++i) argv[i] = argv_s[i].data();
+  argv[7] = nullptr;
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv, environ) != 0) return -1;
+  int status = 0;
+  rusage use{};
+  if (wait4(pid, &status, 0, &use) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return -1;
+  const auto seconds = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return seconds(use.ru_utime) + seconds(use.ru_stime);
+}
+
+void cli_process(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ntrailer-bench-p" + std::to_string(getpid()));
+  for (auto _ : state) {
+    const double cpu = process_cpu(dir.string());
+    if (cpu < 0) {
+      state.SkipWithError("ntrailer simulate e4 failed");
+      break;
+    }
+    state.SetIterationTime(cpu);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 [[maybe_unused]] const bool registered = [] {
+  // Manual time: the child's CPU time, reported as this benchmark's real time.
+  benchmark::RegisterBenchmark("cli_e4/process", cli_process)
+      ->Unit(benchmark::kMillisecond)
+      ->UseManualTime();
   benchmark::RegisterBenchmark("cli_e4/load", cli_load)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("cli_e4/run", cli_run)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("cli_e4/format_csv", cli_format_csv)->Unit(benchmark::kMillisecond);

@@ -1,11 +1,14 @@
 // ntrailer_bench: runs every suite (5 repetitions by default; each figure is the median of the
 // repetitions, CPU time for one thread, wall time for the sweep) and closes with the ratios the
 // performance targets are stated in. Any Google Benchmark flag can be added and overrides these
-// defaults, e.g. --benchmark_filter=step/double or --benchmark_repetitions=9.
+// defaults, e.g. --benchmark_filter=step/double or --benchmark_repetitions=9. With --targets it
+// runs only what the targets need and prints only the targets, each with its ratio and verdict.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,9 +60,9 @@ class Summary {
   double cpu(const std::string& n) const { return f_.at(n).cpu_ns; }
   double real(const std::string& n) const { return f_.at(n).real_ns; }
 
-  void print() const {
+  void print(bool targets_only) const {
     std::printf("\nntrailer_bench summary (medians; CPU time, wall time for the sweep)\n");
-    step_table();
+    if (!targets_only) step_table();
     targets();
   }
 
@@ -88,16 +91,30 @@ class Summary {
 
   static const char* verdict(bool ok) { return ok ? "met" : "MISSED"; }
 
+  // One line per target: what, the measured ratio, the bound, the verdict and the figures.
+  void line(const std::string& what, double ratio, const char* cmp, double bound,
+            const std::string& detail) const {
+    const bool ok = cmp[0] == '<' ? ratio <= bound : ratio >= bound;
+    std::printf("%-52s %6.2f x  %s %4.2f  %-6s  %s\n", what.c_str(), ratio, cmp, bound, verdict(ok),
+                detail.c_str());
+  }
+
+  static std::string ns(double a, double b, const char* unit, double scale) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%.1f vs %.1f %s)", a * scale, b * scale, unit);
+    return buf;
+  }
+
   void targets() const {
-    std::printf("\ntarget                                             measured   target   \n");
-    for (const char* kind : {"fixed", "dynamic"}) {
-      const std::string step = std::string("step/double/") + kind + "/N:3";
-      if (has(step) && has("floor/double/N:3")) {
-        const double r = cpu(step) / cpu("floor/double/N:3");
-        std::printf("step / trig floor, N = 3, double, N %-8s       %6.2f x   <= 1.50  %s\n", kind,
-                    r, verdict(r <= 1.5));
+    std::printf("\n%-52s %8s  %7s  %-6s\n", "target", "measured", "bound", "verdict");
+    for (const char* scalar : {"double", "float"})
+      for (const char* kind : {"fixed", "dynamic"}) {
+        const std::string s = scalar;
+        const std::string step = "step/" + s + "/" + kind + "/N:3", floor = "floor/" + s + "/N:3";
+        if (has(step) && has(floor))
+          line("step / trig floor, N = 3, " + s + ", N " + kind, cpu(step) / cpu(floor), "<=", 1.4,
+               ns(cpu(step), cpu(floor), "ns", 1));
       }
-    }
     // Per-trailer cost as the marginal cost of one more trailer around N: (t(5) - t(1)) / 4 at
     // N = 3, (t(100) - t(50)) / 50 at N = 100.
     for (const char* kind : {"fixed", "dynamic"}) {
@@ -105,51 +122,52 @@ class Summary {
       if (has(p + "1") && has(p + "5") && has(p + "50") && has(p + "100")) {
         const double c3 = (cpu(p + "5") - cpu(p + "1")) / 4;
         const double c100 = (cpu(p + "100") - cpu(p + "50")) / 50;
-        std::printf(
-            "per-trailer cost N = 100 / N = 3, double, %-7s  %6.2f x   <= 1.20  %s"
-            "   (%.1f vs %.1f ns per trailer)\n",
-            kind, c100 / c3, verdict(c100 / c3 <= 1.2), c100, c3);
+        line(std::string("per-trailer cost N = 100 / N = 3, double, ") + kind, c100 / c3, "<=", 1.2,
+             ns(c100, c3, "ns per trailer", 1));
       }
     }
     if (has("rk4/double/fixed/N:3") && has("rk4_floor/double/N:3"))
-      std::printf(
-          "rk4 step / its floor, N = 3, double               %6.2f x   (%.1f ns vs %.1f ns)\n",
-          cpu("rk4/double/fixed/N:3") / cpu("rk4_floor/double/N:3"), cpu("rk4/double/fixed/N:3"),
-          cpu("rk4_floor/double/N:3"));
-    constexpr double kE4Duration = 70, kE4Periods = 7000;
+      std::printf("%-52s %6.2f x  (not a target) %s\n", "rk4 step / its floor, N = 3, double",
+                  cpu("rk4/double/fixed/N:3") / cpu("rk4_floor/double/N:3"),
+                  ns(cpu("rk4/double/fixed/N:3"), cpu("rk4_floor/double/N:3"), "ns", 1).c_str());
+    constexpr double kE4Periods = 7000;
     for (const char* kind : {"fixed", "dynamic"}) {
       const std::string cl = std::string("closed_loop_e4/double/") + kind;
       if (has(cl) && has("closed_loop_floor/double/period")) {
         const double floor = kE4Periods * cpu("closed_loop_floor/double/period");
-        const double r = cpu(cl) / floor;
-        std::printf(
-            "closed loop E4 / its floor, double, N %-8s     %6.2f x   <= 1.50  %s"
-            "   (%.0f vs floor %.0f simulated s per s)\n",
-            kind, r, verdict(r <= 1.5), kE4Duration / (cpu(cl) * 1e-9),
-            kE4Duration / (floor * 1e-9));
+        line(std::string("closed loop E4 / its floor, double, N ") + kind, cpu(cl) / floor,
+             "<=", 1.25, ns(cpu(cl), floor, "ms", 1e-6));
       }
     }
-    const std::string s1 = "sweep/e2a_x16/threads/1", s2 = "sweep/e2a_x16/threads/2";
+    const std::string plain = "step/double/fixed/N:3", guarded = "guard/step/double/fixed/N:3";
+    if (has(plain) && has(guarded))
+      line("guarded step / plain step, N = 3, limits far", cpu(guarded) / cpu(plain), "<=", 1.4,
+           ns(cpu(guarded), cpu(plain), "ns", 1));
+    if (has("cli_e4/process") && has("cli_e4/run"))
+      // cli_e4/process reports the child's CPU time (user + system) as its manual time.
+      line("simulate e4: whole process / run_scenario, CPU",
+           real("cli_e4/process") / cpu("cli_e4/run"), "<=", 1.5,
+           ns(real("cli_e4/process"), cpu("cli_e4/run"), "ms", 1e-6));
+    const std::string s1 = "sweep/e2a_x16/threads/1", s2 = "sweep/e2a_x16/threads/2",
+                      loops = "sweep/e2a_x16/closed_loops";
+    if (has(s1) && has(loops)) {
+      // The 1-thread sweep runs all 16 runs on the measuring thread: its CPU per run less the
+      // closed loop's is what a run adds (instantiation, recorder, summary).
+      const double per_run = cpu(s1) / 16, loop = cpu(loops) / 16;
+      line("sweep per-run overhead / closed loop (1 thread)", (per_run - loop) / loop, "<=", 0.1,
+           ns(per_run - loop, loop, "ms", 1e-6));
+    }
     if (has(s1) && has(s2)) {
-      const double r = real(s1) / real(s2);
-      std::printf(
-          "sweep speed-up, 2 threads over 1 (wall)            %6.2f x   >= 1.80  %s"
-          "   (%.0f vs %.0f runs per s)\n",
-          r, verdict(r >= 1.8), 16 / (real(s2) * 1e-9), 16 / (real(s1) * 1e-9));
+      line("sweep speed-up, 2 threads over 1 (wall)", real(s1) / real(s2), ">=", 1.8,
+           ns(16 / (real(s2) * 1e-9), 16 / (real(s1) * 1e-9), "runs per s", 1));
       // CPU time is the calling thread's: on 2 threads it ran half the runs. A ratio near 1 means
       // the runs cost the same in parallel, so 2 free cores would give a speed-up near 2.
-      std::printf(
-          "sweep CPU per run, 2 threads / 1 thread            %6.2f x   (%.1f vs %.1f ms)\n",
-          2 * cpu(s2) / cpu(s1), 2 * cpu(s2) / 16 * 1e-6, cpu(s1) / 16 * 1e-6);
+      std::printf("%-52s %6.2f x  (not a target) %s\n", "sweep CPU per run, 2 threads / 1 thread",
+                  2 * cpu(s2) / cpu(s1), ns(2 * cpu(s2) / 16, cpu(s1) / 16, "ms", 1e-6).c_str());
     }
-    if (has("cli_e4/load") && has("cli_e4/run") && has("cli_e4/write")) {
-      const double sim = cpu("cli_e4/run"), other = cpu("cli_e4/load") + cpu("cli_e4/write");
-      std::printf(
-          "simulate e4: run / (load + write), CPU           %6.2f x   >  1.00  %s"
-          "   (%.1f ms vs %.1f + %.1f ms; writing %.1f ms wall with fsync)\n",
-          sim / other, verdict(sim > other), sim * 1e-6, cpu("cli_e4/load") * 1e-6,
-          cpu("cli_e4/write") * 1e-6, real("cli_e4/write") * 1e-6);
-    }
+    std::printf(
+        "(the firmware's step / floor on the Cortex-M4F is the firmware test's figure: "
+        "ctest -R firmware -V)\n");
   }
 
   const std::map<std::string, Figure>& f_;
@@ -157,22 +175,37 @@ class Summary {
 
 }  // namespace
 
+// --targets: only the benchmarks the targets are computed from, then only the targets table.
+constexpr char kTargetsFilter[] =
+    "--benchmark_filter=^(step/(double|float)/(fixed|dynamic)/N:(1|3|5|50|100)|"
+    "floor/(double|float)/N:3|guard/step/double/fixed/N:3|closed_loop_e4/double/.*|"
+    "closed_loop_floor/double/period|cli_e4/(run|process/manual_time)|sweep/e2a_x16/.*)$";
+
 int main(int argc, char** argv) {
   // Defaults first, so that the caller's own flags (parsed later) win.
   std::vector<char*> args{argv[0]};
+  bool targets_only = false;
+  static char filter[sizeof kTargetsFilter];
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--targets") targets_only = true;
+  if (targets_only) {
+    std::copy(std::begin(kTargetsFilter), std::end(kTargetsFilter), filter);
+    args.push_back(filter);
+  }
   static char reps[] = "--benchmark_repetitions=5";
   static char aggregates[] = "--benchmark_report_aggregates_only=true";
   static char min_time[] = "--benchmark_min_time=0.1";
   args.push_back(reps);
   args.push_back(aggregates);
   args.push_back(min_time);
-  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) != "--targets") args.push_back(argv[i]);
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   MedianCollector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  Summary(reporter.figures).print();
+  Summary(reporter.figures).print(targets_only);
   benchmark::Shutdown();
   return 0;
 }

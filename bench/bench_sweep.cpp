@@ -1,8 +1,11 @@
 // A parameter sweep: E2A parkings (40 s) from a grid of 16 initial postures, each a whole
 // run_scenario (closed loop, log and summary), shared out to 1 or 2 worker threads through an
 // atomic index. Reported as runs per wall second; the speed-up is the 2-thread rate over the
-// 1-thread rate.
+// 1-thread rate. Next to it the same 16 closed loops alone (controller, plant, reference; no log,
+// no summary): the sweep's CPU per run over that is the per-run overhead of a sweep.
 #include "bench_common.hpp"
+
+#include <ntrailer/core/simulation.hpp>
 
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/scenario.hpp>
@@ -53,7 +56,31 @@ void sweep(benchmark::State& state) {
       benchmark::Counter(double(grid.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The closed loop of each grid scenario alone, as simulate_closed_loop runs it in double with N
+// at run time (what run_scenario runs, without its recorder, its summary and its set-up).
+void sweep_closed_loops(benchmark::State& state) {
+  static const std::vector<Scenario> grid = sweep_grid();
+  double final_x = 0;
+  for (auto _ : state) {
+    for (const Scenario& sc : grid) {
+      CascadedVfoController<double> controller(sc.controller_model(), sc.controller);
+      ReferenceSampler<double> reference(std::get<SetPoint<double>>(sc.reference),
+                                         sc.controller.vfo.sigma);
+      const SimulationParams<double> sim{sc.simulation.duration, sc.simulation.control_period,
+                                         sc.simulation.substeps};
+      StateVector<double, kDynamic> q = sc.initial_state();
+      simulate_closed_loop(sc.vehicle(), controller, reference, sim, q,
+                           [](const SimulationSample<double, kDynamic>&) {});
+      final_x += q[sc.trailer_count() + 1];
+    }
+  }
+  benchmark::DoNotOptimize(final_x);
+  state.counters["runs"] = double(grid.size());
+}
+
 [[maybe_unused]] const bool registered = [] {
+  benchmark::RegisterBenchmark("sweep/e2a_x16/closed_loops", sweep_closed_loops)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("sweep/e2a_x16/threads", sweep)
       ->Arg(1)
       ->Arg(2)

@@ -94,8 +94,10 @@ void read_fields(const Section& sec, const Table<S>& table, S& s, bool overlay) 
   for (const Field<S>& f : table) read_field(sec, f, s, overlay);
 }
 
+// Not inlined: GCC 12 inlines every table's writer into scenario_tree and then reports a false
+// -Wmaybe-uninitialized inside nlohmann's to_json (a temporary it cannot follow).
 template <class S>
-void write_fields(Tree& t, const Table<S>& table, const S& s) {
+[[gnu::noinline]] void write_fields(Tree& t, const Table<S>& table, const S& s) {
   for (const Field<S>& f : table)
     std::visit(Overloaded{
                    [&](double S::*m) {

@@ -9,6 +9,8 @@
 #include <Eigen/Cholesky>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "constructor_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -16,51 +18,10 @@
 namespace ntrailer {
 namespace {
 
+using detail::finite_nonnegative;
+using detail::finite_positive;
+
 using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
-template <typename S>
-using VectorX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-
-// Eq. 10 for any scalar (the vehicle's lengths as constants): beta_i' = omega_(i-1) - omega_i,
-// theta_N' = omega_N, x_N' = v_N cos theta_N, y_N' = v_N sin theta_N, u_i = J_i u_(i-1) (Eq. 8).
-template <typename S>
-VectorX<S> eq10(const Vehicle<double>& m, const VectorX<S>& q, const Vec2<S>& u0) {
-  using std::cos;
-  using std::sin;
-  const int n = m.trailer_count();
-  VectorX<S> qdot(n + 3);
-  S omega = u0[0], v = u0[1];
-  for (int i = 0; i < n; ++i) {
-    const double L = m.lengths()[i], L_h = m.hitch_offsets()[i];
-    const S c = cos(q[i]), s = sin(q[i]);
-    const S omega_next = (-L_h * c * omega + s * v) / L;
-    const S v_next = L_h * s * omega + c * v;
-    qdot[i] = omega - omega_next;
-    omega = omega_next;
-    v = v_next;
-  }
-  qdot[n] = omega;
-  qdot[n + 1] = v * cos(q[n]);
-  qdot[n + 2] = v * sin(q[n]);
-  return qdot;
-}
-
-// The classical RK4 step with u_0 held over h.
-template <typename S>
-VectorX<S> rk4(const Vehicle<double>& m, const VectorX<S>& q, const Vec2<S>& u0, double h) {
-  const S half(h / 2), full(h), sixth(h / 6), two(2);
-  const VectorX<S> k1 = eq10(m, q, u0);
-  const VectorX<S> k2 = eq10<S>(m, q + half * k1, u0);
-  const VectorX<S> k3 = eq10<S>(m, q + half * k2, u0);
-  const VectorX<S> k4 = eq10<S>(m, q + full * k3, u0);
-  return q + sixth * (k1 + two * k2 + two * k3 + k4);
-}
-
-bool finite_nonnegative(double x) {
-  return std::isfinite(x) && x >= 0;
-}
-bool finite_positive(double x) {
-  return std::isfinite(x) && x > 0;
-}
 
 // blockdiag(I_N, 1, R(theta)^T): world-frame state deviations to the error state x_err.
 Eigen::MatrixXd error_frame(int n, double theta) {
@@ -93,11 +54,15 @@ CheckResult check_lqr(const LqrParams& p) noexcept {
 
 DiscreteLinearization linearize_rk4(const Vehicle<double>& model, const Eigen::VectorXd& q,
                                     const Velocity<double>& u0, double h) {
+  // The core's RK4 step of Eq. 10 on AutoDiff scalars: the vehicle's lengths are constants
+  // (empty derivative vectors), the state and the input the nx + 2 independent variables.
   const int nx = int(q.size()), nd = nx + 2;
-  VectorX<AD> qa(nx);
-  for (int i = 0; i < nx; ++i) qa[i] = AD(q[i], nd, i);
-  const Vec2<AD> ua{AD(u0[0], nd, nx), AD(u0[1], nd, nx + 1)};
-  const VectorX<AD> next = rk4(model, qa, ua, h);
+  const Vehicle<AD> ad_model = model.cast<AD>();
+  StateVector<AD, kDynamic> next(nx);
+  for (int i = 0; i < nx; ++i) next[i] = AD(q[i], nd, i);
+  const Velocity<AD> ua{AD(u0[0], nd, nx), AD(u0[1], nd, nx + 1)};
+  Rk4Workspace<AD, kDynamic> work(model.trailer_count());
+  rk4_step(ad_model, next, ua, AD(h), work);
   DiscreteLinearization out;
   out.next.resize(nx);
   out.A.resize(nx, nx);
@@ -135,17 +100,10 @@ LqrController::LqrController(const Vehicle<double>& model, const LqrParams& para
       w_(w),
       delta_(delta) {
   if (const CheckResult c = check_lqr(params); !c) detail::raise(c);
-  if (!finite_positive(control_period))
-    throw InvalidParameter("simulation.control_period", "must be a finite number > 0",
-                           format_number(control_period));
+  detail::check_period_and_stop_rule(control_period, w, delta);
   if (!finite_positive(horizon))
     throw InvalidParameter("simulation.duration", "must be a finite number > 0",
                            format_number(horizon));
-  if (!(std::isfinite(w) && w > 0 && w <= 1))
-    throw InvalidParameter("controller.w", "must lie in (0, 1] (Eq. 17)", format_number(w));
-  if (!finite_nonnegative(delta))
-    throw InvalidParameter("controller.delta", "must be a finite number >= 0",
-                           format_number(delta));
   if (reference.is_set_point()) throw InvalidParameter("", kSetPointRefusal, "");
   const double ratio = std::ceil(horizon / control_period);
   if (!(ratio <= kMaxSteps))

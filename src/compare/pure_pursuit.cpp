@@ -5,11 +5,16 @@
 #include <ntrailer/core/scaling.hpp>
 #include <ntrailer/core/vfo.hpp>
 
+#include "constructor_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace ntrailer {
 namespace {
+
+using detail::finite_nonnegative;
+using detail::finite_positive;
 
 // Progress search: at most this many control periods forward per step (the nearest point moves
 // about |v_N| T per step; the search stops at the first increase of the distance).
@@ -21,13 +26,6 @@ constexpr int kMaxMarchSteps = 64;
 constexpr int kBisections = 4;
 // Segment boundaries: bisections of the time axis (far below any control period).
 constexpr int kBoundaryBisections = 200;
-
-bool finite_positive(double x) {
-  return std::isfinite(x) && x > 0;
-}
-bool finite_nonnegative(double x) {
-  return std::isfinite(x) && x >= 0;
-}
 
 // The smallest t in (lo, hi] with pred(t), given !pred(lo) and pred(hi).
 template <typename Pred>
@@ -83,14 +81,7 @@ PurePursuitController::PurePursuitController(const Vehicle<double>& model,
       w_(w),
       delta_(delta) {
   if (const CheckResult c = check_pure_pursuit(params); !c) detail::raise(c);
-  if (!finite_positive(control_period))
-    throw InvalidParameter("simulation.control_period", "must be a finite number > 0",
-                           format_number(control_period));
-  if (!(std::isfinite(w) && w > 0 && w <= 1))
-    throw InvalidParameter("controller.w", "must lie in (0, 1] (Eq. 17)", format_number(w));
-  if (!finite_nonnegative(delta))
-    throw InvalidParameter("controller.delta", "must be a finite number >= 0",
-                           format_number(delta));
+  detail::check_period_and_stop_rule(control_period, w, delta);
   if (reference.is_set_point()) throw InvalidParameter("", kSetPointRefusal, "");
   const double end = reference_.end_time();
   if (!reference_.is_path()) {

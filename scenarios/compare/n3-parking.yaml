@@ -29,3 +29,5 @@ sensors:
   joint_encoders: {bits: 14}
 estimation: {odometry: pbe, vision_weight: 0.02}
 actuators: {time_constant: 0.02}
+# The comparison table uses none of the feedback-error figures; without their twin the NMPC costs half.
+summary: {feedback_error: false}

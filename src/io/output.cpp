@@ -171,7 +171,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                         {"numerical_failure", s.status_counts[3]}};
   if (s.solver) {
     json counts = json::object();
-    for (int k = 0; k < 7; ++k) counts[to_string(SolverStatus(k))] = s.solver->status_counts[k];
+    for (int k = 0; k < kSolverStatusCount; ++k)
+      counts[to_string(SolverStatus(k))] = s.solver->status_counts[k];
     j["solver"] = {{"status_counts", counts},
                    {"max_iterations", s.solver->max_iterations},
                    {"mean_iterations", s.solver->mean_iterations}};
@@ -180,8 +181,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   j["warnings"] = sc.warnings;
   // trajectory.csv's header, each column with its unit and meaning, in the file's order.
   json columns = json::array();
-  for (const ColumnInfo& c : trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(),
-                                                    bool(sc.path), sc.has_joint_limits()))
+  for (const ColumnInfo& c : trajectory_column_info(sc))
     columns.push_back({{"name", c.name}, {"unit", c.unit}, {"meaning", c.meaning}});
   j["columns"] = columns;
 

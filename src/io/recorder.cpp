@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ntrailer {
 
-std::vector<ColumnInfo> trajectory_column_info(int n, bool testbed, bool path, bool joint_limited) {
+std::vector<ColumnInfo> trajectory_column_info(int n, bool testbed, bool path, bool joint_limited,
+                                               bool solver) {
   std::vector<ColumnInfo> c;
   const auto add = [&c](std::string name, const char* unit, std::string meaning) {
     c.push_back({std::move(name), unit, std::move(meaning)});
@@ -67,17 +69,35 @@ std::vector<ColumnInfo> trajectory_column_info(int n, bool testbed, bool path, b
     add("tractor_guided", "1", "1 on pulling segments, where the tractor is guided, else 0");
   }
   if (joint_limited) add("k_g", "1", "joint guard's factor in [0, 1] on the command");
+  if (solver) {
+    std::string codes;
+    for (int k = 0; k < kSolverStatusCount; ++k)
+      codes += (k ? ", " : "") + std::to_string(k) + " " + to_string(SolverStatus(k));
+    add("solver_status", "1", "NMPC solver's outcome at this instant: " + codes);
+    add("solver_iterations", "1", "Ipopt iterations of this instant's solve (0 when held)");
+  }
   add("status", "",
       "control status: ok, goal_reached (Eq. 43 stop), invalid_input, numerical_failure");
   if (joint_limited) add("mode", "", "joint guard's mode: task, guarded, pull_up or resumed");
   return c;
 }
 
-std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool joint_limited) {
+std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool joint_limited,
+                                            bool solver) {
   std::vector<std::string> names;
-  for (ColumnInfo& c : trajectory_column_info(n, testbed, path, joint_limited))
+  for (ColumnInfo& c : trajectory_column_info(n, testbed, path, joint_limited, solver))
     if (!c.unit.empty()) names.push_back(std::move(c.name));
   return names;
+}
+
+std::vector<ColumnInfo> trajectory_column_info(const Scenario& sc) {
+  return trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
+                                sc.has_joint_limits(), sc.comparator.type == ControllerType::nmpc);
+}
+
+std::vector<std::string> trajectory_columns(const Scenario& sc) {
+  return trajectory_columns(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
+                            sc.has_joint_limits(), sc.comparator.type == ControllerType::nmpc);
 }
 
 RunRecorder::RunRecorder(const Scenario& sc)
@@ -87,11 +107,12 @@ RunRecorder::RunRecorder(const Scenario& sc)
       testbed_(sc.testbed.any_enabled()),
       path_(bool(sc.path)),
       limited_(sc.has_joint_limits()),
+      solver_columns_(sc.comparator.type == ControllerType::nmpc),
       w_(tracking_ && !path_ ? sc.summary.w : sc.controller.w),
       plant_(sc.vehicle()),
       poses_(std::size_t(n_ + 1)) {
   TrajectoryTable& tab = result_.trajectory;
-  tab.columns = trajectory_columns(n_, testbed_, path_, limited_);
+  tab.columns = trajectory_columns(sc);
   const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
   tab.values.reserve(rows * tab.columns.size());
   tab.status.reserve(rows);
@@ -214,6 +235,13 @@ void RunRecorder::record_ingredients(const SimulationSample<double, kDynamic>& x
       max_pos_ = std::max(max_pos_, pos);
     }
   }
+  if (step.guard) {
+    const GuardReport<double>& g = *step.guard;
+    tab.values.push_back(g.factor);
+    tab.mode.push_back(g.mode);
+    if (g.factor < 1) ++guarded_;
+    last_guard_ = g;
+  }
   if (step.solver) {
     const SolverReport& r = *step.solver;
     if (!solver_) solver_.emplace();
@@ -221,12 +249,10 @@ void RunRecorder::record_ingredients(const SimulationSample<double, kDynamic>& x
     solver_->max_iterations = std::max(solver_->max_iterations, r.iterations);
     if (r.status != SolverStatus::held) sum_iterations_ += r.iterations, ++solves_;
   }
-  if (step.guard) {
-    const GuardReport<double>& g = *step.guard;
-    tab.values.push_back(g.factor);
-    tab.mode.push_back(g.mode);
-    if (g.factor < 1) ++guarded_;
-    last_guard_ = g;
+  if (solver_columns_) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    tab.values.push_back(step.solver ? double(int(step.solver->status)) : nan);
+    tab.values.push_back(step.solver ? double(step.solver->iterations) : nan);
   }
 }
 
@@ -236,7 +262,7 @@ void RunRecorder::record(const SimulationSample<double, kDynamic>& x, const RunS
 }
 
 void RunRecorder::record(const TestbedSample<double, kDynamic>& x, const RunStep& step,
-                         const ControlOutput<double>& twin) {
+                         const ControlOutput<double>* twin) {
   const int n = n_;
   const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
   const Vec3<double> e_true = posture_error(x.base.reference.posture, truth);
@@ -256,10 +282,13 @@ void RunRecorder::record(const TestbedSample<double, kDynamic>& x, const RunStep
   sum_est2_ += ep * ep;
   sum_est_theta2_ += et * et;
   max_est_ = std::max(max_est_, ep);
-  const double dw = x.base.control.command[0] - twin.command[0];
-  const double dwc = x.base.control.nominal[0] - twin.nominal[0];
-  sum_dw2_ += dw * dw;
-  sum_dwc2_ += dwc * dwc;
+  if (twin) {
+    const double dw = x.base.control.command[0] - twin->command[0];
+    const double dwc = x.base.control.nominal[0] - twin->nominal[0];
+    sum_dw2_ += dw * dw;
+    sum_dwc2_ += dwc * dwc;
+    ++twin_samples_;
+  }
   record_ingredients(x.base, step, e_true);
 }
 
@@ -276,9 +305,12 @@ RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
     const double samples = double(s.samples);
     // A sum of squares past the double range (e.g. L_h = 1e-300 makes omega_0c ~ 1e300) has no
     // finite RMS: left absent rather than written as inf.
-    const double dw = std::sqrt(sum_dw2_ / samples), dwc = std::sqrt(sum_dwc2_ / samples);
-    if (std::isfinite(dw)) s.rms_omega_0_feedback_error = dw;
-    if (std::isfinite(dwc)) s.rms_omega_0c_feedback_error = dwc;
+    if (twin_samples_ > 0) {
+      const double twins = double(twin_samples_);
+      const double dw = std::sqrt(sum_dw2_ / twins), dwc = std::sqrt(sum_dwc2_ / twins);
+      if (std::isfinite(dw)) s.rms_omega_0_feedback_error = dw;
+      if (std::isfinite(dwc)) s.rms_omega_0c_feedback_error = dwc;
+    }
     s.rms_estimation_position_error = std::sqrt(sum_est2_ / samples);
     s.rms_estimation_orientation_error = std::sqrt(sum_est_theta2_ / samples);
     s.max_estimation_position_error = max_est_;

@@ -121,18 +121,25 @@ RunResult run_scenario(const Scenario& sc, std::vector<double>* step_cpu_seconds
                                      const RunStep& step) { recorder.record(x, step); });
             return;
           }
+          const int n = sc.trailer_count();
+          if (!sc.summary.feedback_error) {
+            simulate_testbed(plant, c, sc.simulation, sc.testbed, q,
+                             [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
+                               recorder.record(x, step, nullptr);
+                             });
+            return;
+          }
           // The twin: the same controller fed the true posture (and the same measured joints) at
           // the same instants, so that omega_0 - omega_0(twin) is the part of the command caused
           // by the feedback error (estimation, camera noise). It keeps its own memory (theta_a,
           // guard, path phase).
           auto twin = ctrl;
-          const int n = sc.trailer_count();
           simulate_testbed(
               plant, c, sc.simulation, sc.testbed, q,
               [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
                 const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
                 const RunStep t = twin.step(x.base.t, truth, x.beta_measured);
-                recorder.record(x, step, t.control);
+                recorder.record(x, step, &t.control);
               });
         };
         if (step_cpu_seconds)

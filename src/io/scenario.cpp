@@ -375,9 +375,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
   const double instants = periods + 1;
   // trajectory.csv's numeric columns, plus status (and mode with joint limits)
   const bool limited = sc.has_joint_limits();
-  const double columns =
-      double(trajectory_columns(n, sc.testbed.any_enabled(), bool(sc.path), limited).size()) + 1 +
-      (limited ? 1 : 0);
+  const double columns = double(trajectory_columns(sc).size()) + 1 + (limited ? 1 : 0);
   if (instants * columns > kMaxTrajectoryValues)
     fail("simulation.duration",
          "must keep the log within " + got_number(kMaxTrajectoryValues) +

@@ -347,6 +347,7 @@ const Table<Si> kSimulation{
 using SO = SummaryOptions;
 const Table<SO> kSummary{
     {"folding_angle", &SO::folding_angle, "rad", kPositive},
+    {"feedback_error", &SO::feedback_error, ""},
 };
 // The tracking task's keys (set-point runs use controller.w and delta).
 const Table<SO> kSummaryTracking{

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -291,6 +294,67 @@ simulation: {duration: 1.0}
         EXPECT_EQ(summary.find("\"solver\": {"), std::string::npos) << type;
       }
     }
+}
+
+// An NMPC run logs its solver per instant (trajectory.csv's solver_status and solver_iterations,
+// whose counts are summary.json's solver block), and summary.feedback_error: false drops the
+// testbed's twin: the twin only observes, so the run is the same bit for bit, without the two
+// feedback-error figures.
+TEST(Compare, TheNmpcLogsItsSolverPerInstantAndTheFeedbackTwinOnlyObserves) {
+  std::string text = kNoisy;
+  text = text.substr(0, text.find("simulation:")) +
+         "simulation: {duration: 0.6, control_period: 0.04, substeps: 2}\n" +
+         text.substr(text.find("seed:"));
+  text.insert(text.find("controller:\n") + 12, "  type: nmpc\n  nmpc: {horizon: 6, step: 0.2}\n");
+  for (const bool nmpc : {true, false}) {
+    std::string t = nmpc ? text : kNoisy;
+    const RunResult with = run_scenario(parse_scenario(t));
+    const RunResult without =
+        run_scenario(parse_scenario(t + "summary: {feedback_error: false}\n"));
+    ASSERT_EQ(with.trajectory.columns, without.trajectory.columns);
+    ASSERT_EQ(with.trajectory.values.size(), without.trajectory.values.size());
+    for (std::size_t i = 0; i < with.trajectory.values.size(); ++i)
+      ASSERT_EQ(
+          std::memcmp(&with.trajectory.values[i], &without.trajectory.values[i], sizeof(double)), 0)
+          << "value " << i;
+    EXPECT_EQ(with.trajectory.status, without.trajectory.status);
+    EXPECT_TRUE(with.summary.rms_omega_0_feedback_error.has_value());
+    EXPECT_TRUE(with.summary.rms_omega_0c_feedback_error.has_value());
+    EXPECT_FALSE(without.summary.rms_omega_0_feedback_error.has_value());
+    EXPECT_FALSE(without.summary.rms_omega_0c_feedback_error.has_value());
+    // The other testbed figures do not need the twin.
+    EXPECT_EQ(with.summary.rms_estimation_position_error,
+              without.summary.rms_estimation_position_error);
+
+    const TrajectoryTable& tab = with.trajectory;
+    const bool has_columns =
+        std::find(tab.columns.begin(), tab.columns.end(), "solver_status") != tab.columns.end();
+    EXPECT_EQ(has_columns, nmpc);
+    if (!nmpc) continue;
+    // The solver's columns come last among the numbers, in this order.
+    ASSERT_GE(tab.columns.size(), 2u);
+    EXPECT_EQ(tab.columns[tab.columns.size() - 2], "solver_status");
+    EXPECT_EQ(tab.columns.back(), "solver_iterations");
+    ASSERT_TRUE(with.summary.solver.has_value());
+    std::size_t counts[kSolverStatusCount]{};
+    int max_iterations = 0;
+    for (std::size_t r = 0; r < tab.rows(); ++r) {
+      const double code = tab.at(r, tab.column("solver_status"));
+      ASSERT_TRUE(code >= 0 && code < kSolverStatusCount && code == std::floor(code)) << code;
+      ++counts[int(code)];
+      max_iterations = std::max(max_iterations, int(tab.at(r, tab.column("solver_iterations"))));
+    }
+    for (int k = 0; k < kSolverStatusCount; ++k)
+      EXPECT_EQ(counts[k], with.summary.solver->status_counts[k]) << to_string(SolverStatus(k));
+    EXPECT_EQ(max_iterations, with.summary.solver->max_iterations);
+    EXPECT_GT(counts[int(SolverStatus::solved)], 0u);
+  }
+  try {
+    parse_scenario(kNoisy + "summary: {feedback_error: 3}\n");
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "summary.feedback_error: must be true or false (got 3)");
+  }
 }
 
 }  // namespace

@@ -102,8 +102,11 @@ enum class SolverStatus : unsigned char {
   fallback_shifted,  ///< the solve failed: the previous plan, shifted by one period
   fallback_zero,     ///< the solve failed and no previous plan was left: u_0 = 0
 };
+/// How many SolverStatus values there are (trajectory.csv's solver_status holds 0 to this - 1).
+inline constexpr int kSolverStatusCount = 7;
 
-/// Lower-case name, as written in trajectory.csv.
+/// Lower-case name, as summary.json's solver counts and the solver_status column's meaning
+/// (summary.json's `columns`) write it.
 constexpr const char* to_string(SolverStatus s) noexcept {
   switch (s) {
     case SolverStatus::solved:

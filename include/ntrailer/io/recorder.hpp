@@ -27,16 +27,20 @@ struct ColumnInfo {
 };
 
 /// Every column of trajectory.csv, in the file's order, for N trailers and the ingredients on:
-/// the core columns, then the testbed's, the path's, k_g, then `status` and, with joint limits,
-/// `mode`. Each column is described here once; trajectory_columns and summary.json's `columns`
-/// come from it.
+/// the core columns, then the testbed's, the path's, k_g, the NMPC solver's (`solver`: a run of
+/// controller.type nmpc), then `status` and, with joint limits, `mode`. Each column is described
+/// here once; trajectory_columns and summary.json's `columns` come from it.
 std::vector<ColumnInfo> trajectory_column_info(int trailers, bool testbed, bool path,
-                                               bool joint_limited);
+                                               bool joint_limited, bool solver = false);
 
 /// The numeric columns of a run's trajectory (TrajectoryTable::columns), in order: the names of
 /// trajectory_column_info without the text columns `status` and `mode`.
 std::vector<std::string> trajectory_columns(int trailers, bool testbed, bool path,
-                                            bool joint_limited);
+                                            bool joint_limited, bool solver = false);
+
+/// The same for a scenario's run: its trailers, testbed, path, joint limits and controller type.
+std::vector<ColumnInfo> trajectory_column_info(const Scenario& scenario);
+std::vector<std::string> trajectory_columns(const Scenario& scenario);
 
 class RunRecorder {
  public:
@@ -47,9 +51,10 @@ class RunRecorder {
   /// One instant of the perfect-sensing loop: the controller's own error is the one judged.
   void record(const SimulationSample<double, kDynamic>& x, const RunStep& step);
   /// One instant of the testbed loop: the true error (reference - true posture) is judged;
-  /// `twin` is what the same controller commands at the same instant from the true posture.
+  /// `twin` is what the same controller commands at the same instant from the true posture, or
+  /// null when the scenario turns the feedback-error figures off (summary.feedback_error).
   void record(const TestbedSample<double, kDynamic>& x, const RunStep& step,
-              const ControlOutput<double>& twin);
+              const ControlOutput<double>* twin);
 
   /// The table and the summary, with the final state q.
   RunResult finish(const StateVector<double, kDynamic>& q);
@@ -61,13 +66,13 @@ class RunRecorder {
 
   const Scenario& sc_;
   int n_;
-  bool tracking_, testbed_, path_, limited_;
+  bool tracking_, testbed_, path_, limited_, solver_columns_;
   double w_;  // of W in final_error_norm
   Vehicle<double> plant_;
   RunResult result_;
   std::vector<SegmentPose<double>> poses_;
   std::vector<double> norms_;  // ||We|| (set-point) or ||e*|| (tracking) per instant
-  std::size_t saturated_{0}, settled_{0}, guarded_{0};
+  std::size_t saturated_{0}, settled_{0}, guarded_{0}, twin_samples_{0};
   double sum_pos2_{0}, sum_theta2_{0}, max_pos_{0};
   int last_sign_{0};
   double last_omega_0_{0}, variation_{0};

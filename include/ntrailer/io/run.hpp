@@ -64,9 +64,9 @@ struct PathRunSummary {
 /// What an NMPC run adds to its summary (controller.type nmpc): its instants per SolverStatus
 /// and the iterations of its solves.
 struct SolverRunSummary {
-  std::size_t status_counts[7]{0, 0, 0, 0, 0, 0, 0};  ///< indexed by SolverStatus
-  int max_iterations{0};                              ///< over the instants
-  double mean_iterations{0};                          ///< over the instants that solved
+  std::size_t status_counts[kSolverStatusCount]{};  ///< indexed by SolverStatus
+  int max_iterations{0};                            ///< over the instants
+  double mean_iterations{0};                        ///< over the instants that solved
   /// Instants whose solve failed and fell back (fallback_shifted, fallback_zero).
   std::size_t failures() const noexcept {
     return status_counts[int(SolverStatus::fallback_shifted)] +

@@ -43,6 +43,10 @@ struct SummaryOptions {
   double tracking_tolerance{0.01};
   /// Tracking: w of W in final_error_norm (default sqrt(0.001), the paper's set-point value).
   double w{0.0316227766016838};
+  /// Testbed runs: the rms_omega_0(c)_feedback_error figures, for which a second copy of the
+  /// controller is stepped on the true posture at every instant (default true). Off, the run
+  /// costs one controller instead of two (NMPC: half the CPU) and the figures are absent.
+  bool feedback_error{true};
 };
 
 /// Limits that keep loading and running a scenario within bounded time and memory.

@@ -8,6 +8,9 @@ seed: 15
 grid:
   - path: controller.type
     values: [nmpc]
+  # The study's NMPC period (scripts/comparison-study.sh --nmpc-period, docs/comparison.md).
+  - path: simulation.control_period
+    values: [0.04]
   - path: controller.nmpc.q_position
     values: [10.0, 30.0]
   - path: controller.nmpc.q_orientation

@@ -119,6 +119,30 @@ estimation: {vision_weight: 0.02})"));
   for (std::size_t k = 0; k < 100; ++k) EXPECT_EQ(v[k], k % 4 == 1 ? 1.0 : 0.0) << "k " << k;
 }
 
+TEST(Vision, ALatencyRoundedUpToTheCameraPeriodStillDeliversEveryFrame) {
+  // T_p = T_d = 40 ms, latency 8 ms -> ceil(0.008 / 0.04) = 1 period = T_d: the frame captured
+  // at k arrives at k + 1, the instant of the next capture, and must be fused before that capture
+  // takes its place (it once was not: no frame ever arrived, and the noise seed changed nothing).
+  for (const double latency : {0.008, 0.0}) {
+    std::string text = builtin_text("e2a");
+    const std::string sim = "simulation: {duration: 40.0, control_period: 0.01, substeps: 10}";
+    ASSERT_NE(text.find(sim), std::string::npos);
+    text.replace(text.find(sim), sim.size(),
+                 "simulation: {duration: 8.0, control_period: 0.04, substeps: 4}");
+    text += "\nsensors: {vision: {period: 0.04, latency: " + std::to_string(latency) +
+            ", position_noise: 0.0003}}\nestimation: {vision_weight: 0.02}\n";
+    const RunResult r = run_scenario(parse_scenario(text, "c"));
+    const std::vector<double> v = column(r, "vision");
+    ASSERT_EQ(v.size(), 201u);
+    // Every instant but the first (latency: nothing captured before k = 0) delivers a frame.
+    for (std::size_t k = 0; k < v.size(); ++k)
+      EXPECT_EQ(v[k], k == 0 && latency > 0 ? 0.0 : 1.0) << "latency " << latency << ", k " << k;
+    std::string reseeded = text + "seed: 2\n";
+    EXPECT_NE(run_scenario(parse_scenario(reseeded, "c")).trajectory.values, r.trajectory.values)
+        << "latency " << latency;
+  }
+}
+
 TEST(Vision, DropoutsLoseTheGivenFractionOfFrames) {
   // 40 s at 25 Hz = 1001 frames, 30 % lost: the kept fraction's std is sqrt(.21/1001) = 1.4 %.
   const RunResult r = run_scenario(with(builtin_text("e2a"), R"(

@@ -194,9 +194,26 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
     }
     if (k == 0) held_frame = truth;
 
-    // Camera: capture every T_d, deliver `delay` periods later, fuse by Eq. 42.
+    // Camera: capture every T_d, deliver `delay` periods later, fuse by Eq. 42. The frame due now
+    // is delivered before this instant's capture: with delay = T_d / T_p (the latency rounds up
+    // to a whole camera period, e.g. 8 ms at T_p = T_d = 40 ms) the new capture would otherwise
+    // replace it, and no frame would ever arrive. latency < T_d (check_vision) keeps at most one
+    // frame in flight.
     bool delivered = false;
     if (tb.vision.enabled) {
+      const auto deliver_due = [&] {
+        if (!pending || pending_k != k) return;
+        pending = false;
+        delivered = true;
+        if (tb.estimator.enabled && ekf)
+          filter.fuse(pending_frame, fusion_lag);
+        else if (tb.estimator.enabled)
+          estimator.fuse(pending_frame, fusion_lag);
+        else  // raw camera feedback, held; its angle kept on a continuous branch
+          held_frame = {nearest_branch(pending_frame.theta, held_frame.theta), pending_frame.x,
+                        pending_frame.y};
+      };
+      deliver_due();
       if (k % tb.vision.period_steps == 0) {
         const Posture<Scalar> frame = measure_vision(tb.vision, truth, vision_noise);
         const bool lost = tb.vision.dropout_probability > 0 &&
@@ -207,17 +224,7 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
           pending_frame = frame;
         }
       }
-      if (pending && pending_k == k) {
-        pending = false;
-        delivered = true;
-        if (tb.estimator.enabled && ekf)
-          filter.fuse(pending_frame, fusion_lag);
-        else if (tb.estimator.enabled)
-          estimator.fuse(pending_frame, fusion_lag);
-        else  // raw camera feedback, held; its angle kept on a continuous branch
-          held_frame = {nearest_branch(pending_frame.theta, held_frame.theta), pending_frame.x,
-                        pending_frame.y};
-      }
+      deliver_due();  // no latency: the frame of this instant
     }
     const Posture<Scalar> feedback = tb.estimator.enabled
                                          ? (ekf ? filter.estimate() : estimator.estimate())

@@ -92,10 +92,11 @@ def number(text):
 
 
 def tuned_values(result):
-    """{field: value} of the chosen point; a `paths:` axis (runs.csv column `a.x|a.y`) sets
-    every key it names."""
+    """{field: value} of the chosen point's controller keys; a `paths:` axis (runs.csv column
+    `a.x|a.y`) sets every key it names. An axis outside controller. with a single value (the
+    NMPC's simulation.control_period) is a condition of the tuning, not a tuned value."""
     return {key.rsplit(".", 1)[1]: number(v) for k, v in result["best"]["values"].items()
-            for key in k.split("|")}
+            for key in k.split("|") if key.startswith("controller.")}
 
 
 def write_report(out, results):
@@ -135,8 +136,12 @@ def apply(path, tuned):
                     raise SystemExit(f"{path}: no controller.{k} line to set")
             continue
         m = re.search(rf"(?m)^  {ctl}: (\{{.*\}})$", text)
-        if m is None:
-            raise SystemExit(f"{path}: no one-line controller.{ctl} block to set")
+        if m is None:  # no block yet: an empty one opens the controller section
+            head = re.search(r"(?m)^controller:\n", text)
+            if head is None:
+                raise SystemExit(f"{path}: no controller section to set controller.{ctl} in")
+            text = text[:head.end()] + f"  {ctl}: {{}}\n" + text[head.end():]
+            m = re.search(rf"(?m)^  {ctl}: (\{{.*\}})$", text)
         items = dict(re.findall(r"(\w+): ([^,}]+)", m.group(1)))
         items = {k: number(v.strip()) for k, v in items.items()}
         items.update(values)

@@ -13,6 +13,9 @@ vehicle:
     - {length: 0.229, hitch_offset: 0.1}
     - {length: 0.229, hitch_offset: 0.1}
 controller:
+  pure_pursuit: {lookahead_time: 1.0, min_lookahead: 0.05, k_along: 1.0}
+  lqr: {q_position: 40.0, q_orientation: 1.0, q_joint: 1.0, r_omega: 1.0, r_v: 1.0}
+  nmpc: {horizon: 40, q_position: 60.0, q_joint: 0.0, r_omega: 0.03, r_v: 0.03}
   task: path
   k_a: 1.0
   k_p: 2.0

@@ -168,11 +168,23 @@ def test_tuning_apply_replaces_the_block_and_keeps_other_keys(tmp_path):
                              "  lqr: {q_position: 40.0, r_v: 1}\n")
 
 
-def test_tuning_apply_refuses_a_file_without_the_block(tmp_path):
+def test_tuning_apply_opens_a_block_where_there_is_none_and_refuses_a_file_without_controller(
+        tmp_path):
     f = tmp_path / "s.yaml"
-    f.write_text("controller:\n  k_a: 2.0\n  k_p: 1.0\n")
-    with pytest.raises(SystemExit, match=r"no one-line controller.nmpc block"):
-        tune.apply(f, {"nmpc": {"q_position": 10}})
+    f.write_text("name: s\ncontroller:\n  k_a: 2.0\n  k_p: 1.0\n")
+    tune.apply(f, {"nmpc": {"q_position": 10}})
+    assert f.read_text() == "name: s\ncontroller:\n  nmpc: {q_position: 10}\n  k_a: 2.0\n  k_p: 1.0\n"
+    g = tmp_path / "g.yaml"
+    g.write_text("name: g\n")
+    with pytest.raises(SystemExit, match=r"no controller section to set controller.nmpc in"):
+        tune.apply(g, {"nmpc": {"q_position": 10}})
+
+
+def test_tuning_keeps_a_condition_of_the_grid_out_of_the_tuned_block():
+    res = {"best": {"values": {"simulation.control_period": "0.04",
+                               "controller.nmpc.q_position": "30.0",
+                               "controller.nmpc.r_omega|controller.nmpc.r_v": "0.03"}}}
+    assert tune.tuned_values(res) == {"q_position": 30.0, "r_omega": 0.03, "r_v": 0.03}
 
 
 @pytest.mark.parametrize("args, message", [

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -28,10 +29,62 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
+// The longest shortest-round-trip double, "-2.2250738585072014e-308"; to_chars gets this much room.
+constexpr std::size_t kMaxNumberChars = 24;
+// trajectory.csv goes out in pieces of at least this size from one reused buffer: the text is
+// never whole in memory, so its pages are neither faulted in nor copied twice (64 KiB stays in
+// the L2 cache; write(2) is called about 75 times for E4's 4.7 MB).
+constexpr std::size_t kCsvChunk = std::size_t{64} * 1024;
+
+char* put_name(char* p, const char* name) noexcept {
+  const std::size_t n = std::strlen(name);
+  std::memcpy(p, name, n);
+  return p + n;
+}
+
+// Formats `table` as trajectory.csv and hands the text to emit(const char* data, std::size_t
+// size) in order, in pieces of at least kCsvChunk bytes except the header and the last piece.
+template <typename Emit>
+void format_trajectory_csv(const TrajectoryTable& table, Emit&& emit) {
+  const std::size_t cols = table.columns.size();
+  const bool with_mode = !table.mode.empty();
+  std::string header;
+  for (const std::string& c : table.columns) {
+    header += c;
+    header += ',';
+  }
+  header += with_mode ? "status,mode\n" : "status\n";
+  emit(header.data(), header.size());
+
+  // Room for one more row after the chunk is full: every number and its comma, the longest
+  // status and mode names of the table and their separators.
+  std::size_t names = 0;
+  for (const ControlStatus s : table.status) names = std::max(names, std::strlen(to_string(s)));
+  std::size_t modes = 0;
+  for (const GuardMode m : table.mode) modes = std::max(modes, std::strlen(to_string(m)));
+  const std::size_t row_room = cols * (kMaxNumberChars + 1) + names + modes + 2;
+  std::vector<char> buf(kCsvChunk + row_room);
+  char* const begin = buf.data();
+  char* const full = begin + kCsvChunk;
+  char* p = begin;
+  const double* v = table.values.data();
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (std::size_t c = 0; c < cols; ++c, ++v) {
+      p = std::to_chars(p, p + kMaxNumberChars, *v).ptr;  // never short of room: see above
+      *p++ = ',';
+    }
+    p = put_name(p, to_string(table.status[r]));
+    if (with_mode) {
+      *p++ = ',';
+      p = put_name(p, to_string(table.mode[r]));
+    }
+    *p++ = '\n';
+    if (p >= full) {
+      emit(begin, std::size_t(p - begin));
+      p = begin;
+    }
+  }
+  if (p != begin) emit(begin, std::size_t(p - begin));
 }
 
 nlohmann::json number_or_null(double v) {
@@ -67,35 +120,17 @@ nlohmann::json plan_json(const PathScenario& path, const Vehicle<double>& model)
 }  // namespace
 
 std::string trajectory_csv(const TrajectoryTable& table) {
-  const std::size_t cols = table.columns.size();
   std::string text;
   // Shortest round-trip doubles rarely exceed 24 characters with their separator.
   constexpr std::size_t kTypicalFieldWidth = 24;
-  text.reserve((table.rows() + 1) * (cols + 1) * kTypicalFieldWidth);
-  for (const std::string& c : table.columns) {
-    text += c;
-    text += ',';
-  }
-  text += table.mode.empty() ? "status\n" : "status,mode\n";
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double* row = table.values.data() + r * cols;
-    for (std::size_t c = 0; c < cols; ++c) {
-      append_number(text, row[c]);
-      text += ',';
-    }
-    text += to_string(table.status[r]);
-    if (!table.mode.empty()) {
-      text += ',';
-      text += to_string(table.mode[r]);
-    }
-    text += '\n';
-  }
+  text.reserve((table.rows() + 1) * (table.columns.size() + 1) * kTypicalFieldWidth);
+  format_trajectory_csv(table, [&](const char* data, std::size_t n) { text.append(data, n); });
   return text;
 }
 
 void write_trajectory_csv(std::ostream& out, const TrajectoryTable& table) {
-  const std::string text = trajectory_csv(table);
-  out.write(text.data(), std::streamsize(text.size()));
+  format_trajectory_csv(
+      table, [&](const char* data, std::size_t n) { out.write(data, std::streamsize(n)); });
 }
 
 std::string joint_guard_json(const JointGuardParams<double>& guard) {
@@ -228,23 +263,34 @@ std::string error_text(int err) {
 // Distinguishes the temporary files of two writers in one process (two threads, one directory).
 std::atomic<unsigned long> g_temporary_serial{0};
 
-// Writes `text` to a new temporary file next to `target`, synced; returns its path. A write
-// error (EFBIG under a file-size limit, ENOSPC, EIO) removes the temporary file again.
-fs::path write_temporary(const fs::path& target, const std::string& text) {
+// Writes to a new temporary file next to `target`, synced, what produce(write) hands to its
+// argument write(const char* data, std::size_t size) in order; returns the file's path. A write
+// error (EFBIG under a file-size limit, ENOSPC, EIO) or an exception from `produce` removes the
+// temporary file again.
+template <typename Produce>
+fs::path write_temporary(const fs::path& target, Produce&& produce) {
   const fs::path tmp = target.parent_path() /
                        ("." + target.filename().string() + ".partial-" + std::to_string(getpid()) +
                         "-" + std::to_string(g_temporary_serial.fetch_add(1)));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) throw OutputError(shown(target) + ": cannot be created: " + error_text(errno));
   int err = 0;
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : EIO;
-      break;
+  const auto write = [&](const char* data, std::size_t size) {
+    for (std::size_t done = 0; err == 0 && done < size;) {
+      const ssize_t n = ::write(fd, data + done, size - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0)
+        err = n < 0 ? errno : EIO;
+      else
+        done += std::size_t(n);
     }
-    done += std::size_t(n);
+  };
+  try {
+    produce(write);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
   }
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
@@ -253,6 +299,10 @@ fs::path write_temporary(const fs::path& target, const std::string& text) {
     throw OutputError(shown(target) + ": cannot be written: " + error_text(err));
   }
   return tmp;
+}
+
+fs::path write_temporary(const fs::path& target, const std::string& text) {
+  return write_temporary(target, [&](const auto& write) { write(text.data(), text.size()); });
 }
 
 // Removes the temporary files still under their temporary names, on every way out.
@@ -341,10 +391,11 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   };
   if (!overwrite && holds_a_run()) throw earlier_run(dir);
 
-  // Every text is complete in memory before anything is created on disk, so a failure to
-  // build one leaves no directory behind.
-  const std::string texts[] = {trajectory_csv(result.trajectory), scenario_to_yaml(sc),
-                               summary_json(sc, result.summary)};
+  // The texts that can fail to build (scenario.yaml, summary.json) are complete in memory
+  // before anything is created on disk, so such a failure leaves no directory behind.
+  // trajectory.csv is formatted straight into its temporary file in chunks: formatting numbers
+  // cannot fail, and the 4.7 MB of E4 never have to be whole in memory.
+  const std::string yaml = scenario_to_yaml(sc), json = summary_json(sc, result.summary);
   std::error_code ec;
   const bool created = fs::create_directories(d, ec);
   if (ec) throw OutputError(shown(d) + ": cannot be created: " + ec.message());
@@ -352,8 +403,10 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
     // All three files are complete on disk under temporary names before any final name is
     // touched: a write error leaves the earlier run as it was.
     Temporaries tmp;
-    for (std::size_t i = 0; i < std::size(targets); ++i)
-      tmp.paths.push_back(write_temporary(targets[i], texts[i]));
+    tmp.paths.push_back(write_temporary(
+        targets[0], [&](const auto& write) { format_trajectory_csv(result.trajectory, write); }));
+    tmp.paths.push_back(write_temporary(targets[1], yaml));
+    tmp.paths.push_back(write_temporary(targets[2], json));
 
     const DirectoryLock lock(d);
     for (const fs::path& t : targets) {

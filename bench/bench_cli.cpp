@@ -1,13 +1,15 @@
 // What `ntrailer simulate e4 -o DIR` spends its time on, phase by phase, in the library calls the
 // command makes: loading the built-in scenario, running it (closed loop + log + summary), and
-// writing trajectory.csv and summary.json; and the whole process, `ntrailer simulate e4 -o DIR
-// -f -q` started as a child, its CPU time (user + system, from wait4) as the figure.
+// writing the run directory; the whole process, `ntrailer simulate e4 -o DIR -f -q` started as a
+// child, and the start-up alone (`ntrailer --version`), their CPU time (user + system, from
+// wait4) as the figure. DIR is under $TMPDIR (else /tmp).
 #include "bench_common.hpp"
 
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/scenario.hpp>
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -15,6 +17,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 extern char** environ;
 
@@ -54,14 +57,20 @@ void cli_write(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
-// CPU seconds (user + system) of one `ntrailer simulate e4 -o dir -f -q`; < 0 if it failed.
-double process_cpu(const std::string& dir) {
-  std::string argv_s[] = {NTRAILER_CLI_PATH, "simulate", "e4", "-o", dir, "-f", "-q"};
-  char* argv[8];
-  for (int i = 0; i < 7; ++i) argv[i] = argv_s[i].data();
-  argv[7] = nullptr;
+// CPU seconds (user + system) of one `ntrailer ARGS...` started as a child with its output
+// discarded; < 0 if it failed.
+double process_cpu(std::vector<std::string> args) {
+  args.insert(args.begin(), NTRAILER_CLI_PATH);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv, environ) != 0) return -1;
+  const int spawned = posix_spawn(&pid, argv[0], &quiet, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&quiet);
+  if (spawned != 0) return -1;
   int status = 0;
   rusage use{};
   if (wait4(pid, &status, 0, &use) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
@@ -74,7 +83,7 @@ void cli_process(benchmark::State& state) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("ntrailer-bench-p" + std::to_string(getpid()));
   for (auto _ : state) {
-    const double cpu = process_cpu(dir.string());
+    const double cpu = process_cpu({"simulate", "e4", "-o", dir.string(), "-f", "-q"});
     if (cpu < 0) {
       state.SkipWithError("ntrailer simulate e4 failed");
       break;
@@ -84,9 +93,25 @@ void cli_process(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
+// What any `ntrailer` process pays before and after its command: exec, the dynamic loader,
+// static initialisers, the command-line parser, exit. `ntrailer --version` does nothing else.
+void cli_startup(benchmark::State& state) {
+  for (auto _ : state) {
+    const double cpu = process_cpu({"--version"});
+    if (cpu < 0) {
+      state.SkipWithError("ntrailer --version failed");
+      break;
+    }
+    state.SetIterationTime(cpu);
+  }
+}
+
 [[maybe_unused]] const bool registered = [] {
   // Manual time: the child's CPU time, reported as this benchmark's real time.
   benchmark::RegisterBenchmark("cli_e4/process", cli_process)
+      ->Unit(benchmark::kMillisecond)
+      ->UseManualTime();
+  benchmark::RegisterBenchmark("cli/startup", cli_startup)
       ->Unit(benchmark::kMillisecond)
       ->UseManualTime();
   benchmark::RegisterBenchmark("cli_e4/load", cli_load)->Unit(benchmark::kMillisecond);

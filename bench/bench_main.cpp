@@ -148,6 +148,19 @@ class Summary {
       line("simulate e4: whole process / run_scenario, CPU",
            real("cli_e4/process") / cpu("cli_e4/run"), "<=", 1.5,
            ns(real("cli_e4/process"), cpu("cli_e4/run"), "ms", 1e-6));
+    if (has("cli_e4/process") && has("cli/startup") && has("cli_e4/load") && has("cli_e4/run") &&
+        has("cli_e4/write")) {
+      // Where the process's CPU goes: its phases measured apart (start-up as a process of its
+      // own, the library calls in this one); what is left is what they do not see (first-touch
+      // page faults of the trajectory's memory, exit).
+      const double all = real("cli_e4/process"), start = real("cli/startup"),
+                   load = cpu("cli_e4/load"), run = cpu("cli_e4/run"), write = cpu("cli_e4/write");
+      std::printf(
+          "%-52s %6s    (not a target) start-up %.1f, load %.1f, run %.1f, write_run %.1f, "
+          "rest %.1f ms\n",
+          "simulate e4: where the process's CPU goes", "", start * 1e-6, load * 1e-6, run * 1e-6,
+          write * 1e-6, (all - start - load - run - write) * 1e-6);
+    }
     const std::string s1 = "sweep/e2a_x16/threads/1", s2 = "sweep/e2a_x16/threads/2",
                       loops = "sweep/e2a_x16/closed_loops";
     if (has(s1) && has(loops)) {
@@ -179,7 +192,8 @@ class Summary {
 constexpr char kTargetsFilter[] =
     "--benchmark_filter=^(step/(double|float)/(fixed|dynamic)/N:(1|3|5|50|100)|"
     "floor/(double|float)/N:3|guard/step/double/fixed/N:3|closed_loop_e4/double/.*|"
-    "closed_loop_floor/double/period|cli_e4/(run|process/manual_time)|sweep/e2a_x16/.*)$";
+    "closed_loop_floor/double/period|cli_e4/(load|run|process/manual_time|write/real_time)|"
+    "cli/startup/manual_time|sweep/e2a_x16/.*)$";
 
 int main(int argc, char** argv) {
   // Defaults first, so that the caller's own flags (parsed later) win.

@@ -138,9 +138,14 @@ class CascadedVfoController {
       return out;
     }
     out.phi = vfo.phi;
-    if (!vfo.phi.allFinite()) return numerical_failure(out);
+    if (!vfo.phi.allFinite()) {
+      numerical_failure(out);
+      return out;
+    }
     out.nominal = propagate_chain(beta, vfo.phi);  // Eq. 20-21
-    if (!out.nominal.allFinite()) {
+    // Finite as scale_command tests it (x * 0 is 0 only for a finite x), so that the compiler
+    // finds that test already done.
+    if (!(out.nominal[0] * 0 + out.nominal[1] * 0 == 0)) {
       // The product of the J_i^-1 left the range of Scalar: carry the direction instead.
       const NormalizedVelocity<Scalar> nv =
           propagate_from_last_trailer_normalized(model_, beta, vfo.phi);
@@ -149,7 +154,10 @@ class CascadedVfoController {
     }
     const ScaledCommand<Scalar> scaled =
         scale_command(model_.tractor(), out.nominal, out.nominal_exponent);  // Eq. 38-40
-    if (!scaled.bounded) return numerical_failure(out);
+    if (!scaled.bounded) {
+      numerical_failure(out);
+      return out;
+    }
     out.command = scaled.command;
     out.wheels = scaled.wheels;
     out.scale = scaled.scale;
@@ -165,12 +173,11 @@ class CascadedVfoController {
   const VfoMemory<Scalar>& memory() const noexcept { return memory_; }
 
  private:
-  static ControlOutput<Scalar>& numerical_failure(ControlOutput<Scalar>& out) noexcept {
+  static void numerical_failure(ControlOutput<Scalar>& out) noexcept {
     out.status = ControlStatus::numerical_failure;
     out.nominal.setZero();
     out.nominal_exponent = 0;
     out.phi.setZero();
-    return out;
   }
 
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,

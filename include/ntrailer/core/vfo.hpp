@@ -42,7 +42,7 @@ struct VfoMemory {
 namespace detail {
 // g(theta_Nr) = [cos theta_Nr, sin theta_Nr], recomputed only when theta_Nr changes.
 template <typename Scalar>
-inline Vec2<Scalar> reference_direction(Scalar theta_r, VfoMemory<Scalar>& memory) noexcept {
+inline const Vec2<Scalar>& reference_direction(Scalar theta_r, VfoMemory<Scalar>& memory) noexcept {
   using std::cos;
   using std::sin;
   if (!memory.has_reference_direction || !(memory.reference_theta == theta_r)) {
@@ -116,7 +116,7 @@ inline VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const Reference
   Scalar e_norm = 0, g_rx = 0, g_ry = 0, vx, vy;
   if (set_point) {
     e_norm = sqrt(e_x * e_x + e_y * e_y);
-    const Vec2<Scalar> g_r = detail::reference_direction(ref.posture.theta, memory);
+    const Vec2<Scalar>& g_r = detail::reference_direction(ref.posture.theta, memory);
     g_rx = g_r.x();
     g_ry = g_r.y();
     const Scalar gain = -p.eta * p.sigma * e_norm;  // (32)

@@ -10,8 +10,8 @@
 // core's validating constructors (Vehicle, CascadedVfoController) throw InvalidParameter and the
 // core is header-only (ntrailer::core links nothing): the thrown type must be complete here, and
 // the core includes nothing from the layers above it. Built with -fno-exceptions (the firmware),
-// this header defines only detail::raise, which aborts; there the non-throwing create()
-// functions are the way to build a vehicle or a controller.
+// this header defines only detail::raise and detail::raise_invalid_input, which abort; there the
+// non-throwing create() functions are the way to build a vehicle or a controller.
 #pragma once
 
 #include <ntrailer/core/check.hpp>
@@ -171,6 +171,11 @@ namespace detail {
 [[noreturn]] inline void raise(const CheckResult& check) {
   throw InvalidParameter(check);
 }
+/// Reports bad input that a layer above the core finds in a constructor (a reference's knots,
+/// a trajectory's segments): throws Error(invalid_input, message).
+[[noreturn]] inline void raise_invalid_input(const std::string& message) {
+  throw Error(ErrorKind::invalid_input, message);
+}
 }  // namespace detail
 
 #else  // no exceptions (-fno-exceptions firmware)
@@ -179,6 +184,12 @@ namespace detail {
 /// Reports a failed check from a validating constructor. Without exceptions there is nothing to
 /// report it with: this aborts. Use the non-throwing create() functions instead.
 [[noreturn]] inline void raise(const CheckResult&) noexcept {
+  std::abort();
+}
+/// The same for raise_invalid_input (the message, a string the caller built, is not read), so
+/// that the layers above the core compile without exceptions too (the guarded firmware image).
+template <typename Message>
+[[noreturn]] inline void raise_invalid_input(const Message&) noexcept {
   std::abort();
 }
 }  // namespace detail

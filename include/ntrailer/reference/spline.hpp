@@ -87,7 +87,7 @@ class CubicSpline {
   static CubicSpline smooth(std::vector<Scalar> x, std::vector<Scalar> y, Scalar lambda) {
     check_knots(x, y);
     if (!(lambda >= 0) || !std::isfinite(double(lambda)))
-      throw Error(ErrorKind::invalid_input, "smoothing must be a finite number >= 0");
+      detail::raise_invalid_input("smoothing must be a finite number >= 0");
     const std::size_t n = x.size();
     if (lambda == 0 || n < 3) return interpolate(std::move(x), std::move(y));
     // Green & Silverman, Sec. 2.3.3: (R + lambda Q^T Q) gamma = Q^T y, g = y - lambda Q gamma,
@@ -186,17 +186,16 @@ class CubicSpline {
   friend class CubicSpline;
 
   static void check_knots(const std::vector<Scalar>& x, const std::vector<Scalar>& y) {
-    if (x.size() != y.size())
-      throw Error(ErrorKind::invalid_input, "as many values as knots are needed");
+    if (x.size() != y.size()) detail::raise_invalid_input("as many values as knots are needed");
     if (x.size() < 2)
-      throw Error(ErrorKind::invalid_input,
-                  "at least 2 knots are needed (got " + std::to_string(x.size()) + ")");
+      detail::raise_invalid_input("at least 2 knots are needed (got " + std::to_string(x.size()) +
+                                  ")");
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(double(x[i])) || !std::isfinite(double(y[i])))
-        throw Error(ErrorKind::invalid_input, "knot " + std::to_string(i) + " is not finite");
+        detail::raise_invalid_input("knot " + std::to_string(i) + " is not finite");
       if (i > 0 && !(x[i] > x[i - 1]))
-        throw Error(ErrorKind::invalid_input,
-                    "knots must increase strictly (knot " + std::to_string(i) + " does not)");
+        detail::raise_invalid_input("knots must increase strictly (knot " + std::to_string(i) +
+                                    " does not)");
     }
   }
 

@@ -42,14 +42,13 @@ struct UnicycleInputSegment {
 template <typename Scalar>
 std::vector<UnicycleInputSample<Scalar>> blend_input_segments(
     const std::vector<UnicycleInputSegment<Scalar>>& segments, Scalar blend) {
-  if (segments.empty()) throw Error(ErrorKind::invalid_input, "at least 1 segment is needed");
-  if (!(blend > 0)) throw Error(ErrorKind::invalid_input, "blend must be > 0");
+  if (segments.empty()) detail::raise_invalid_input("at least 1 segment is needed");
+  if (!(blend > 0)) detail::raise_invalid_input("blend must be > 0");
   std::vector<Scalar> ends;
   Scalar total = 0;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     if (!(segments[i].duration > blend))
-      throw Error(ErrorKind::invalid_input,
-                  "segment " + std::to_string(i) + " must last longer than blend");
+      detail::raise_invalid_input("segment " + std::to_string(i) + " must last longer than blend");
     total += segments[i].duration;
     ends.push_back(total);
   }

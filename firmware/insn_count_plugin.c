@@ -6,11 +6,14 @@
  *   gcc -shared -fPIC -O2 -o libinsn_count.so insn_count_plugin.c
  *   qemu-system-arm ... -plugin ./libinsn_count.so,out=counts.txt,end=0xADDR,step=0xADDR,...
  *
- * Every argument NAME=0xADDR other than `end`, `end_idle` and `out` names a region that starts at
- * ADDR (a Thumb bit in ADDR is ignored). A bracket closed by the optional `end_idle` marker is
- * filed as NAME_idle (e.g. a control step that found the goal reached and did no work). At exit it
- * writes one line per region:
- *   NAME count=<brackets> mean=<instructions> min=<..> max=<..>
+ * Every argument NAME=0xADDR other than `out`, `profile`, `end`, `end_*` and `as_*` names a region
+ * that starts at ADDR (a Thumb bit in ADDR is ignored). A bracket closed by a marker
+ * `end_KIND=0xADDR` instead of `end` is filed as NAME_KIND (e.g. end_idle: a control step that
+ * found the goal reached and did no work). A marker `as_KIND=0xADDR` run after a bracket's end and
+ * before the next bracket begins files that bracket as NAME_KIND instead (for a class known only
+ * once the bracketed work is done: computing it inside would count it). At exit it writes one
+ * line per region and kind:
+ *   NAME[_KIND] count=<brackets> mean=<instructions> min=<..> max=<..>
  * each bracket's count including the markers' own few instructions (measure an empty bracket
  * and subtract it).
  *
@@ -47,8 +50,8 @@ void qemu_plugin_outs(const char* string);
 __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 
 #define MAX_REGIONS 8
-#define END_REGION (-1)
-#define END_IDLE (-2)
+#define MAX_KINDS 6 /* kind 0: closed by `end`; the others named by end_KIND or as_KIND */
+#define NO_REGION (-1)
 
 struct stats {
   uint64_t brackets, total, min, max;
@@ -57,16 +60,31 @@ struct stats {
 struct region {
   char name[32];
   uint64_t addr;
-  struct stats closed[2]; /* by `end`, by `end_idle` */
+  struct stats kinds[MAX_KINDS];
+};
+
+/* A marker other than a region's begin: it ends a bracket (end, end_KIND) or re-files the last
+ * one (as_KIND). */
+struct marker {
+  uint64_t addr;
+  int kind;
+  int refiles;
 };
 
 static struct region regions[MAX_REGIONS];
 static int region_count;
-static uint64_t end_addr, end_idle_addr;
+static char kind_names[MAX_KINDS][32];
+static int kind_count = 1; /* kind 0 has no name */
+static struct marker markers[2 * MAX_KINDS];
+static int marker_count;
 static char out_path[512];
 static uint64_t executed; /* guest instructions so far (one vCPU) */
-static int current = END_REGION;
+static int current = NO_REGION;
 static uint64_t started;
+/* The last closed bracket, filed when the next one begins (or at exit), so that an as_KIND
+ * marker in between can still change its kind. */
+static int last_region = NO_REGION, last_kind;
+static uint64_t last_count;
 
 #define PROFILE_SLOTS (1u << 18) /* Thumb instructions in the first 512 KiB of code */
 static char profile_path[512];
@@ -77,23 +95,46 @@ static void on_profiled_insn(unsigned int vcpu, void* userdata) {
   if (current == 0) ++profile[(uintptr_t)userdata];
 }
 
+static void file_last_bracket(void) {
+  if (last_region == NO_REGION) return;
+  struct stats* r = &regions[last_region].kinds[last_kind];
+  if (r->brackets == 0 || last_count < r->min) r->min = last_count;
+  if (last_count > r->max) r->max = last_count;
+  r->total += last_count;
+  ++r->brackets;
+  last_region = NO_REGION;
+}
+
+static void on_begin(unsigned int vcpu, void* userdata) {
+  (void)vcpu;
+  file_last_bracket();
+  current = (int)(intptr_t)userdata;
+  started = executed;
+}
+
 static void on_marker(unsigned int vcpu, void* userdata) {
   (void)vcpu;
-  const intptr_t k = (intptr_t)userdata;
-  if (k == END_REGION || k == END_IDLE) {
-    if (current != END_REGION) {
-      struct stats* r = &regions[current].closed[k == END_IDLE];
-      const uint64_t n = executed - started;
-      if (r->brackets == 0 || n < r->min) r->min = n;
-      if (n > r->max) r->max = n;
-      r->total += n;
-      ++r->brackets;
-    }
-    current = END_REGION;
-  } else {
-    current = (int)k;
-    started = executed;
+  const struct marker* m = &markers[(intptr_t)userdata];
+  if (m->refiles) {
+    if (last_region != NO_REGION) last_kind = m->kind;
+    return;
   }
+  if (current != NO_REGION) {
+    file_last_bracket();
+    last_region = current;
+    last_kind = m->kind;
+    last_count = executed - started;
+  }
+  current = NO_REGION;
+}
+
+static int kind_index(const char* name, size_t len) {
+  for (int k = 1; k < kind_count; ++k)
+    if (strlen(kind_names[k]) == len && strncmp(kind_names[k], name, len) == 0) return k;
+  if (kind_count == MAX_KINDS || len >= sizeof kind_names[0]) return -1;
+  memcpy(kind_names[kind_count], name, len);
+  kind_names[kind_count][len] = '\0';
+  return kind_count++;
 }
 
 static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
@@ -106,15 +147,13 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
     if (profile && pc / 2 < PROFILE_SLOTS)
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_profiled_insn, QEMU_PLUGIN_CB_NO_REGS,
                                              (void*)(uintptr_t)(pc / 2));
-    if (pc == end_addr)
-      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_marker, QEMU_PLUGIN_CB_NO_REGS,
-                                             (void*)(intptr_t)END_REGION);
-    if (end_idle_addr != 0 && pc == end_idle_addr)
-      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_marker, QEMU_PLUGIN_CB_NO_REGS,
-                                             (void*)(intptr_t)END_IDLE);
+    for (int k = 0; k < marker_count; ++k)
+      if (pc == markers[k].addr)
+        qemu_plugin_register_vcpu_insn_exec_cb(insn, on_marker, QEMU_PLUGIN_CB_NO_REGS,
+                                               (void*)(intptr_t)k);
     for (int k = 0; k < region_count; ++k)
       if (pc == regions[k].addr)
-        qemu_plugin_register_vcpu_insn_exec_cb(insn, on_marker, QEMU_PLUGIN_CB_NO_REGS,
+        qemu_plugin_register_vcpu_insn_exec_cb(insn, on_begin, QEMU_PLUGIN_CB_NO_REGS,
                                                (void*)(intptr_t)k);
   }
 }
@@ -122,6 +161,7 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
 static void on_exit_report(qemu_plugin_id_t id, void* userdata) {
   (void)id;
   (void)userdata;
+  file_last_bracket();
   char line[256];
   FILE* out = out_path[0] ? fopen(out_path, "w") : NULL;
   snprintf(line, sizeof line, "total instructions=%" PRIu64 "\n", executed);
@@ -130,12 +170,12 @@ static void on_exit_report(qemu_plugin_id_t id, void* userdata) {
   else
     qemu_plugin_outs(line);
   for (int k = 0; k < region_count; ++k)
-    for (int idle = 0; idle < 2; ++idle) {
-      const struct stats* r = &regions[k].closed[idle];
-      if (idle && r->brackets == 0) continue;
+    for (int kind = 0; kind < kind_count; ++kind) {
+      const struct stats* r = &regions[k].kinds[kind];
+      if (kind && r->brackets == 0) continue;
       snprintf(line, sizeof line,
-               "%.31s%s count=%" PRIu64 " mean=%.1f min=%" PRIu64 " max=%" PRIu64 "\n",
-               regions[k].name, idle ? "_idle" : "", r->brackets,
+               "%.31s%s%.31s count=%" PRIu64 " mean=%.1f min=%" PRIu64 " max=%" PRIu64 "\n",
+               regions[k].name, kind ? "_" : "", kind_names[kind], r->brackets,
                r->brackets ? (double)r->total / (double)r->brackets : 0.0, r->min, r->max);
       if (out)
         fputs(line, out);
@@ -155,6 +195,7 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
                                                                const qemu_info_t* info, int argc,
                                                                char** argv) {
   (void)info;
+  int has_end = 0;
   for (int i = 0; i < argc; ++i) {
     const char* eq = strchr(argv[i], '=');
     if (!eq) return -1;
@@ -171,12 +212,16 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
       continue;
     }
     const uint64_t addr = strtoull(value, NULL, 0) & ~(uint64_t)1; /* Thumb bit */
-    if (key_len == 3 && strncmp(argv[i], "end", 3) == 0) {
-      end_addr = addr;
-      continue;
-    }
-    if (key_len == 8 && strncmp(argv[i], "end_idle", 8) == 0) {
-      end_idle_addr = addr;
+    const int is_end = key_len >= 3 && strncmp(argv[i], "end", 3) == 0 &&
+                       (key_len == 3 || argv[i][3] == '_');
+    const int is_as = key_len > 3 && strncmp(argv[i], "as_", 3) == 0;
+    if (is_end || is_as) {
+      if (marker_count == 2 * MAX_KINDS) return -1;
+      const size_t skip = is_end ? 4 : 3;
+      const int kind = key_len == 3 ? 0 : kind_index(argv[i] + skip, key_len - skip);
+      if (kind < 0) return -1;
+      markers[marker_count++] = (struct marker){addr, kind, is_as};
+      has_end |= is_end && kind == 0;
       continue;
     }
     if (region_count == MAX_REGIONS || key_len >= sizeof regions[0].name) return -1;
@@ -185,7 +230,7 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
     r->name[key_len] = '\0';
     r->addr = addr;
   }
-  if (end_addr == 0 || region_count == 0) return -1;
+  if (!has_end || region_count == 0) return -1;
   qemu_plugin_register_vcpu_tb_trans_cb(id, on_translate);
   qemu_plugin_register_atexit_cb(id, on_exit_report, NULL);
   return 0;

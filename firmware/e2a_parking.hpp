@@ -61,18 +61,23 @@ Scalar trig_floor(const Scalar* angles, int count, Scalar y, Scalar x) noexcept 
   return acc;
 }
 
-/// Hooks that do nothing (the host). The firmware's hooks bracket each piece of work with marker
-/// calls and compiler barriers, and take the piece's results (`keep`) before its end marker, so
-/// that no computation moves out of (or into) the bracket it is counted in.
+/// Hooks that do nothing (the host). The firmware's hooks (support.hpp) bracket each piece of work
+/// with marker calls and compiler barriers, and take the piece's results (`keep`) before its end
+/// marker, so that no computation moves out of (or into) the bracket it is counted in; the as_*
+/// hooks, called after a bracket, file it under a class found once its work was done.
 struct NoHooks {
   void step_begin() noexcept {}
   void floor_begin() noexcept {}
   void plant_begin() noexcept {}
+  void plain_begin() noexcept {}
   template <typename Scalar>
   void keep(Scalar) noexcept {}
   void opaque(const void*) noexcept {}
   void end() noexcept {}
   void end_idle() noexcept {}
+  void as_limited() noexcept {}
+  void as_pull_up() noexcept {}
+  void as_idle() noexcept {}
 };
 
 /// Runs E2A in closed loop; `hooks` brackets each control step, its trig floor and each period's

@@ -129,10 +129,13 @@ if(TARGET ntrailer_cli)
 endif()
 
 # The microcontroller build, checked from the host: the host float reference of the firmware's
-# loop, then a script that cross-builds the firmware, runs it in qemu-system-arm (with the
-# instruction-counting plugin) and compares the two final states.
+# two loops (E2A, and E2A with joint limits inside the joint guard), then a script that
+# cross-builds both firmware images, runs each in qemu-system-arm (with the instruction-counting
+# plugin) and compares each with its host reference.
 add_executable(e2a_host_reference firmware/e2a_host_reference.cpp)
 target_link_libraries(e2a_host_reference PRIVATE ntrailer::ntrailer ntrailer_warnings)
+target_compile_definitions(e2a_host_reference
+                           PRIVATE NTRAILER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 find_program(NTRAILER_ARM_GXX arm-none-eabi-g++)
 find_program(NTRAILER_QEMU_ARM qemu-system-arm)
 if(NTRAILER_ARM_GXX AND NTRAILER_QEMU_ARM)

@@ -18,7 +18,9 @@
  * and subtract it).
  *
  * profile=PATH additionally writes, for the first region named, how often each instruction
- * address ran inside its brackets ("0xADDR count" per line; map them to functions with nm). */
+ * address ran inside its brackets of the plain kind (closed by `end` and not re-filed: for the
+ * step, those that computed a command), "0xADDR count" per line; map them to functions with nm,
+ * or to source lines with objdump -d -l of a -g build. */
 #include <inttypes.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -89,14 +91,30 @@ static uint64_t last_count;
 #define PROFILE_SLOTS (1u << 18) /* Thumb instructions in the first 512 KiB of code */
 static char profile_path[512];
 static uint64_t* profile;
+/* The open (or last closed) bracket's own counts, added to `profile` once it is filed under the
+ * plain kind: the addresses it touched and how often. */
+static uint64_t* pending;
+static uint32_t* touched;
+static uint32_t touched_count;
 
 static void on_profiled_insn(unsigned int vcpu, void* userdata) {
   (void)vcpu;
-  if (current == 0) ++profile[(uintptr_t)userdata];
+  if (current != 0) return;
+  const uintptr_t slot = (uintptr_t)userdata;
+  if (pending[slot]++ == 0) touched[touched_count++] = (uint32_t)slot;
+}
+
+static void file_pending_profile(int keep) {
+  for (uint32_t i = 0; i < touched_count; ++i) {
+    if (keep) profile[touched[i]] += pending[touched[i]];
+    pending[touched[i]] = 0;
+  }
+  touched_count = 0;
 }
 
 static void file_last_bracket(void) {
   if (last_region == NO_REGION) return;
+  if (profile && last_region == 0) file_pending_profile(last_kind == 0);
   struct stats* r = &regions[last_region].kinds[last_kind];
   if (r->brackets == 0 || last_count < r->min) r->min = last_count;
   if (last_count > r->max) r->max = last_count;
@@ -208,7 +226,9 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
     if (key_len == 7 && strncmp(argv[i], "profile", 7) == 0) {
       snprintf(profile_path, sizeof profile_path, "%s", value);
       profile = calloc(PROFILE_SLOTS, sizeof *profile);
-      if (!profile) return -1;
+      pending = calloc(PROFILE_SLOTS, sizeof *pending);
+      touched = calloc(PROFILE_SLOTS, sizeof *touched);
+      if (!profile || !pending || !touched) return -1;
       continue;
     }
     const uint64_t addr = strtoull(value, NULL, 0) & ~(uint64_t)1; /* Thumb bit */

@@ -27,7 +27,13 @@ foreach(image ntrailer_firmware ntrailer_firmware_joint_limits)
   endif()
   set_target_properties(${image} PROPERTIES SUFFIX ".elf")
   target_link_libraries(${image} PRIVATE ntrailer_core_mcu ntrailer_firmware_support)
-  target_compile_options(${image} PRIVATE -Wall -Wextra -Wpedantic)
+  # GCC's -O3 inlining limits leave scale_command's general path (Eq. 38-40 for the rare
+  # overflowing or saturated-beyond-range commands) out of line, and a ScaledCommand returned in
+  # memory makes the inlined common path write its result to the stack as well. Higher limits
+  # inline it: 22 fewer instructions per step (757 -> 735) for 4.2 KiB of flash, the same code
+  # otherwise (the final state is bit for bit the same). docs/performance.md#cortex-m4f.
+  target_compile_options(${image} PRIVATE -Wall -Wextra -Wpedantic
+                         --param=max-inline-insns-single=1000 --param=max-inline-insns-auto=200)
   target_link_options(${image} PRIVATE
     -nostartfiles --specs=nano.specs --specs=rdimon.specs
     -Wl,--wrap=_sbrk,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r

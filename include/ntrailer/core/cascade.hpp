@@ -119,13 +119,24 @@ class CascadedVfoController {
   /// (see nominal_exponent) when the wheels are limited.
   ControlOutput<Scalar> step(const ReferenceSample<Scalar>& reference, const Posture<Scalar>& q_N,
                              const Eigen::Ref<const Joints>& beta) noexcept {
+    using std::cos;
+    using std::sin;
+    // One ControlOutput, returned by name from every exit (no copy of it on return).
     ControlOutput<Scalar> out;
-    if (beta.size() != model_.trailer_count() || !finite_inputs(reference, q_N, beta)) {
+    const int n = model_.trailer_count();
+    if (beta.size() != n || !finite_inputs(reference, q_N, beta)) {
       out.status = ControlStatus::invalid_input;
       out.theta_a = memory_.theta_a;
       return out;
     }
-    const VfoOutput<Scalar> vfo = vfo_control(params_.vfo, reference, q_N, memory_);
+    // g_2(q_N) for Eq. 23-28, before the kernel's values are alive (a call clobbers every vector
+    // register).
+    const Scalar c_N = cos(q_N.theta), s_N = sin(q_N.theta);
+    // Eq. 16.
+    const Scalar e_x = reference.posture.x - q_N.x, e_y = reference.posture.y - q_N.y;
+    const Scalar e_theta = wrap_to_pi(reference.posture.theta - q_N.theta);
+    const VfoOutput<Scalar> vfo =
+        detail::vfo_kernel(params_.vfo, reference, q_N, e_theta, e_x, e_y, c_N, s_N, memory_);
     out.error = vfo.error;
     out.weighted_error_norm = weighted_error_norm(vfo.error, params_.w);
     out.theta_a = vfo.theta_a;
@@ -137,19 +148,28 @@ class CascadedVfoController {
       out.status = ControlStatus::goal_reached;
       return out;
     }
+    if (!vfo.phi.allFinite()) {
+      numerical_failure(out);
+      return out;
+    }
     out.phi = vfo.phi;
-    if (!vfo.phi.allFinite()) return numerical_failure(out);
     out.nominal = propagate_chain(beta, vfo.phi);  // Eq. 20-21
-    if (!out.nominal.allFinite()) {
+    const bool finite = out.nominal.allFinite();
+    if (!finite) {
       // The product of the J_i^-1 left the range of Scalar: carry the direction instead.
       const NormalizedVelocity<Scalar> nv =
           propagate_from_last_trailer_normalized(model_, beta, vfo.phi);
       out.nominal = nv.direction;
       out.nominal_exponent = nv.exponent;
     }
+    // Eq. 38-40; u_0c is known finite here unless it came normalised.
     const ScaledCommand<Scalar> scaled =
-        scale_command(model_.tractor(), out.nominal, out.nominal_exponent);  // Eq. 38-40
-    if (!scaled.bounded) return numerical_failure(out);
+        finite ? detail::scale_finite_command(model_.tractor(), out.nominal)
+               : scale_command(model_.tractor(), out.nominal, out.nominal_exponent);
+    if (!scaled.bounded) {
+      numerical_failure(out);
+      return out;
+    }
     out.command = scaled.command;
     out.wheels = scaled.wheels;
     out.scale = scaled.scale;
@@ -165,12 +185,11 @@ class CascadedVfoController {
   const VfoMemory<Scalar>& memory() const noexcept { return memory_; }
 
  private:
-  static ControlOutput<Scalar>& numerical_failure(ControlOutput<Scalar>& out) noexcept {
+  static void numerical_failure(ControlOutput<Scalar>& out) noexcept {
     out.status = ControlStatus::numerical_failure;
     out.nominal.setZero();
     out.nominal_exponent = 0;
     out.phi.setZero();
-    return out;
   }
 
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,

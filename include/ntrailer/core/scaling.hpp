@@ -124,23 +124,15 @@ ScaledCommand<Scalar> scale_command_general(const TractorParams<Scalar>& t,
 
 }  // namespace detail
 
-/// Eq. 38-40 for u_0c = u * 2^exponent (the form in which an inner loop that overflowed the
-/// floating-point range delivers it, see propagate_from_last_trailer_normalized; exponent 0 for a
-/// plain vector): s = max{1, |omega_R|/omega_w,max, |omega_L|/omega_w,max}, u_0s = u_0c / s,
-/// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept.
-/// Numerical contract: for any finite u, `wheels` = T^-1 `command` as evaluated by
-/// wheel_speeds() satisfies |omega_R|, |omega_L| <= omega_w,max exactly (a rounding excess of a
-/// few ulps is removed by shrinking the command by 2 ulps at a time), and no intermediate
-/// overflows (the wheel speeds of a huge u_0c are computed on its power-of-two normalised
-/// direction). Without a wheel limit (max_wheel_speed = +inf) the command is u_0c unchanged;
-/// `bounded` is false when that, or anything else, is not finite. noexcept, no allocation.
+namespace detail {
+// scale_command() for a u_0c known to be finite, exponent 0: the common cases without their
+// finiteness check (the controller has just made it), the rest by scale_command_general.
 template <typename Scalar>
-inline ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
-                                           const Velocity<Scalar>& u, int exponent) noexcept {
+inline ScaledCommand<Scalar> scale_finite_command(const TractorParams<Scalar>& t,
+                                                  const Velocity<Scalar>& u) noexcept {
   using std::abs;
   const Scalar limit = t.max_wheel_speed;
-  // x * 0 is 0 for a finite x and NaN otherwise (IEEE-754, no -ffinite-math-only).
-  if (exponent == 0 && t.has_wheel_limit() && u[0] * 0 + u[1] * 0 == 0) {
+  if (t.has_wheel_limit()) {
     const WheelSpeeds<Scalar> w = wheel_speeds(t, u);
     const Scalar a_r = abs(w.right), a_l = abs(w.left);
     // The common case, a command already within the limit: s = 1 and u_0s = u_0c exactly, the
@@ -163,11 +155,11 @@ inline ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
       WheelSpeeds<Scalar> ws = wheel_speeds(t, cmd);
       // A rounding excess of a few ulps: shrink by 2 ulps at a time, as the general path does.
       const Scalar shrink = Scalar(1) - Scalar(2) * Constants<Scalar>::epsilon();
-      for (int i = 0; i < detail::kMaxShrinkSteps && !detail::within_wheel_limit(ws, limit); ++i) {
+      for (int i = 0; i < kMaxShrinkSteps && !within_wheel_limit(ws, limit); ++i) {
         cmd *= shrink;
         ws = wheel_speeds(t, cmd);
       }
-      if (detail::within_wheel_limit(ws, limit)) {
+      if (within_wheel_limit(ws, limit)) {
         ScaledCommand<Scalar> out;
         out.command = cmd;
         out.wheels = ws;
@@ -177,6 +169,25 @@ inline ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
       }
     }
   }
+  return scale_command_general(t, u, 0);
+}
+}  // namespace detail
+
+/// Eq. 38-40 for u_0c = u * 2^exponent (the form in which an inner loop that overflowed the
+/// floating-point range delivers it, see propagate_from_last_trailer_normalized; exponent 0 for a
+/// plain vector): s = max{1, |omega_R|/omega_w,max, |omega_L|/omega_w,max}, u_0s = u_0c / s,
+/// k_s = 1/s. Direction and sense of u_0c, hence the curvature omega_0/v_0, are kept.
+/// Numerical contract: for any finite u, `wheels` = T^-1 `command` as evaluated by
+/// wheel_speeds() satisfies |omega_R|, |omega_L| <= omega_w,max exactly (a rounding excess of a
+/// few ulps is removed by shrinking the command by 2 ulps at a time), and no intermediate
+/// overflows (the wheel speeds of a huge u_0c are computed on its power-of-two normalised
+/// direction). Without a wheel limit (max_wheel_speed = +inf) the command is u_0c unchanged;
+/// `bounded` is false when that, or anything else, is not finite. noexcept, no allocation.
+template <typename Scalar>
+inline ScaledCommand<Scalar> scale_command(const TractorParams<Scalar>& t,
+                                           const Velocity<Scalar>& u, int exponent) noexcept {
+  // x * 0 is 0 for a finite x and NaN otherwise (IEEE-754, no -ffinite-math-only).
+  if (exponent == 0 && u[0] * 0 + u[1] * 0 == 0) return detail::scale_finite_command(t, u);
   return detail::scale_command_general(t, u, exponent);
 }
 

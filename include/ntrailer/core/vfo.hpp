@@ -86,29 +86,23 @@ bool within_precision(const Vec3<Scalar>& e, Scalar w, Scalar delta) noexcept {
   return weighted_error_norm(e, w) <= delta;
 }
 
-/// Eq. 23-32: the VFO control function Phi for the last trailer at posture q (its estimate).
-/// Conventions:
-/// - theta_a is a discrete Atan2c: the first value is on the branch nearest theta_N, each later
-///   one on the branch nearest the previous theta_a; while ||h*|| <= epsilon it keeps its last
-///   value (theta_N if none yet) and theta_a' = 0 (Eq. 27-29, Remark 1).
-/// - theta_a' (Eq. 28) uses h*' in closed form with the nominal velocity v_N = phi_v:
-///   tracking h*' = k_p (v_r* - phi_v g) + (v_r*)', set-point e*' = -phi_v g and
-///   h*' = k_p e*' + (v_v*)' with d||e*||/dt = (e* . e*') / ||e*|| (0 at e* = 0),
-///   g = [cos theta_N, sin theta_N].
+namespace detail {
+// Eq. 23-32 with e = [e_theta, e_x, e_y] (Eq. 16) and g_2(q_N) = [c, s] = [cos theta_N,
+// sin theta_N] computed by the caller: vfo_control() below, and the cascaded controller, which
+// evaluates every sine and cosine of its step in one run of calls before this kernel so that
+// only atan2 is called while the kernel's values are alive (a call clobbers every vector
+// register).
 template <typename Scalar>
-inline VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
-                                     const Posture<Scalar>& q, VfoMemory<Scalar>& memory) noexcept {
+inline VfoOutput<Scalar> vfo_kernel(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
+                                    const Posture<Scalar>& q, Scalar e_theta, Scalar e_x,
+                                    Scalar e_y, Scalar c, Scalar s,
+                                    VfoMemory<Scalar>& memory) noexcept {
   using std::atan2;
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   // The kernel works on scalars: 2-vectors assembled from separately computed parts (sincos
   // writes its two results apart) and read back as one would stall on store forwarding.
   VfoOutput<Scalar> out;
-  // Eq. 16, as posture_error().
-  const Scalar e_x = ref.posture.x - q.x, e_y = ref.posture.y - q.y;
-  out.error = {wrap_to_pi(ref.posture.theta - q.theta), e_x, e_y};
-  const Scalar c = cos(q.theta), s = sin(q.theta);  // g = g_2(q_N) = [c, s]
+  out.error = {e_theta, e_x, e_y};
 
   // Eq. 30-32: the feed-forward velocity v*. Only the set-point task needs ||e*|| and
   // g(theta_Nr) (Eq. 32); tracking takes v_r* as given (Eq. 31).
@@ -167,6 +161,28 @@ inline VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const Reference
   out.h_a = p.k_a * (out.theta_a - q.theta) + out.theta_a_dot;
   out.phi = {out.h_a, phi_v};
   return out;
+}
+}  // namespace detail
+
+/// Eq. 23-32: the VFO control function Phi for the last trailer at posture q (its estimate).
+/// Conventions:
+/// - theta_a is a discrete Atan2c: the first value is on the branch nearest theta_N, each later
+///   one on the branch nearest the previous theta_a; while ||h*|| <= epsilon it keeps its last
+///   value (theta_N if none yet) and theta_a' = 0 (Eq. 27-29, Remark 1).
+/// - theta_a' (Eq. 28) uses h*' in closed form with the nominal velocity v_N = phi_v:
+///   tracking h*' = k_p (v_r* - phi_v g) + (v_r*)', set-point e*' = -phi_v g and
+///   h*' = k_p e*' + (v_v*)' with d||e*||/dt = (e* . e*') / ||e*|| (0 at e* = 0),
+///   g = [cos theta_N, sin theta_N].
+template <typename Scalar>
+inline VfoOutput<Scalar> vfo_control(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
+                                     const Posture<Scalar>& q, VfoMemory<Scalar>& memory) noexcept {
+  using std::cos;
+  using std::sin;
+  // Eq. 16, as posture_error().
+  const Scalar e_x = ref.posture.x - q.x, e_y = ref.posture.y - q.y;
+  const Scalar e_theta = wrap_to_pi(ref.posture.theta - q.theta);
+  return detail::vfo_kernel(p, ref, q, e_theta, e_x, e_y, Scalar(cos(q.theta)),
+                            Scalar(sin(q.theta)), memory);
 }
 
 }  // namespace ntrailer

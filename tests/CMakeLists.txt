@@ -151,6 +151,8 @@ ntrailer_add_gtest(test_no_allocation unit/test_no_allocation.cpp)
 
 # Guarantees: the step cannot be broken (unit hazards and a seeded random campaign).
 ntrailer_add_gtest(test_step_safety property/test_step_safety.cpp)
+# The step's and the loop's short cuts equal the general code bit for bit (seeded).
+ntrailer_add_gtest(test_step_paths property/test_step_paths.cpp)
 
 # Guarantees: broken scenario files through the CLI binary, with their exact messages.
 ntrailer_add_gtest(test_bad_scenarios cli/test_bad_scenarios.cpp)

@@ -148,13 +148,13 @@ class CascadedVfoController {
       out.status = ControlStatus::goal_reached;
       return out;
     }
-    if (!vfo.phi.allFinite()) {
+    if (!(vfo.phi[0] * 0 + vfo.phi[1] * 0 == 0)) {  // not finite (x * 0 is NaN for inf, NaN)
       numerical_failure(out);
       return out;
     }
     out.phi = vfo.phi;
     out.nominal = propagate_chain(beta, vfo.phi);  // Eq. 20-21
-    const bool finite = out.nominal.allFinite();
+    const bool finite = out.nominal[0] * 0 + out.nominal[1] * 0 == 0;
     if (!finite) {
       // The product of the J_i^-1 left the range of Scalar: carry the direction instead.
       const NormalizedVelocity<Scalar> nv =
@@ -194,6 +194,23 @@ class CascadedVfoController {
 
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
                             const Eigen::Ref<const Joints>& beta) noexcept {
+    // The plain sum of the inputs is finite only if every input is: an infinity stays one
+    // (inf + finite = inf), opposite infinities and NaN give NaN. Only a sum of finite inputs that
+    // overflows needs the input-by-input check. (Summed as a tree: the verdict does not depend on
+    // the order, and one long chain of additions would hold back the whole step.)
+    const Scalar posture = (q.theta + q.x) + (q.y + r.posture.theta);
+    const Scalar reference =
+        (r.posture.x + r.posture.y) +
+        ((r.velocity[0] + r.velocity[1]) + (r.acceleration[0] + r.acceleration[1]));
+    Scalar joints = 0;
+    for (Eigen::Index i = 0; i < beta.size(); ++i) joints += beta[i];
+    const Scalar sum = (posture + reference) + joints;
+    if (sum - sum == 0) return true;  // sum finite (inf - inf and NaN - NaN are NaN)
+    return finite_one_by_one(r, q, beta);
+  }
+
+  static bool finite_one_by_one(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
+                                const Eigen::Ref<const Joints>& beta) noexcept {
     // x * 0 is (+-)0 for every finite x and NaN for an infinity or a NaN, so one comparison of
     // the sum checks every input (IEEE-754 arithmetic; no -ffinite-math-only).
     Scalar zero = q.theta * 0 + q.x * 0 + q.y * 0 + r.posture.theta * 0 + r.posture.x * 0 +

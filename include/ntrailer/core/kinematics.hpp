@@ -150,21 +150,21 @@ NormalizedVelocity<Scalar> propagate_from_last_trailer_normalized(
   return u;
 }
 
-/// Eq. 10: q' = S(q) u_0 with q = [beta_1..beta_N, theta_N, x_N, y_N]:
-/// beta_i' = omega_(i-1) - omega_i, theta_N' = omega_N, x_N' = v_N cos theta_N,
-/// y_N' = v_N sin theta_N, where u_i follows from u_0 by Eq. 7-8.
+namespace detail {
+// Eq. 10 (see state_derivative), and u_N into *last when last is not null.
 template <typename Scalar, int N, typename Derived, typename OutDerived>
-void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
-                      const Velocity<Scalar>& u0,
-                      const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+inline void state_derivative_impl(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
+                                  const Velocity<Scalar>& u0,
+                                  const Eigen::MatrixBase<OutDerived>& qdot_out,
+                                  Velocity<Scalar>* last) noexcept {
   using std::cos;
   using std::sin;
   auto& qdot = const_cast<Eigen::MatrixBase<OutDerived>&>(qdot_out);
   const int n = v.trailer_count();
   Velocity<Scalar> u = u0;
   for (int i = 0; i < n; ++i) {
-    const Velocity<Scalar> next = detail::apply_joint(v.lengths()[i], v.hitch_offsets()[i],
-                                                      Scalar(cos(q[i])), Scalar(sin(q[i])), u);
+    const Velocity<Scalar> next =
+        apply_joint(v.lengths()[i], v.hitch_offsets()[i], Scalar(cos(q[i])), Scalar(sin(q[i])), u);
     qdot[i] = u[0] - next[0];
     u = next;
   }
@@ -172,6 +172,31 @@ void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Deriv
   qdot[n] = u[0];
   qdot[n + 1] = u[1] * cos(theta);
   qdot[n + 2] = u[1] * sin(theta);
+  if (last != nullptr) *last = u;
+}
+}  // namespace detail
+
+/// Eq. 10: q' = S(q) u_0 with q = [beta_1..beta_N, theta_N, x_N, y_N]:
+/// beta_i' = omega_(i-1) - omega_i, theta_N' = omega_N, x_N' = v_N cos theta_N,
+/// y_N' = v_N sin theta_N, where u_i follows from u_0 by Eq. 7-8.
+template <typename Scalar, int N, typename Derived, typename OutDerived>
+void state_derivative(const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q,
+                      const Velocity<Scalar>& u0,
+                      const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+  detail::state_derivative_impl(v, q, u0, qdot_out, static_cast<Velocity<Scalar>*>(nullptr));
+}
+
+/// Eq. 10 as state_derivative(), returning the last trailer's velocity u_N = J_N ... J_1 u_0
+/// (Eq. 11) that it computes on the way: the same number propagate_from_tractor() gives for the
+/// joint angles of q, bit for bit (the same joints in the same order), without its sines and
+/// cosines a second time.
+template <typename Scalar, int N, typename Derived, typename OutDerived>
+Velocity<Scalar> state_derivative_and_last_velocity(
+    const Vehicle<Scalar, N>& v, const Eigen::MatrixBase<Derived>& q, const Velocity<Scalar>& u0,
+    const Eigen::MatrixBase<OutDerived>& qdot_out) noexcept {
+  Velocity<Scalar> u_N;
+  detail::state_derivative_impl(v, q, u0, qdot_out, &u_N);
+  return u_N;
 }
 
 /// Eq. 10 returning a new vector.
@@ -196,13 +221,13 @@ struct Rk4Workspace {
   StateVector<Scalar, N> k1, k2, k3, k4, tmp;
 };
 
-/// One classical Runge-Kutta (RK4) step of Eq. 10 with u_0 held constant over h [s].
-/// In place on q; no allocation (the workspace is sized by its constructor).
+/// rk4_step() with its first stage already in w.k1: w.k1 = S(q) u_0 for this q and u_0 (e.g. from
+/// state_derivative_and_last_velocity()). In place on q; no allocation.
 template <typename Scalar, int N>
-void rk4_step(const Vehicle<Scalar, N>& v, StateVector<Scalar, N>& q, const Velocity<Scalar>& u0,
-              Scalar h, Rk4Workspace<Scalar, N>& w) noexcept {
+void rk4_step_from_first_stage(const Vehicle<Scalar, N>& v, StateVector<Scalar, N>& q,
+                               const Velocity<Scalar>& u0, Scalar h,
+                               Rk4Workspace<Scalar, N>& w) noexcept {
   const Scalar half = h / Scalar(2);
-  state_derivative(v, q, u0, w.k1);
   w.tmp = q + half * w.k1;
   state_derivative(v, w.tmp, u0, w.k2);
   w.tmp = q + half * w.k2;
@@ -210,6 +235,15 @@ void rk4_step(const Vehicle<Scalar, N>& v, StateVector<Scalar, N>& q, const Velo
   w.tmp = q + h * w.k3;
   state_derivative(v, w.tmp, u0, w.k4);
   q += (h / Scalar(6)) * (w.k1 + Scalar(2) * w.k2 + Scalar(2) * w.k3 + w.k4);
+}
+
+/// One classical Runge-Kutta (RK4) step of Eq. 10 with u_0 held constant over h [s].
+/// In place on q; no allocation (the workspace is sized by its constructor).
+template <typename Scalar, int N>
+void rk4_step(const Vehicle<Scalar, N>& v, StateVector<Scalar, N>& q, const Velocity<Scalar>& u0,
+              Scalar h, Rk4Workspace<Scalar, N>& w) noexcept {
+  state_derivative(v, q, u0, w.k1);
+  rk4_step_from_first_stage(v, q, u0, h, w);
 }
 
 /// Geometry of one segment: its posture and, for a trailer, its hitch point.

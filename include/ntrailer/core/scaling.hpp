@@ -148,18 +148,22 @@ inline ScaledCommand<Scalar> scale_finite_command(const TractorParams<Scalar>& t
     // (correctly rounded division by a positive number is monotone), u_0s = u_0c / s and
     // k_s = 1/s as there (Eq. 38-40), bit for bit. The exact bound is then checked on T^-1 u_0s
     // itself; an s that is not finite (a huge u_0c or a tiny limit) takes the general path.
-    const Scalar m = a_r > a_l ? a_r : a_l;  // > limit here
-    const Scalar s = std::max(Scalar(1), m / limit);
+    // m > omega_w,max > 0 here, so m / omega_w,max >= 1 once rounded (rounding is monotone and 1
+    // is representable): max{1, .} of the general path is that quotient itself.
+    const Scalar m = a_r > a_l ? a_r : a_l;
+    const Scalar s = m / limit;
     if (s < Constants<Scalar>::infinity()) {
       Velocity<Scalar> cmd = u / s;
       WheelSpeeds<Scalar> ws = wheel_speeds(t, cmd);
+      bool within = within_wheel_limit(ws, limit);
       // A rounding excess of a few ulps: shrink by 2 ulps at a time, as the general path does.
       const Scalar shrink = Scalar(1) - Scalar(2) * Constants<Scalar>::epsilon();
-      for (int i = 0; i < kMaxShrinkSteps && !within_wheel_limit(ws, limit); ++i) {
+      for (int i = 0; i < kMaxShrinkSteps && !within; ++i) {
         cmd *= shrink;
         ws = wheel_speeds(t, cmd);
+        within = within_wheel_limit(ws, limit);
       }
-      if (within_wheel_limit(ws, limit)) {
+      if (within) {
         ScaledCommand<Scalar> out;
         out.command = cmd;
         out.wheels = ws;

@@ -81,10 +81,14 @@ void simulate_closed_loop(const Vehicle<Scalar, N>& plant, Controller& controlle
     const Posture<Scalar> q_N{q[n], q[n + 1], q[n + 2]};
     const auto step = controller.step(t, q_N, q.head(n));
     const ControlOutput<Scalar>& control = step.control;
-    const Velocity<Scalar> u_N = propagate_from_tractor(plant, q.head(n), control.command);
+    // Eq. 10 at t_k under the command is the period's first RK4 stage, and it passes through the
+    // last trailer's velocity (Eq. 11): one evaluation for both, the sines and cosines once.
+    const Velocity<Scalar> u_N =
+        state_derivative_and_last_velocity(plant, q, control.command, work.k1);
     observe(SimulationSample<Scalar, N>{k, t, q, step.reference, control, u_N}, step);
     if (k == periods) break;
-    for (int s = 0; s < sim.substeps; ++s) rk4_step(plant, q, control.command, h, work);
+    rk4_step_from_first_stage(plant, q, control.command, h, work);
+    for (int s = 1; s < sim.substeps; ++s) rk4_step(plant, q, control.command, h, work);
   }
 }
 

@@ -131,12 +131,8 @@ inline VfoOutput<Scalar> vfo_kernel(const VfoParams<Scalar>& p, const ReferenceS
   // normal theta_a is as indeterminate as at 0 (Atan2c(0, 0), Remark 1) and Eq. 28's division by
   // ||h*||^2 would overflow: it is treated as inside the envelope.
   if (h2 > p.epsilon * p.epsilon && h2 >= std::numeric_limits<Scalar>::min()) {
-    // Eq. 27: theta_a = Atan2c(sigma h_y, sigma h_x), discrete branch rule.
-    const Scalar raw = atan2(p.sigma * hy, p.sigma * hx);
-    out.theta_a = nearest_branch(raw, memory.has_theta_a ? memory.theta_a : q.theta);
-    memory.theta_a = out.theta_a;
-    memory.has_theta_a = true;
-
+    // Eq. 28 first: theta_a' does not depend on theta_a, and once it is computed only it and
+    // phi_v stay alive across the call to atan2.
     // h*' in closed form with v_N = phi_v.
     Scalar hdx, hdy;
     if (set_point) {
@@ -151,6 +147,15 @@ inline VfoOutput<Scalar> vfo_kernel(const VfoParams<Scalar>& p, const ReferenceS
     }
     // Eq. 28.
     out.theta_a_dot = (hdy * hx - hy * hdx) / h2;
+
+    // Eq. 27: theta_a = Atan2c(sigma h_y, sigma h_x), discrete branch rule.
+    // sigma is exactly -1 or +1 (check_controller): sigma h is h or -h, a sign flip instead of a
+    // multiplication on the way into atan2.
+    const bool backward = p.sigma < 0;
+    const Scalar raw = atan2(backward ? -hy : hy, backward ? -hx : hx);
+    out.theta_a = nearest_branch(raw, memory.has_theta_a ? memory.theta_a : q.theta);
+    memory.theta_a = out.theta_a;
+    memory.has_theta_a = true;
   } else {
     out.in_envelope = true;
     out.theta_a = memory.has_theta_a ? memory.theta_a : q.theta;

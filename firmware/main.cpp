@@ -17,6 +17,10 @@
 extern "C" {
 // Distinct bodies, so that no pass folds the markers into one function.
 volatile int ntrailer_marker;
+// Where the hooks' keep() puts each bracketed result: an object of static storage, so that the
+// store stays even when run_e2a is inlined into main (a volatile member of a local MarkerHooks
+// did not: GCC then dropped the stores, and the floor they kept alive with them).
+volatile float ntrailer_sink;
 __attribute__((noinline, used)) void ntrailer_mark_step_begin() {
   ntrailer_marker = 1;
 }
@@ -85,7 +89,7 @@ struct MarkerHooks {
     ntrailer_mark_plant_begin();
     barrier();
   }
-  void keep(float f) noexcept { sink = f; }
+  void keep(float f) noexcept { ntrailer_sink = f; }
   void end() noexcept {
     barrier();
     ntrailer_mark_end();
@@ -97,7 +101,6 @@ struct MarkerHooks {
   // The bracketed work's inputs: the compiler must assume the barrier read and changed them, so
   // that nothing computed from them is hoisted above the begin marker.
   void opaque(const void* p) noexcept { __asm__ volatile("" : : "r"(p) : "memory"); }
-  volatile float sink{0};
 };
 
 // Floats as their bits (exact, for the comparison with the host) and in micro-units (to read):

@@ -10,6 +10,7 @@
 extern "C" {
 // Distinct bodies, so that no pass folds the markers into one function.
 volatile int ntrailer_marker;
+volatile float ntrailer_sink;
 __attribute__((noinline, used)) void ntrailer_mark_step_begin() {
   ntrailer_marker = 1;
 }

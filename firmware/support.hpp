@@ -21,6 +21,10 @@ void ntrailer_mark_as_pull_up();
 void ntrailer_mark_as_idle();
 /// Allocations made through newlib's malloc so far (wrapped, see support.cpp).
 extern int ntrailer_allocations;
+/// Where MarkerHooks::keep() puts each bracketed result: an object of static storage, so that
+/// the store stays even when the loop is inlined into main (a volatile member of a local
+/// MarkerHooks did not: GCC then dropped the stores, and the floor they kept alive with them).
+extern volatile float ntrailer_sink;
 }
 
 namespace ntrailer::firmware {
@@ -45,7 +49,7 @@ struct MarkerHooks {
     ntrailer_mark_plain_begin();
     barrier();
   }
-  void keep(float f) noexcept { sink = f; }
+  void keep(float f) noexcept { ntrailer_sink = f; }
   void end() noexcept {
     barrier();
     ntrailer_mark_end();
@@ -61,7 +65,6 @@ struct MarkerHooks {
   // The bracketed work's inputs: the compiler must assume the barrier read and changed them, so
   // that nothing computed from them is hoisted above the begin marker.
   void opaque(const void* p) noexcept { __asm__ volatile("" : : "r"(p) : "memory"); }
-  volatile float sink{0};
 };
 
 /// Unbuffered stdout (stdio then needs no heap for a buffer), the banner, the empty brackets

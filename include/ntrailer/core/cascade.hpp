@@ -119,13 +119,24 @@ class CascadedVfoController {
   /// (see nominal_exponent) when the wheels are limited.
   ControlOutput<Scalar> step(const ReferenceSample<Scalar>& reference, const Posture<Scalar>& q_N,
                              const Eigen::Ref<const Joints>& beta) noexcept {
+    using std::cos;
+    using std::sin;
+    // One ControlOutput, returned by name from every exit (no copy of it on return).
     ControlOutput<Scalar> out;
-    if (beta.size() != model_.trailer_count() || !finite_inputs(reference, q_N, beta)) {
+    const int n = model_.trailer_count();
+    if (beta.size() != n || !finite_inputs(reference, q_N, beta)) {
       out.status = ControlStatus::invalid_input;
       out.theta_a = memory_.theta_a;
       return out;
     }
-    const VfoOutput<Scalar> vfo = vfo_control(params_.vfo, reference, q_N, memory_);
+    // g_2(q_N) for Eq. 23-28, before the kernel's values are alive (a call clobbers every vector
+    // register).
+    const Scalar c_N = cos(q_N.theta), s_N = sin(q_N.theta);
+    // Eq. 16.
+    const Scalar e_x = reference.posture.x - q_N.x, e_y = reference.posture.y - q_N.y;
+    const Scalar e_theta = wrap_to_pi(reference.posture.theta - q_N.theta);
+    const VfoOutput<Scalar> vfo =
+        detail::vfo_kernel(params_.vfo, reference, q_N, e_theta, e_x, e_y, c_N, s_N, memory_);
     out.error = vfo.error;
     out.weighted_error_norm = weighted_error_norm(vfo.error, params_.w);
     out.theta_a = vfo.theta_a;
@@ -137,23 +148,24 @@ class CascadedVfoController {
       out.status = ControlStatus::goal_reached;
       return out;
     }
-    out.phi = vfo.phi;
-    if (!vfo.phi.allFinite()) {
+    if (!(vfo.phi[0] * 0 + vfo.phi[1] * 0 == 0)) {  // not finite (x * 0 is NaN for inf, NaN)
       numerical_failure(out);
       return out;
     }
+    out.phi = vfo.phi;
     out.nominal = propagate_chain(beta, vfo.phi);  // Eq. 20-21
-    // Finite as scale_command tests it (x * 0 is 0 only for a finite x), so that the compiler
-    // finds that test already done.
-    if (!(out.nominal[0] * 0 + out.nominal[1] * 0 == 0)) {
+    const bool finite = out.nominal[0] * 0 + out.nominal[1] * 0 == 0;
+    if (!finite) {
       // The product of the J_i^-1 left the range of Scalar: carry the direction instead.
       const NormalizedVelocity<Scalar> nv =
           propagate_from_last_trailer_normalized(model_, beta, vfo.phi);
       out.nominal = nv.direction;
       out.nominal_exponent = nv.exponent;
     }
+    // Eq. 38-40; u_0c is known finite here unless it came normalised.
     const ScaledCommand<Scalar> scaled =
-        scale_command(model_.tractor(), out.nominal, out.nominal_exponent);  // Eq. 38-40
+        finite ? detail::scale_finite_command(model_.tractor(), out.nominal)
+               : scale_command(model_.tractor(), out.nominal, out.nominal_exponent);
     if (!scaled.bounded) {
       numerical_failure(out);
       return out;
@@ -182,6 +194,23 @@ class CascadedVfoController {
 
   static bool finite_inputs(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
                             const Eigen::Ref<const Joints>& beta) noexcept {
+    // The plain sum of the inputs is finite only if every input is: an infinity stays one
+    // (inf + finite = inf), opposite infinities and NaN give NaN. Only a sum of finite inputs that
+    // overflows needs the input-by-input check. (Summed as a tree: the verdict does not depend on
+    // the order, and one long chain of additions would hold back the whole step.)
+    const Scalar posture = (q.theta + q.x) + (q.y + r.posture.theta);
+    const Scalar reference =
+        (r.posture.x + r.posture.y) +
+        ((r.velocity[0] + r.velocity[1]) + (r.acceleration[0] + r.acceleration[1]));
+    Scalar joints = 0;
+    for (Eigen::Index i = 0; i < beta.size(); ++i) joints += beta[i];
+    const Scalar sum = (posture + reference) + joints;
+    if (sum - sum == 0) return true;  // sum finite (inf - inf and NaN - NaN are NaN)
+    return finite_one_by_one(r, q, beta);
+  }
+
+  static bool finite_one_by_one(const ReferenceSample<Scalar>& r, const Posture<Scalar>& q,
+                                const Eigen::Ref<const Joints>& beta) noexcept {
     // x * 0 is (+-)0 for every finite x and NaN for an infinity or a NaN, so one comparison of
     // the sum checks every input (IEEE-754 arithmetic; no -ffinite-math-only).
     Scalar zero = q.theta * 0 + q.x * 0 + q.y * 0 + r.posture.theta * 0 + r.posture.x * 0 +

@@ -128,8 +128,8 @@ namespace detail {
 // scale_command() for a u_0c known to be finite, exponent 0: the common cases without their
 // finiteness check (the controller has just made it), the rest by scale_command_general.
 template <typename Scalar>
-inline ScaledCommand<Scalar> scale_finite_command(const TractorParams<Scalar>& t,
-                                                  const Velocity<Scalar>& u) noexcept {
+NTRAILER_ALWAYS_INLINE ScaledCommand<Scalar> scale_finite_command(
+    const TractorParams<Scalar>& t, const Velocity<Scalar>& u) noexcept {
   using std::abs;
   const Scalar limit = t.max_wheel_speed;
   if (t.has_wheel_limit()) {

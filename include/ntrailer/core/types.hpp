@@ -11,6 +11,15 @@
 #include <cmath>
 #include <limits>
 
+/// The control step's kernels are inlined into it even where a translation unit instantiates many
+/// steps (N = 1..100 in the benchmark) and GCC's unit-growth limit would keep them out of line: a
+/// call there costs the result struct through memory and a spill of every live value.
+#if defined(__GNUC__)
+#define NTRAILER_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define NTRAILER_ALWAYS_INLINE inline
+#endif
+
 namespace ntrailer {
 
 /// Number of trailers given at run time instead of at compile time (Eigen's convention).
@@ -57,15 +66,13 @@ struct Constants {
   static constexpr Scalar infinity() { return std::numeric_limits<Scalar>::infinity(); }
 };
 
-/// The paper's F: wraps an angle onto [-pi, pi) (Eq. 16).
+namespace detail {
+// wrap_to_pi() for an angle outside [-pi, pi): out of line, so that the in-range test inlines.
 template <typename Scalar>
-inline Scalar wrap_to_pi(Scalar angle) noexcept {
+Scalar wrap_to_pi_outside(Scalar angle) noexcept {
   using std::floor;
   const Scalar pi = Constants<Scalar>::pi();
   const Scalar two_pi = Constants<Scalar>::two_pi();
-  // Already in range (the usual case for errors and branch steps): the formula below would
-  // return it unchanged, without its division and floor.
-  if (angle >= -pi && angle < pi) return angle;
   Scalar wrapped = angle - two_pi * floor((angle + pi) / two_pi);
   // Rounding can land exactly on +pi; the range is half-open.
   if (wrapped >= pi) wrapped -= two_pi;
@@ -78,6 +85,17 @@ inline Scalar wrap_to_pi(Scalar angle) noexcept {
     if (wrapped < -pi) wrapped += two_pi;
   }
   return wrapped;
+}
+}  // namespace detail
+
+/// The paper's F: wraps an angle onto [-pi, pi) (Eq. 16).
+template <typename Scalar>
+NTRAILER_ALWAYS_INLINE Scalar wrap_to_pi(Scalar angle) noexcept {
+  const Scalar pi = Constants<Scalar>::pi();
+  // Already in range (the usual case for errors and branch steps): the formula would return it
+  // unchanged, without its division and floor.
+  if (angle >= -pi && angle < pi) return angle;
+  return detail::wrap_to_pi_outside(angle);
 }
 
 /// The branch of `angle` (any representative) nearest to `previous`: previous + F(angle -

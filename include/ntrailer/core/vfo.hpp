@@ -93,10 +93,11 @@ namespace detail {
 // only atan2 is called while the kernel's values are alive (a call clobbers every vector
 // register).
 template <typename Scalar>
-inline VfoOutput<Scalar> vfo_kernel(const VfoParams<Scalar>& p, const ReferenceSample<Scalar>& ref,
-                                    const Posture<Scalar>& q, Scalar e_theta, Scalar e_x,
-                                    Scalar e_y, Scalar c, Scalar s,
-                                    VfoMemory<Scalar>& memory) noexcept {
+NTRAILER_ALWAYS_INLINE VfoOutput<Scalar> vfo_kernel(const VfoParams<Scalar>& p,
+                                                    const ReferenceSample<Scalar>& ref,
+                                                    const Posture<Scalar>& q, Scalar e_theta,
+                                                    Scalar e_x, Scalar e_y, Scalar c, Scalar s,
+                                                    VfoMemory<Scalar>& memory) noexcept {
   using std::atan2;
   using std::sqrt;
   // The kernel works on scalars: 2-vectors assembled from separately computed parts (sincos

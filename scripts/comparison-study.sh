@@ -7,7 +7,8 @@
 # (cmake --preset release && cmake --build build/release --target ntrailer_cli).
 #
 #   scripts/comparison-study.sh [--seeds K] [--nmpc-seeds K] [--nmpc-period S] [--jobs J]
-#                               [--no-figures] [--docs FILE] [--smoke | --vfo-only] OUT
+#                               [--no-figures] [--docs FILE] [--smoke | --vfo-only]
+#                               [--without-nmpc] OUT
 #
 #   --seeds K        noise seeds of VFO, LQR and pure pursuit (default 100)
 #   --nmpc-seeds K   noise seeds of NMPC (default 20; the first K of the others': paired)
@@ -18,6 +19,9 @@
 #                    NMPC's period, 1 seed, no figures, the page written to OUT/comparison.md
 #   --vfo-only       VFO alone through `ntrailer sweep` (one sweep of K seeds per scenario), for
 #                    a build without `ntrailer compare`; no CPU times
+#   --without-nmpc   the full study but NMPC (VFO, LQR, pure pursuit, and VFO at NMPC's period):
+#                    minutes instead of NMPC's hour and more of one core (Ipopt solves one at a
+#                    time per process); the page says the NMPC rows are missing
 #   OUT              the compare runs, meta.json and (smoke) the page
 # Exit 77 when this build has no `ntrailer compare`.
 set -euo pipefail
@@ -32,9 +36,10 @@ jobs=()
 figures=1
 smoke=0
 vfo_only=0
+nmpc=1
 docs=
 out=
-usage() { sed -n '8,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '8,26p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
@@ -45,6 +50,7 @@ while [ $# -gt 0 ]; do
     --docs) docs=$2; shift 2 ;;
     --smoke) smoke=1; shift ;;
     --vfo-only) vfo_only=1; shift ;;
+    --without-nmpc) nmpc=0; shift ;;
     -h|--help) usage ;;
     -*) echo "comparison-study.sh: unknown option $1" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "comparison-study.sh: one OUT only (got $out and $1)" >&2; exit 2; }
@@ -59,6 +65,8 @@ done
   { echo "comparison-study.sh: --nmpc-period: must be a number > 0 [s] (got $nmpc_period)" >&2; exit 2; }
 [ "$smoke" = 0 ] || [ "$vfo_only" = 0 ] ||
   { echo "comparison-study.sh: --smoke and --vfo-only exclude each other" >&2; exit 2; }
+[ "$nmpc" = 1 ] || { [ "$smoke" = 0 ] && [ "$vfo_only" = 0 ]; } ||
+  { echo "comparison-study.sh: --without-nmpc applies to the full study only" >&2; exit 2; }
 if [ "$vfo_only" = 0 ] && ! "$bin" --help 2> /dev/null | grep -qE "^ +compare( |$)"; then
   echo "comparison-study.sh: $bin has no compare command" >&2
   exit 77
@@ -134,10 +142,13 @@ else
   run_compare fast vfo,lqr,pure_pursuit "$seeds" "${scenarios[@]}"
   runs=("$out/fast")
   if [ "$slow" = 1 ]; then
-    run_compare nmpc nmpc "$nmpc_seeds" "${nmpc_scenarios[@]}"
+    if [ "$nmpc" = 1 ]; then
+      run_compare nmpc nmpc "$nmpc_seeds" "${nmpc_scenarios[@]}"
+      runs+=("$out/nmpc=@${period_ms}ms")
+    fi
     run_compare "vfo-${period_ms}ms" vfo "$seeds" "${nmpc_scenarios[@]}"
-    runs+=("$out/nmpc=@${period_ms}ms" "$out/vfo-${period_ms}ms=@${period_ms}ms")
-  else
+    runs+=("$out/vfo-${period_ms}ms=@${period_ms}ms")
+  elif [ "$nmpc" = 1 ]; then
     run_compare nmpc nmpc "$nmpc_seeds" "${scenarios[@]}"
     runs+=("$out/nmpc")
   fi
@@ -152,6 +163,7 @@ if [ "$figures" = 1 ]; then
   for s in n3-parking-joint-limits n3-eight n3-bay-path; do
     dirs=()
     for ctl in vfo nmpc lqr pure_pursuit; do
+      [ "$ctl" = nmpc ] && [ "$nmpc" = 0 ] && continue
       f=scenarios/compare/$s.yaml
       [ "$ctl" = nmpc ] && [ "$slow" = 1 ] && f=$out/scenarios-${period_ms}ms/$s.yaml
       mkdir -p "$out/figure-runs"
@@ -174,7 +186,7 @@ fi
 
 commit=$(git rev-parse --short HEAD 2> /dev/null || echo unknown)
 cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
-MODE=$([ "$smoke" = 1 ] && echo smoke || { [ "$vfo_only" = 1 ] && echo VFO-only || echo full; }) SEEDS=$seeds NMPC_SEEDS=$nmpc_seeds \
+MODE=$([ "$smoke" = 1 ] && echo smoke || { [ "$vfo_only" = 1 ] && echo VFO-only || { [ "$nmpc" = 0 ] && echo without-NMPC || echo full; }; }) SEEDS=$seeds NMPC_SEEDS=$nmpc_seeds \
 NMPC_PERIOD=$nmpc_period SLOW=$slow CPU="$cpu" CORES=$(nproc) COMMIT=$commit \
 LOAD_BEFORE="$load_before" LOAD_AFTER="$load_after" TIMINGS="${timings[*]}" \
 FIGS="${figs[*]:-}" SCENARIOS="${scenarios[*]}" "$python" - "$out/meta.json" << 'EOF'
@@ -189,6 +201,8 @@ if e["MODE"] == "smoke":
     periods = f"every controller at {period_ms} ms"
 elif e["MODE"] == "VFO-only":
     periods = "VFO at 10 ms" + (f", and at {period_ms} ms{slow_rows}" if e["SLOW"] == "1" else "")
+elif e["MODE"] == "without-NMPC":
+    periods = f"vfo, lqr and pure_pursuit at 10 ms; VFO again at {period_ms} ms, NMPC's period{slow_rows}"
 else:
     periods = "vfo, lqr and pure_pursuit at 10 ms; " + (
         f"NMPC at {period_ms} ms, and VFO again at {period_ms} ms{slow_rows}"
@@ -202,6 +216,9 @@ notes = {
     "full": "",
     "smoke": f"**The CI-size run** (`--smoke`): two N = 1 scenarios cut to 4 s, every controller "
              f"at {period_ms} ms, one seed; the numbers check the pipeline, not the controllers.",
+    "without-NMPC": "**Without NMPC** (`--without-nmpc`): VFO, LQR and pure pursuit over every "
+                    "seed, VFO again at NMPC's period; the NMPC rows and its CPU times come from "
+                    "the full study (`scripts/comparison-study.sh OUT`), not in this run.",
     "VFO-only": "**VFO alone** (`--vfo-only`: `ntrailer sweep`, no `ntrailer compare` in this "
                 "build): the comparators' rows and the CPU times come with the full study.",
 }
@@ -211,7 +228,10 @@ fields = {
     "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
     "machine": f"{e['CPU']}, {e['CORES']} cores (shared), load average {e['LOAD_BEFORE']} before and {e['LOAD_AFTER']} after",
     "commit": e["COMMIT"],
-    "seeds": e["SEEDS"], "nmpc_seeds": e["NMPC_SEEDS"], "nmpc_label": nmpc_label,
+    "seeds_line": f"{e['SEEDS']} noise seeds per scenario for VFO, LQR and pure pursuit; " + (
+        "no NMPC runs" if e["MODE"] == "without-NMPC" else
+        f"{e['NMPC_SEEDS']} for NMPC (the first {e['NMPC_SEEDS']} of the same seeds: paired runs)"),
+    "nmpc_label": nmpc_label,
     "periods": periods,
     "scenarios": ", ".join(f"`{s}`" for s in scen),
     "wall_times": ", ".join(f"{k} {v} s" for k, v in walls.items()),

@@ -194,6 +194,8 @@ def test_tuning_keeps_a_condition_of_the_grid_out_of_the_tuned_block():
     (["--nmpc-period", "-1", "o"],
      "comparison-study.sh: --nmpc-period: must be a number > 0 [s] (got -1)"),
     (["--bogus", "o"], "comparison-study.sh: unknown option --bogus"),
+    (["--smoke", "--without-nmpc", "o"],
+     "comparison-study.sh: --without-nmpc applies to the full study only"),
     ([], "comparison-study.sh: OUT is required"),
     (["a", "b"], "comparison-study.sh: one OUT only (got a and b)"),
 ])

@@ -232,8 +232,8 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
       continue;
     }
     const uint64_t addr = strtoull(value, NULL, 0) & ~(uint64_t)1; /* Thumb bit */
-    const int is_end = key_len >= 3 && strncmp(argv[i], "end", 3) == 0 &&
-                       (key_len == 3 || argv[i][3] == '_');
+    const int is_end =
+        key_len >= 3 && strncmp(argv[i], "end", 3) == 0 && (key_len == 3 || argv[i][3] == '_');
     const int is_as = key_len > 3 && strncmp(argv[i], "as_", 3) == 0;
     if (is_end || is_as) {
       if (marker_count == 2 * MAX_KINDS) return -1;

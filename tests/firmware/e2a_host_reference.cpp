@@ -54,7 +54,8 @@ bool matches_plain_file() {
 
 // E2A's values, the limits, the duration, and the guard exactly as the firmware sets it up.
 bool matches_joint_limits_file() {
-  const ntrailer::Scenario sc = ntrailer::load_scenario(NTRAILER_SCENARIO_DIR "/e2a-joint-limits.yaml");
+  const ntrailer::Scenario sc =
+      ntrailer::load_scenario(NTRAILER_SCENARIO_DIR "/e2a-joint-limits.yaml");
   bool ok = matches_e2a(sc) && sc.simulation.duration == E2aJointLimits<double>::duration;
   for (const auto& t : sc.trailers) ok = ok && t.joint_limit == E2aJointLimits<double>::joint_limit;
   const ntrailer::JointGuardParams<double>& f = sc.joint_guard;

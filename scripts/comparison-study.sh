@@ -7,14 +7,17 @@
 # (cmake --preset release && cmake --build build/release --target ntrailer_cli).
 #
 #   scripts/comparison-study.sh [--seeds K] [--nmpc-seeds K] [--nmpc-period S] [--jobs J]
-#                               [--no-figures] [--docs FILE] [--smoke | --vfo-only]
-#                               [--without-nmpc] OUT
+#                               [--nmpc-processes P] [--no-figures] [--docs FILE]
+#                               [--smoke | --vfo-only] [--without-nmpc] OUT
 #
 #   --seeds K        noise seeds of VFO, LQR and pure pursuit (default 100)
 #   --nmpc-seeds K   noise seeds of NMPC (default 20; the first K of the others': paired)
 #   --nmpc-period S  NMPC's control period [s] (default 0.04: the longest the paper's 25 Hz camera
 #                    allows, docs/comparison.md says why); any period other than the paper's
 #                    0.01 also runs VFO at it, as its own rows (vfo@<S in ms>ms)
+#   --nmpc-processes P  NMPC's scenarios in up to P `ntrailer compare` processes at once, one
+#                    scenario each (default: the number of cores). Ipopt solves one at a time per
+#                    process, so NMPC's --jobs buys nothing; processes do
 #   --smoke          the CI-size study: two N = 1 scenarios cut to 4 s, all four controllers at
 #                    NMPC's period, 1 seed, no figures, the page written to OUT/comparison.md
 #   --vfo-only       VFO alone through `ntrailer sweep` (one sweep of K seeds per scenario), for
@@ -32,6 +35,7 @@ python=/usr/bin/python3
 seeds=100
 nmpc_seeds=20
 nmpc_period=0.04
+nmpc_processes=$(nproc)
 jobs=()
 figures=1
 smoke=0
@@ -39,13 +43,14 @@ vfo_only=0
 nmpc=1
 docs=
 out=
-usage() { sed -n '8,26p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '8,29p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
     --nmpc-seeds) nmpc_seeds=$2; shift 2 ;;
     --nmpc-period) nmpc_period=$2; shift 2 ;;
     --jobs) jobs=(--jobs "$2"); shift 2 ;;
+    --nmpc-processes) nmpc_processes=$2; shift 2 ;;
     --no-figures) figures=0; shift ;;
     --docs) docs=$2; shift 2 ;;
     --smoke) smoke=1; shift ;;
@@ -58,7 +63,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$out" ] || { echo "comparison-study.sh: OUT is required" >&2; exit 2; }
-for k in "seeds=$seeds" "nmpc-seeds=$nmpc_seeds"; do
+for k in "seeds=$seeds" "nmpc-seeds=$nmpc_seeds" "nmpc-processes=$nmpc_processes"; do
   [[ ${k#*=} =~ ^[1-9][0-9]*$ ]] || { echo "comparison-study.sh: --${k%%=*}: must be a positive integer (got ${k#*=})" >&2; exit 2; }
 done
 [[ $nmpc_period =~ ^0?\.[0-9]+$|^[1-9][0-9]*(\.[0-9]+)?$ ]] && "$python" -c "import sys; sys.exit(not float('$nmpc_period') > 0)" ||
@@ -114,6 +119,32 @@ run_compare() {  # run_compare NAME CONTROLLERS SEEDS SCENARIO...
   echo "compare $name ($ctl, $k seeds): $(( $(date +%s) - start )) s" >&2
 }
 
+run_compare_each() {  # run_compare_each NAME CONTROLLERS SEEDS SCENARIO...: one process per
+  # scenario, $nmpc_processes at a time, the last (the largest N) first, each into NAME/<scenario>
+  local name=$1 ctl=$2 k=$3 start f n i
+  shift 3
+  start=$(date +%s)
+  rm -rf "${out:?}/$name"
+  mkdir -p "$out/$name"
+  for ((i = $#; i >= 1; i--)); do
+    f=${!i}
+    n=$(basename "$f" .yaml)
+    while [ "$(jobs -rp | wc -l)" -ge "$nmpc_processes" ]; do wait -n || true; done
+    { "$bin" compare -o "$out/$name/$n" --controllers "$ctl" --seeds "$k" --no-figures --force \
+        "$f" 2> "$out/$name/$n.err" || echo "exit $?" > "$out/$name/$n.failed"; } &
+  done
+  wait
+  if compgen -G "$out/$name/*.failed" > /dev/null; then
+    for f in "$out/$name"/*.failed; do
+      echo "comparison-study.sh: compare of $(basename "$f" .failed) failed ($(cat "$f")):" >&2
+      cat "${f%.failed}.err" >&2
+    done
+    exit 1
+  fi
+  timings+=("$name=$(( $(date +%s) - start ))")
+  echo "compare $name ($ctl, $k seeds, $nmpc_processes processes): $(( $(date +%s) - start )) s" >&2
+}
+
 run_sweeps() {  # run_sweeps NAME SUFFIX SCENARIO...: one sweep of $seeds draws per scenario
   local name=$1 suffix=$2 f n start
   shift 2
@@ -143,14 +174,14 @@ else
   runs=("$out/fast")
   if [ "$slow" = 1 ]; then
     if [ "$nmpc" = 1 ]; then
-      run_compare nmpc nmpc "$nmpc_seeds" "${nmpc_scenarios[@]}"
-      runs+=("$out/nmpc=@${period_ms}ms")
+      run_compare_each nmpc nmpc "$nmpc_seeds" "${nmpc_scenarios[@]}"
+      for f in "${nmpc_scenarios[@]}"; do runs+=("$out/nmpc/$(basename "$f" .yaml)=@${period_ms}ms"); done
     fi
     run_compare "vfo-${period_ms}ms" vfo "$seeds" "${nmpc_scenarios[@]}"
     runs+=("$out/vfo-${period_ms}ms=@${period_ms}ms")
   elif [ "$nmpc" = 1 ]; then
-    run_compare nmpc nmpc "$nmpc_seeds" "${scenarios[@]}"
-    runs+=("$out/nmpc")
+    run_compare_each nmpc nmpc "$nmpc_seeds" "${scenarios[@]}"
+    for f in "${scenarios[@]}"; do runs+=("$out/nmpc/$(basename "$f" .yaml)"); done
   fi
 fi
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)

@@ -14,6 +14,7 @@
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/version.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <exception>
 #include <iostream>
@@ -50,6 +51,24 @@ int main(int argc, char** argv) {
   ntrailer::cli::add_sweep_commands(app, commands);
   ntrailer::cli::add_compare_commands(app, commands);
 
+  // The first word names a command: anything else is refused here, also with --help after it
+  // (CLI11 would print the help and exit 0), with the closest command's name.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    const std::string word = argv[1];
+    if (std::find(names.begin(), names.end(), word) == names.end()) {
+      const auto best = ntrailer::closest_name(word, names);
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      std::cerr << "ntrailer: " << ntrailer::one_line(ntrailer::shorten(word))
+                << ": is not a command; "
+                << (best ? "did you mean '" + *best + "'?" : "the commands are " + known)
+                << " (ntrailer --help lists them)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version

@@ -125,13 +125,7 @@ std::vector<ControllerType> parse_controller_list(const std::string& text, const
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
       std::string rule = "must name vfo, nmpc, lqr or pure_pursuit";
-      const std::string* best = nullptr;
-      int best_d = 3;
-      for (const std::string& n : names) {
-        const int d = detail::edit_distance(name, n);
-        if (d < best_d) best_d = d, best = &n;
-      }
-      if (best) rule += "; did you mean '" + *best + "'?";
+      if (const auto best = closest_name(name, names)) rule += "; did you mean '" + *best + "'?";
       throw ScenarioError(key, rule, "'" + one_line(shorten(name)) + "'");
     }
     const ControllerType t = kAllTypes[std::size_t(it - names.begin())];

@@ -194,13 +194,7 @@ std::size_t read_choice(const Section& sec, const std::string& key,
   std::string rule = "must be ";
   for (std::size_t i = 0; i < names.size(); ++i)
     rule += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-  const std::string* best = nullptr;
-  int best_d = 3;
-  for (const std::string& n : names) {
-    const int d = edit_distance(v, n);
-    if (d < best_d) best_d = d, best = &n;
-  }
-  if (best) rule += "; did you mean '" + *best + "'?";
+  if (const auto best = closest_name(v, names)) rule += "; did you mean '" + *best + "'?";
   fail(sec.child_path(key), rule, "'" + one_line(v) + "'");
 }
 

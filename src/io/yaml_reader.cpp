@@ -79,21 +79,6 @@ void check_scenario_text(const std::string& text, const std::string& source) {
   }
 }
 
-int edit_distance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = int(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diag = row[0];
-    row[0] = int(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string shown(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Scalar: {
@@ -182,13 +167,7 @@ Section::Section(const YAML::Node& node, std::string path, std::vector<std::stri
     seen.push_back(key);
     if (std::find(allowed_.begin(), allowed_.end(), key) != allowed_.end()) continue;
     std::string rule = "is not a known key";
-    const std::string* best = nullptr;
-    int best_d = 3;
-    for (const auto& a : allowed_) {
-      const int d = edit_distance(key, a);
-      if (d < best_d) best_d = d, best = &a;
-    }
-    if (best)
+    if (const auto best = closest_name(key, allowed_))
       rule += "; did you mean '" + *best + "'?";
     else
       rule += " here; known keys: " + join(allowed_);

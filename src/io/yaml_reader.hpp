@@ -16,9 +16,6 @@ namespace ntrailer::detail {
 /// and flow collections nested beyond kMaxScenarioDepth.
 void check_scenario_text(const std::string& text, const std::string& source);
 
-/// Levenshtein distance, for did-you-mean suggestions.
-int edit_distance(const std::string& a, const std::string& b);
-
 /// How a node is shown after "got": the scalar as written (shortened), else its kind.
 std::string shown(const YAML::Node& n);
 

@@ -1,5 +1,6 @@
 #include <ntrailer/path/path_follower.hpp>
 
+#include <ntrailer/io/input.hpp>
 #include <ntrailer/path/joint_reference.hpp>
 
 #include <algorithm>
@@ -20,27 +21,6 @@ int direction_index(double sigma) {
   return sigma > 0 ? kForward : kBackward;
 }
 
-// Closest known name within two edits, for "did you mean".
-std::string suggestion(const std::string& name, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_d = 3;
-  for (const std::string& k : known) {
-    std::vector<std::size_t> row(k.size() + 1);
-    for (std::size_t j = 0; j <= k.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= name.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= k.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (name[i - 1] == k[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    if (row[k.size()] < best_d) best_d = row[k.size()], best = k;
-  }
-  return best;
-}
-
 const std::vector<std::string>& known_parameters() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
@@ -56,9 +36,9 @@ class ParameterReader {
     for (const auto& kv : p_) {
       const auto& known = known_parameters();
       if (std::find(known.begin(), known.end(), kv.first) != known.end()) continue;
-      const std::string best = suggestion(kv.first, known);
+      const auto best = closest_name(kv.first, known);
       throw ConfigurationError(kv.first + ": is not a known parameter" +
-                               (best.empty() ? std::string() : "; did you mean '" + best + "'?") +
+                               (best ? "; did you mean '" + *best + "'?" : std::string()) +
                                " (got '" + kv.first + "')");
     }
   }

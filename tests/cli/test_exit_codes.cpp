@@ -114,6 +114,25 @@ TEST(ExitCodes, AnUnknownOptionIsTwo) {
   EXPECT_EQ(r.err_lines()[0], "ntrailer: The following argument was not expected: --bogus");
 }
 
+// A first word that names no command is refused before CLI11 parses, so `--help` after it
+// cannot turn the mistake into a help page and exit 0; a near miss gets the command it resembles.
+TEST(ExitCodes, AnUnknownCommandIsTwoEvenWithHelpAfterIt) {
+  ScratchDir dir("exit-command");
+  expect_one_line(run_cli(dir, {"simulat", "e4"}), 2,
+                  "ntrailer: simulat: is not a command; did you mean 'simulate'? (ntrailer "
+                  "--help lists them)");
+  expect_one_line(run_cli(dir, {"simulat", "--help"}), 2,
+                  "ntrailer: simulat: is not a command; did you mean 'simulate'? (ntrailer "
+                  "--help lists them)");
+  expect_one_line(run_cli(dir, {"frobnicate"}), 2,
+                  "ntrailer: frobnicate: is not a command; the commands are simulate, "
+                  "scenarios, show, new, validate, plot, sweep, merge, compare (ntrailer --help "
+                  "lists them)");
+  // The same check leaves the real commands and the top-level options alone.
+  EXPECT_EQ(run_cli(dir, {"scenarios"}).exit_code, 0);
+  EXPECT_EQ(run_cli(dir, {"--version"}).exit_code, 0);
+}
+
 TEST(ExitCodes, AnOutputThatCannotBeCreatedIsOne) {
   ScratchDir dir("exit-io");
   write_text(dir / "file", "x");

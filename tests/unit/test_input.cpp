@@ -21,11 +21,13 @@
 #include <future>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using ntrailer::check_utf8;
 using ntrailer::checked_integer;
 using ntrailer::checked_periods;
+using ntrailer::closest_name;
 using ntrailer::one_line;
 using ntrailer::read_bounded_file;
 using ntrailer::ScenarioError;
@@ -267,6 +269,25 @@ TEST(CheckedInteger, AcceptsOnlyFiniteIntegralInRangeValues) {
   EXPECT_EQ(checked_integer<std::uint8_t>(255.0), 255);
   EXPECT_EQ(checked_integer<std::uint8_t>(256.0), std::nullopt);
   EXPECT_EQ(checked_integer<std::size_t>(4.0), 4u);
+}
+
+// --- closest_name ---------------------------------------------------------------------------
+
+TEST(ClosestName, IsTheNearestNameWithinTwoEditsElseNothing) {
+  const std::vector<std::string> names{"simulate", "sweep", "show", "scenarios"};
+  EXPECT_EQ(closest_name("simulat", names), "simulate");  // one deletion
+  EXPECT_EQ(closest_name("swepe", names), "sweep");       // two substitutions
+  EXPECT_EQ(closest_name("shw", names), "show");
+  EXPECT_EQ(closest_name("sweep", names), "sweep");  // distance 0 is the closest of all
+  // Three edits from every name: no suggestion.
+  EXPECT_EQ(closest_name("plotx", names), std::nullopt);
+  EXPECT_EQ(closest_name("", names), std::nullopt);  // 4 or more from each
+  EXPECT_EQ(closest_name("x", {}), std::nullopt);
+  // Equally close names: the first listed wins ("sho" is one edit from "show" and from "shoe").
+  EXPECT_EQ(closest_name("sho", {"show", "shoe"}), "show");
+  EXPECT_EQ(closest_name("sho", {"shoe", "show"}), "shoe");
+  // A closer later name beats an earlier one: "sweeps" is 2 from "sweepers", 1 from "sweep".
+  EXPECT_EQ(closest_name("sweeps", {"sweepers", "sweep"}), "sweep");
 }
 
 // --- checked_periods -----------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace ntrailer {
 
@@ -43,6 +44,11 @@ inline constexpr std::size_t kMaxQuotedBytes = 60;
 /// `s` itself when it has at most `max_bytes` bytes; else its first `max_bytes` bytes (never
 /// cutting a UTF-8 sequence), "..." and the full length: "abc... (10485760 bytes)".
 std::string shorten(std::string_view s, std::size_t max_bytes = kMaxQuotedBytes);
+
+/// The name in `names` closest to `name` within two edits (Levenshtein distance 1 or 2; the first
+/// of equally close ones), for "did you mean"; nullopt when none is that close.
+std::optional<std::string> closest_name(std::string_view name,
+                                        const std::vector<std::string>& names);
 
 /// `v` as an `Int` when it is finite, integral and within Int's range; else nullopt. The only
 /// way a double from an input becomes an integer (a plain cast of an out-of-range double is

@@ -150,6 +150,19 @@ void bind_path(py::module_& m) {
       .def_readonly("distance", &Step::distance, "[m]")
       .def_readonly("guidance", &Step::guidance);
 
+  using Update = nt::PlanUpdate;
+  py::class_<Update>(m, "PlanUpdate", "What PathFollower.update_plan did with a new plan.")
+      .def_readonly("kept_progress", &Update::kept_progress,
+                    "carried on where the tracked point meets the new plan")
+      .def_readonly("segment", &Update::segment, "the new plan's segment the follower is on")
+      .def_readonly("offset", &Update::offset,
+                    "distance from the tracked point to the new plan [m]")
+      .def_readonly("segment_time", &Update::segment_time,
+                    "time on that segment's time law where the follower resumes [s]")
+      .def_readonly("settling", &Update::settling, "still holding the cusp's (or goal's) set-point")
+      .def_readonly("start_speed", &Update::start_speed,
+                    "|v_N| the first segment was rebuilt to start at [m/s], 0 if not");
+
   using Follower = nt::PathFollower;
   py::class_<Follower>(m, "PathFollower",
                        "Follows a waypoint path with cusps (ControllerInterface, Nav2's life "
@@ -169,6 +182,13 @@ void bind_path(py::module_& m) {
       .def(
           "start", [](Follower& f, const std::vector<Waypoint>& plan) { f.start(plan); }, "plan"_a,
           "Activates and sets the plan.")
+      .def(
+          "update_plan",
+          [](Follower& f, const std::vector<Waypoint>& plan) { return f.update_plan(plan); },
+          "plan"_a,
+          "A replanned path: carries on where the tracked point meets it (a planner's same plan "
+          "again changes the commands only by rounding) instead of restarting its speed "
+          "profile; raises ParameterError for a bad plan and keeps the old one.")
       .def(
           "compute_velocity_command",
           [](Follower& f, py::handle estimate, const Eigen::Ref<const VectorX>& beta, double t) {

@@ -271,3 +271,82 @@ def test_joint_guard_errors_and_scenario_round_trip():
     assert back["controller"]["joint_guard"]["reserve"] == 0.01
     assert back["controller"]["joint_guard"]["release_horizon"] == 30.0
     assert nt.simulate(back).summary["joint_limits"]["violations"] == 0
+
+
+# ---- a replanning planner: PathFollower.update_plan ----------------------------------------------
+
+TWO_TRAILERS = {"wheel_radius": 0.0293, "wheel_base": 0.15, "max_wheel_speed": 6.0,
+                "trailer_lengths": [0.229, 0.229], "hitch_offsets": [0.048, 0.048],
+                "k_a": 2.0, "k_p": 1.0, "eta": 0.8, "epsilon": 0.01, "sigma": -1.0,
+                "max_speed": 0.08, "max_acceleration": 0.04}
+
+
+def cusp_plan(dy=0.0):
+    """Backward along -x to a cusp, then forward up and to the right (tests/path's plan)."""
+    return [nt.Waypoint(0, dy, 0.0), nt.Waypoint(-0.6, dy), nt.Waypoint(-0.2, 0.1 + dy),
+            nt.Waypoint(0.3, 0.15 + dy)]
+
+
+class Loop:
+    """The closed loop a ROS node runs: 100 Hz, the estimate is the truth, 10 RK4 substeps."""
+
+    def __init__(self, follower):
+        self.f, self.t, self.last = follower, 0.0, None
+        self.plant = nt.Vehicle(nt.TractorParams(0.0293, 0.15, 6.0),
+                                [nt.TrailerParams(0.229, 0.048)] * 2)
+        self.q = np.zeros(5)
+
+    def tick(self):
+        self.last = self.f.step(self.t, self.q[2:], self.q[:2])
+        self.q = nt.rk4_step(self.plant, self.q, self.last.control.command, 0.001, 10)
+        self.t += 0.01
+
+
+def started_follower():
+    f = nt.PathFollower()
+    f.configure(TWO_TRAILERS)
+    f.start(cusp_plan())
+    return f
+
+
+def test_update_plan_keeps_progress_where_set_plan_restarts():
+    """The same plan again every second changes the run only by rounding (update_plan projects
+    the tracked point onto the plan and resumes its time law there); set_plan restarts the speed
+    profile from min_speed each time and falls behind. A plan moved 5 cm to the left halfway
+    along the straight first segment (y = dy) is picked up across: offset 0.05 m, the same
+    segment time; the next reference lies on it."""
+    plain, replanned, restarted = (Loop(started_follower()) for _ in range(3))
+    kept = 0
+    for k in range(600):
+        if k and k % 100 == 0:
+            r = replanned.f.update_plan(cusp_plan())
+            assert r.kept_progress and r.segment == 0 and r.offset < 1e-9
+            kept += 1
+            restarted.f.set_plan(cusp_plan())
+        for loop in (plain, replanned, restarted):
+            loop.tick()
+    assert kept == 5
+    assert np.max(np.abs(plain.q - replanned.q)) < 1e-6
+    assert np.max(np.abs(plain.q - restarted.q)) > 1e-2
+
+    tau = replanned.last.segment_time
+    r = replanned.f.update_plan(cusp_plan(0.05))
+    assert isinstance(r, nt.PlanUpdate)
+    assert r.kept_progress and r.segment == 0 and not r.settling and r.start_speed == 0.0
+    assert r.offset == pytest.approx(0.05, abs=1e-9)
+    assert r.segment_time == pytest.approx(tau, abs=1e-6)
+    replanned.tick()
+    assert replanned.last.reference.posture.y == pytest.approx(0.05, abs=1e-12)
+
+
+def test_update_plan_refuses_a_bad_plan_and_keeps_the_old_one():
+    loop = Loop(started_follower())
+    for _ in range(100):
+        loop.tick()
+    before = loop.f.plan.waypoints
+    with pytest.raises(nt.ParameterError, match="waypoints"):
+        loop.f.update_plan([nt.Waypoint(0, 0, 0.0)])
+    after = loop.f.plan.waypoints
+    assert [(w.x, w.y) for w in after] == [(w.x, w.y) for w in before]
+    loop.tick()
+    assert loop.last.mode is nt.FollowerMode.tracking

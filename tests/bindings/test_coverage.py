@@ -36,7 +36,6 @@ NOT_BOUND = {
     "GoalYaw": "C++ adapter support: the last trailer's goal check",
     "ParameterName": "C++ adapter support: the parameters an adapter declares",
     "PathProjection": "C++ adapter support: PathFollower.update_plan's projection",
-    "PlanUpdate": "C++ adapter support: PathFollower.update_plan is not bound yet",
     "Transform2": "C++ adapter support: plans moved between a ROS node's frames",
     # compile-time and kernel-internal types
     "Constants": "compile-time constants of a Scalar type",

@@ -93,6 +93,8 @@ void bind_scenario(py::module_& m) {
           },
           "the summary: section, as to_dict()['summary']")
       .def_property_readonly("has_joint_limits", &nt::Scenario::has_joint_limits)
+      .def_property_readonly("has_joint_guard", &nt::Scenario::has_joint_guard,
+                             "joint limits and a controller inside the joint guard (not NMPC)")
       .def(
           "to_dict", [](const nt::Scenario& s) { return json_loads(nt::scenario_to_json(s)); },
           "The complete, resolved scenario as a dict in the file schema (scenario_to_json): "

@@ -42,10 +42,22 @@ char* put_name(char* p, const char* name) noexcept {
   return p + n;
 }
 
+// A table whose values, statuses and modes do not make whole rows of its columns is a defect of
+// whoever filled it (a column declared and not recorded): refused, never written shifted.
+void require_whole_rows(const TrajectoryTable& t) {
+  const std::size_t rows = t.rows(), cols = t.columns.size();
+  if (t.values.size() != rows * cols || (!t.mode.empty() && t.mode.size() != rows))
+    throw Error(ErrorKind::logic, "trajectory table: " + std::to_string(t.values.size()) +
+                                      " values and " + std::to_string(t.mode.size()) +
+                                      " modes for " + std::to_string(rows) + " rows of " +
+                                      std::to_string(cols) + " columns");
+}
+
 // Formats `table` as trajectory.csv and hands the text to emit(const char* data, std::size_t
 // size) in order, in pieces of at least kCsvChunk bytes except the header and the last piece.
 template <typename Emit>
 void format_trajectory_csv(const TrajectoryTable& table, Emit&& emit) {
+  require_whole_rows(table);
   const std::size_t cols = table.columns.size();
   const bool with_mode = !table.mode.empty();
   std::string header;
@@ -193,12 +205,17 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     for (const auto& t : sc.trailers) limits.push_back(t.joint_limit);
     j["joint_limits"] = {{"limits", limits},
                          {"violations", s.joint_limit_violations},
-                         {"max_ratio", s.max_joint_limit_ratio},
-                         {"guard", sc.joint_guard.guard},
-                         {"recovery", sc.joint_guard.recovery},
-                         {"guard_active_fraction", s.guard_active_fraction},
-                         {"pull_ups", s.pull_ups},
-                         {"pull_up_timeouts", s.pull_up_timeouts}};
+                         {"max_ratio", s.max_joint_limit_ratio}};
+    if (s.joint_guarded) {
+      json& b = j["joint_limits"];
+      b["guard"] = sc.joint_guard.guard;
+      b["recovery"] = sc.joint_guard.recovery;
+      b["guard_active_fraction"] = s.guard_active_fraction;
+      b["pull_ups"] = s.pull_ups;
+      b["pull_up_timeouts"] = s.pull_up_timeouts;
+    } else {
+      j["joint_limits"]["held_by"] = "nmpc_constraints";
+    }
   }
   j["status_counts"] = {{"ok", s.status_counts[0]},
                         {"goal_reached", s.status_counts[1]},
@@ -396,6 +413,7 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   // trajectory.csv is formatted straight into its temporary file in chunks: formatting numbers
   // cannot fail, and the 4.7 MB of E4 never have to be whole in memory.
   const std::string yaml = scenario_to_yaml(sc), json = summary_json(sc, result.summary);
+  require_whole_rows(result.trajectory);
   std::error_code ec;
   const bool created = fs::create_directories(d, ec);
   if (ec) throw OutputError(shown(d) + ": cannot be created: " + ec.message());

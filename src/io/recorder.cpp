@@ -92,12 +92,12 @@ std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool
 
 std::vector<ColumnInfo> trajectory_column_info(const Scenario& sc) {
   return trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
-                                sc.has_joint_limits(), sc.comparator.type == ControllerType::nmpc);
+                                sc.has_joint_guard(), sc.comparator.type == ControllerType::nmpc);
 }
 
 std::vector<std::string> trajectory_columns(const Scenario& sc) {
   return trajectory_columns(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
-                            sc.has_joint_limits(), sc.comparator.type == ControllerType::nmpc);
+                            sc.has_joint_guard(), sc.comparator.type == ControllerType::nmpc);
 }
 
 RunRecorder::RunRecorder(const Scenario& sc)
@@ -132,6 +132,7 @@ RunRecorder::RunRecorder(const Scenario& sc)
   s.v_0_max = plant_.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
   s.joint_limited = limited_;
+  s.joint_guarded = sc.has_joint_guard();
   if (tracking_ && !path_)
     s.settling_time = sc.summary.settling_time.value_or(sc.simulation.duration / 2);
   if (path_) {

@@ -429,6 +429,10 @@ bool Scenario::has_joint_limits() const noexcept {
   return false;
 }
 
+bool Scenario::has_joint_guard() const noexcept {
+  return has_joint_limits() && comparator.type != ControllerType::nmpc;
+}
+
 Vehicle<double> Scenario::vehicle() const {
   return Vehicle<double>(tractor, trailers);
 }

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 using namespace ntrailer;
@@ -261,8 +262,22 @@ reference:
 initial: {beta: [0], theta: 0.0, x: -0.8, y: 0.0}
 simulation: {duration: 1.0}
 )";
+  // Each task once more with a joint limit (the guard's factor only: LQR, pure pursuit and paths
+  // refuse the pull-up), which every type but NMPC holds inside the joint guard and NMPC as a
+  // constraint of its own.
+  auto limited = [](std::string text) {
+    const std::string trailer = "hitch_offset: 0.048}";
+    text.replace(text.find(trailer), trailer.size(), "hitch_offset: 0.048, joint_limit: 0.6}");
+    const std::string at = "controller:\n";
+    return text.insert(text.find(at) + at.size(), "  joint_guard: {recovery: false}\n");
+  };
   const std::vector<std::pair<std::string, std::string>> tasks{
-      {"set_point", quick(kSetPoint)}, {"tracking", quick(kNoisy)}, {"path", quick(path)}};
+      {"set_point", quick(kSetPoint)},
+      {"tracking", quick(kNoisy)},
+      {"path", quick(path)},
+      {"set_point-limited", limited(quick(kSetPoint))},
+      {"tracking-limited", limited(quick(kNoisy))},
+      {"path-limited", limited(quick(path))}};
   for (const auto& [task, text] : tasks)
     for (const char* type : {"vfo", "nmpc", "lqr", "pure_pursuit"}) {
       std::string t = text;
@@ -271,7 +286,7 @@ simulation: {duration: 1.0}
       ntrailer::test::write_text(file, t);
       const std::string out = (dir / (task + "-" + type)).string();
       const auto r = run_cli(dir, {"simulate", file, "-q", "-o", out});
-      const bool refused = task == "set_point" &&
+      const bool refused = task.rfind("set_point", 0) == 0 &&
                            (std::string(type) == "lqr" || std::string(type) == "pure_pursuit");
       if (refused) {
         EXPECT_EQ(r.exit_code, 2) << type;
@@ -293,6 +308,28 @@ simulation: {duration: 1.0}
       } else {
         EXPECT_EQ(summary.find("\"solver\": {"), std::string::npos) << type;
       }
+      // Every row has the header's fields; the guard's k_g and mode exactly where a guard runs,
+      // and its figures in summary.json with them; NMPC's limits are its constraints.
+      const bool has_limits = task.find("limited") != std::string::npos;
+      const bool guarded = has_limits && std::string(type) != "nmpc";
+      const std::string csv = ntrailer::test::read_text(out + "/trajectory.csv");
+      std::vector<std::size_t> fields;
+      for (std::size_t at = 0, end; (end = csv.find('\n', at)) != std::string::npos; at = end + 1)
+        fields.push_back(
+            std::size_t(std::count(csv.begin() + long(at), csv.begin() + long(end), ',')));
+      ASSERT_GE(fields.size(), 2u) << task << " " << type;
+      for (std::size_t r = 1; r < fields.size(); ++r)
+        ASSERT_EQ(fields[r], fields[0]) << task << " " << type << ": row " << r;
+      const std::string header = csv.substr(0, csv.find('\n'));
+      EXPECT_EQ(header.find(",k_g,") != std::string::npos, guarded) << task << " " << type;
+      EXPECT_EQ(header.size() >= 12 && header.compare(header.size() - 12, 12, ",status,mode") == 0,
+                guarded)
+          << header;
+      EXPECT_EQ(summary.find("\"violations\": ") != std::string::npos, has_limits) << summary;
+      EXPECT_EQ(summary.find("\"pull_ups\": ") != std::string::npos, guarded) << summary;
+      EXPECT_EQ(summary.find("\"held_by\": \"nmpc_constraints\"") != std::string::npos,
+                has_limits && !guarded)
+          << summary;
     }
 }
 

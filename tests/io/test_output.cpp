@@ -2,13 +2,18 @@
 // be byte for byte what formatting the whole table value by value gives, across chunk borders,
 // with the longest numbers and names, and bit-exact when read back.
 #include <ntrailer/io/output.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -126,6 +131,38 @@ TEST(TrajectoryCsv, AnEmptyTableIsItsHeader) {
   TrajectoryTable t;
   t.columns = {"t", "x"};
   EXPECT_EQ(ntrailer::trajectory_csv(t), "t,x,status\n");
+}
+
+// A table whose numbers do not make whole rows (a column declared and never recorded: how an
+// NMPC run with joint limits once wrote every row shifted by one field and read past the end of
+// its values) is refused before a byte is formatted, and write_run leaves no directory behind.
+TEST(TrajectoryCsv, ATableWithoutWholeRowsIsRefused) {
+  TrajectoryTable t;
+  t.columns = {"t", "x", "k_g"};
+  t.values = {0.0, 1.0, 0.04, 2.0};  // 2 values short of 2 rows x 3 columns
+  t.status = {ControlStatus::ok, ControlStatus::ok};
+  try {
+    (void)ntrailer::trajectory_csv(t);
+    ADD_FAILURE() << "accepted";
+  } catch (const ntrailer::Error& e) {
+    EXPECT_EQ(e.kind(), ntrailer::ErrorKind::logic);
+    EXPECT_STREQ(e.what(), "trajectory table: 4 values and 0 modes for 2 rows of 3 columns");
+  }
+  t.values = {0.0, 1.0, 1.0, 0.04, 2.0, 1.0};
+  t.mode = {GuardMode::task};  // one mode for two rows
+  EXPECT_THROW((void)ntrailer::trajectory_csv(t), ntrailer::Error);
+  t.mode.push_back(GuardMode::guarded);
+  EXPECT_EQ(ntrailer::trajectory_csv(t),
+            "t,x,k_g,status,mode\n0,1,1,ok,task\n0.04,2,1,ok,guarded\n");
+
+  ntrailer::RunResult r = ntrailer::run_scenario(ntrailer::load_scenario("e2a"));
+  r.trajectory.values.pop_back();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("ntrailer-whole-rows-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(ntrailer::write_run(dir.string(), ntrailer::load_scenario("e2a"), r, false),
+               ntrailer::Error);
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 }  // namespace

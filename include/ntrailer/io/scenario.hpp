@@ -140,8 +140,12 @@ struct Scenario {
   std::optional<double> vision_period, vision_rate;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
-  /// Whether any trailer has a joint limit (the run then uses the guarded controller).
+  /// Whether any trailer has a joint limit (the run then reports violations against it).
   bool has_joint_limits() const noexcept;
+  /// Whether the run's controller works inside the joint guard: joint limits and a controller
+  /// other than NMPC, which holds them as constraints of its own problem. Only such runs have
+  /// trajectory.csv's k_g and mode columns and the guard's figures in summary.json.
+  bool has_joint_guard() const noexcept;
   /// The true vehicle.
   Vehicle<double> vehicle() const;
   /// The controller's model: the true vehicle with the model's lengths, offsets, r and b.

@@ -272,15 +272,21 @@ def main(argv=None):
             note = f" Settling time {fmt(settle[0])} s." if settle else ""
             sections.append(f"#### {heading}: `{sc}`\n\n{table(entries, cpu.get(sc, {}))}\n{note}\n")
 
+    # The median over scenarios hides a controller whose step costs differ by task (NMPC's
+    # parking steps only hold once converged): the range of the scenarios' p50 goes beside it.
     cpu_rows = ["| controller | scenarios | CPU/step p50 (median over scenarios) [us] | "
-                "worst p99 [us] | worst max [us] |", "|---|---|---|---|---|"]
+                "p50 range over scenarios [us] | worst p99 [us] | worst max [us] |",
+                "|---|---|---|---|---|---|"]
     labels = sorted({lb for per in cpu.values() for lb in per}, key=sort_key)
     for lb in labels:
         st = [per[lb] for per in cpu.values() if lb in per]
-        p50 = quantile([s["p50"] for s in st if "p50" in s], 0.5)
+        p50s = [s["p50"] for s in st if "p50" in s]
+        p50 = quantile(p50s, 0.5)
+        lo, hi = min(p50s, default=None), max(p50s, default=None)
+        span = fmt(lo, 1e6) if lo == hi else f"{fmt(lo, 1e6)} to {fmt(hi, 1e6)}"
         p99 = max((s["p99"] for s in st if "p99" in s), default=None)
         mx = max((s["max"] for s in st if "max" in s), default=None)
-        cpu_rows.append(f"| {lb} | {len(st)} | {fmt(p50, 1e6)} | {fmt(p99, 1e6)} | "
+        cpu_rows.append(f"| {lb} | {len(st)} | {fmt(p50, 1e6)} | {span} | {fmt(p99, 1e6)} | "
                         f"{fmt(mx, 1e6)} |")
 
     fields = dict(meta.get("fields", {}))

@@ -86,7 +86,8 @@ def make_study(tmp_path, nan=False):
     write_csv(fast / "comparison.csv", rows)
     (fast / "timing.json").write_text(json.dumps(
         {"n1-eight": {"vfo": {"p50": 2e-6, "p99": 5e-6, "max": 1e-5},
-                      "lqr": {"p50": 1e-5, "p99": 2e-5, "max": 4e-5}}}))
+                      "lqr": {"p50": 1e-5, "p99": 2e-5, "max": 4e-5}},
+         "n1-parking": {"vfo": {"p50": 1e-6, "p99": 3e-6, "max": 8e-6}}}))
     meta = tmp_path / "meta.json"
     meta.write_text(json.dumps({"fields": {"mode": "smoke"}}))
     template = tmp_path / "t.md"
@@ -107,8 +108,10 @@ def test_report_fills_every_field_and_says_who_wins(tmp_path):
     assert "- `n1-eight`: VFO wins on RMS error against lqr (1.5 vs 3 mm)." in text
     assert "- `n1-parking`: lqr refuses the task." in text
     assert "| lqr | refused: no set-point |" in text
-    # CPU: p50 2 us for VFO, as written in timing.json (s) times 1e6.
-    assert "| vfo | 1 | 2 | 5 | 10 |" in text
+    # CPU, as written in timing.json (s) times 1e6: VFO's p50 of 2 and 1 us over its two
+    # scenarios (median 1.5, range 1 to 2), worst p99 5, worst max 10; LQR's one scenario.
+    assert "| vfo | 2 | 1.5 | 1 to 2 | 5 | 10 |" in text
+    assert "| lqr | 1 | 10 | 10 | 20 | 40 |" in text
 
 
 def test_report_refuses_a_template_field_without_a_value(tmp_path):

@@ -206,7 +206,7 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     j["joint_limits"] = {{"limits", limits},
                          {"violations", s.joint_limit_violations},
                          {"max_ratio", s.max_joint_limit_ratio}};
-    if (s.joint_guarded) {
+    if (sc.has_joint_guard()) {  // else NMPC: its guard figures were never recorded
       json& b = j["joint_limits"];
       b["guard"] = sc.joint_guard.guard;
       b["recovery"] = sc.joint_guard.recovery;

@@ -116,7 +116,7 @@ RunRecorder::RunRecorder(const Scenario& sc)
   const std::size_t rows = std::size_t(sc.simulation.periods()) + 1;
   tab.values.reserve(rows * tab.columns.size());
   tab.status.reserve(rows);
-  if (limited_) tab.mode.reserve(rows);
+  if (sc.has_joint_guard()) tab.mode.reserve(rows);
   norms_.reserve(rows);
 
   RunSummary& s = result_.summary;
@@ -132,7 +132,6 @@ RunRecorder::RunRecorder(const Scenario& sc)
   s.v_0_max = plant_.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
   s.joint_limited = limited_;
-  s.joint_guarded = sc.has_joint_guard();
   if (tracking_ && !path_)
     s.settling_time = sc.summary.settling_time.value_or(sc.simulation.duration / 2);
   if (path_) {

@@ -143,14 +143,22 @@ std::vector<std::string> scenario_warnings(const Scenario& sc) {
     }
   }
 
-  // The guard's bound (joint_guard.hpp) is for the controller's model fed the true joints.
+  // The guard's bound (joint_guard.hpp), like NMPC's constraints, is for the controller's model
+  // fed the measured joints.
   if (sc.has_joint_limits() &&
       (sc.testbed.any_enabled() || !sc.model_lengths.empty() || !sc.model_hitch_offsets.empty()))
+    w.push_back(std::string("vehicle.trailers: joint limits with testbed models or a model that "
+                            "differs from the vehicle: ") +
+                (sc.has_joint_guard() ? "the guard holds" : "NMPC's constraints hold") +
+                " the limits for the model and the measured joints; estimation, encoder and "
+                "drive errors can carry the true joints past them (see summary.json "
+                "joint_limits.violations)");
+  // NMPC runs without the guard; its block stays in the file for the other controller types
+  // (ntrailer compare runs one file with all of them).
+  if (sc.has_joint_limits() && !sc.has_joint_guard())
     w.push_back(
-        "vehicle.trailers: joint limits with testbed models or a model that differs from the "
-        "vehicle: the guard holds the limits for the model and the measured joints; estimation, "
-        "encoder and drive errors can carry the true joints past them (see summary.json "
-        "joint_limits.violations)");
+        "controller.joint_guard: is not used with controller.type nmpc, which holds the joint "
+        "limits as constraints of its problem (controller.nmpc.joint_limit_margin)");
   return w;
 }
 

@@ -142,4 +142,27 @@ TEST(Eq36Warning, PathWithMixedOffsetsWarnsRemarkThree) {
             "(Remark 3)");
 }
 
+// Joint limits under NMPC: no guard runs, and the warnings say so instead of naming the guard.
+TEST(JointLimitWarnings, NmpcSaysItsConstraintsHoldTheLimitsAndTheGuardIsUnused) {
+  std::string text = kTracking;
+  text.replace(text.find("REFERENCE"), 9, "{type: circle, radius: 0.5, omega: 0.2}");
+  text.replace(text.find("hitch_offset: 0.048}"), 20, "hitch_offset: 0.048, joint_limit: 0.6}");
+  text += "sensors:\n  vision: {period: 0.04, position_noise: 0.001}\n";
+  const std::string measured =
+      " the limits for the model and the measured joints; estimation, encoder and drive errors "
+      "can carry the true joints past them (see summary.json joint_limits.violations)";
+  const std::string prefix =
+      "vehicle.trailers: joint limits with testbed models or a model that differs from the "
+      "vehicle: ";
+  EXPECT_EQ(warnings_of(text), std::vector<std::string>{prefix + "the guard holds" + measured});
+  text.replace(text.find("controller:\n"), 12, "controller:\n  type: nmpc\n");
+  EXPECT_EQ(
+      warnings_of(text),
+      (std::vector<std::string>{
+          prefix + "NMPC's constraints hold" + measured,
+          "controller.joint_guard: is not used with controller.type nmpc, which holds the "
+          "joint limits as constraints of its problem (controller.nmpc.joint_limit_margin)"}));
+  EXPECT_FALSE(parse_scenario(text, "test").has_joint_guard());
+}
+
 }  // namespace

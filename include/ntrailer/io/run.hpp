@@ -113,9 +113,6 @@ struct RunSummary {
   double path_length{0};  ///< length of the guidance point's path [m]
   // joint limits (when the vehicle has them)
   bool joint_limited{false};
-  /// inside the joint guard (Scenario::has_joint_guard); false for NMPC, which holds the limits
-  /// as constraints: the guard's three figures below then stay 0 and summary.json leaves them out
-  bool joint_guarded{false};
   std::size_t joint_limit_violations{0};  ///< instants with some |beta_i| > beta_i,max
   double max_joint_limit_ratio{0};        ///< max over time and joints of |beta_i| / beta_i,max
   double guard_active_fraction{0};        ///< share of instants with k_g < 1

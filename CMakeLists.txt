@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(ntrailer VERSION 0.1.0 DESCRIPTION "Cascaded VFO control of non-standard N-trailer robots"
+project(ntrailer VERSION 0.2.0 DESCRIPTION "Cascaded VFO control of non-standard N-trailer robots"
         LANGUAGES CXX)
 
 # The microcontroller build (preset cortex-m4f): the firmware over the header-only core, nothing

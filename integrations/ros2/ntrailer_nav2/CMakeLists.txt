@@ -2,7 +2,7 @@
 # (nav2_core 1.1) or Jazzy (nav2_core 1.3); the library is found where it was installed
 # (CMAKE_PREFIX_PATH). Not built by the library's own CMake project.
 cmake_minimum_required(VERSION 3.16)
-project(ntrailer_nav2 VERSION 0.1.0 LANGUAGES CXX)
+project(ntrailer_nav2 VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>ntrailer_nav2</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>
     Nav2 plugins for non-standard N-trailer robots: a controller (nav2_core::Controller) that runs
     the ntrailer library's cascaded VFO path follower, and a goal checker

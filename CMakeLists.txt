@@ -90,6 +90,7 @@ add_library(ntrailer
   src/compare/pure_pursuit.cpp
   src/path/path_follower.cpp
   src/io/recorder.cpp
+  src/io/metrics.cpp
   src/io/run.cpp
   src/io/run_controllers.cpp
   src/io/csv_input.cpp

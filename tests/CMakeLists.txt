@@ -240,6 +240,9 @@ ntrailer_add_gtest(test_path_adapter path/test_plan_update.cpp path/test_plan_fr
 ntrailer_add_gtest(test_run_loop io/test_run_loop.cpp unit/allocation_counter.cpp)
 # trajectory.csv formatted in chunks: the same bytes as value by value, bit-exact read back.
 ntrailer_add_gtest(test_output io/test_output.cpp)
+# The metrics table and the success rule: summary.json, runs.csv and comparison.csv agree.
+ntrailer_add_gtest(test_metrics io/test_metrics.cpp)
+target_link_libraries(test_metrics PRIVATE nlohmann_json::nlohmann_json)
 # Truthful outputs: warnings that hold, and summary.json's table of trajectory.csv's columns.
 ntrailer_add_gtest(test_truthful_outputs io/test_scenario_warnings.cpp
                    io/test_trajectory_columns.cpp)

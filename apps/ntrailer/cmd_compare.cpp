@@ -4,6 +4,9 @@
 #include <ntrailer/io/compare.hpp>
 #include <ntrailer/io/plotting.hpp>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -50,8 +53,11 @@ void add_compare_commands(CLI::App& app, std::vector<Command>& out) {
                    std::vector<Scenario> scenarios;
                    for (const std::string& s : o->scenarios) scenarios.push_back(load_scenario(s));
                    check_comparison_dir(o->dir, o->force);
+                   const bool tty = !o->quiet && isatty(STDERR_FILENO);
+                   if (tty) opt.progress = draw_progress;
                    std::vector<KeptRun> kept;
                    const CompareResult r = run_comparison(scenarios, opt, &kept);
+                   if (tty) std::fprintf(stderr, "\n");
                    write_comparison(o->dir, r, kept, o->force);
                    int status = 0;
                    if (!o->no_figures)
@@ -70,7 +76,8 @@ void add_compare_commands(CLI::App& app, std::vector<Command>& out) {
                      for (const CompareRow& row : r.rows) refused += !row.refused.empty();
                      std::cout << "compared " << r.scenarios.size() << " scenario(s) x "
                                << r.controllers.size() << " controller(s): " << r.rows.size()
-                               << " rows (" << refused << " refused)\n  wrote " << o->dir
+                               << " rows (" << refused << " refused)\n"
+                               << comparison_console_summary(r) << "  wrote " << o->dir
                                << "/comparison.csv, comparison.md, timing.json, timing.md\n";
                    }
                    return status;

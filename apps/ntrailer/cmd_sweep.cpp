@@ -17,6 +17,19 @@
 
 namespace ntrailer::cli {
 
+// A one-line progress bar on stderr: [=====>    ] 4123/10000  41%  12 s, 17 s left
+void draw_progress(long done, long total, double elapsed) {
+  constexpr int kWidth = 30;
+  const double f = total > 0 ? double(done) / double(total) : 1.0;
+  const int fill = int(f * kWidth);
+  std::string bar(std::size_t(fill), '=');
+  if (fill < kWidth) bar += '>' + std::string(std::size_t(kWidth - fill - 1), ' ');
+  const double left = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
+  std::fprintf(stderr, "\r[%s] %ld/%ld %3d%%  %.0f s, %.0f s left ", bar.c_str(), done, total,
+               int(100 * f), elapsed, left);
+  std::fflush(stderr);
+}
+
 namespace {
 
 /// Bounds of the numeric options: a value outside them is refused, never clamped.
@@ -29,19 +42,6 @@ volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_stop_signal(int sig) {
   g_signal = sig;
   g_stop.store(true);
-}
-
-// A one-line progress bar on stderr: [=====>    ] 4123/10000  41%  12 s, 17 s left
-void draw_progress(long done, long total, double elapsed) {
-  constexpr int kWidth = 30;
-  const double f = total > 0 ? double(done) / double(total) : 1.0;
-  const int fill = int(f * kWidth);
-  std::string bar(std::size_t(fill), '=');
-  if (fill < kWidth) bar += '>' + std::string(std::size_t(kWidth - fill - 1), ' ');
-  const double left = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
-  std::fprintf(stderr, "\r[%s] %ld/%ld %3d%%  %.0f s, %.0f s left ", bar.c_str(), done, total,
-               int(100 * f), elapsed, left);
-  std::fflush(stderr);
 }
 
 struct SweepArgs {

@@ -33,6 +33,10 @@ void add_compare_commands(CLI::App& app, std::vector<Command>& out);  // compare
 /// with one line naming the option, never clamped.
 CLI::Validator finite_range(double lo, double hi, bool open_below, bool integer);
 
+/// A one-line progress bar on stderr (sweep and compare on a terminal): runs done, total,
+/// seconds since start.
+void draw_progress(long done, long total, double elapsed);
+
 /// printf "%.*f".
 std::string fixed(double v, int digits);
 

@@ -3,8 +3,27 @@
 #include "bindings.hpp"
 
 #include <ntrailer/io/compare.hpp>
+#include <ntrailer/io/metrics.hpp>
+
+#include <optional>
+#include <variant>
 
 namespace ntrailer_python {
+
+// A figure of the metrics table as Python gives it: bool, int, float (None when absent) or the
+// failure's name (None for a success).
+py::object metric_object(const nt::MetricInfo& info, const nt::RunMetrics& m) {
+  if (std::holds_alternative<bool nt::RunMetrics::*>(info.member))
+    return py::bool_(m.*std::get<bool nt::RunMetrics::*>(info.member));
+  if (std::holds_alternative<long nt::RunMetrics::*>(info.member))
+    return py::int_(m.*std::get<long nt::RunMetrics::*>(info.member));
+  if (std::holds_alternative<nt::Failure nt::RunMetrics::*>(info.member)) {
+    const nt::Failure f = m.*std::get<nt::Failure nt::RunMetrics::*>(info.member);
+    return f == nt::Failure::none ? py::object(py::none()) : py::object(py::str(nt::to_string(f)));
+  }
+  const std::optional<double> v = nt::metric_number(info, m);
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
 
 void bind_compare(py::module_& m) {
   using Np = nt::NmpcParams;
@@ -74,6 +93,26 @@ void bind_compare(py::module_& m) {
       .def_readonly("cost", &Sr::cost, "the optimal (or last) objective value");
 
   m.def(
+      "metric_table",
+      [] {
+        py::list out;
+        for (const nt::MetricInfo& info : nt::metric_table()) {
+          py::dict d;
+          d["name"] = info.name;
+          d["unit"] = info.unit;
+          d["meaning"] = info.meaning;
+          d["applies"] = info.applies;
+          out.append(d);
+        }
+        return out;
+      },
+      "The figures of a run, in the order of runs.csv's and comparison.csv's metric columns: "
+      "name, unit, meaning and the runs that have it (summary.json's `metrics` holds the same).");
+  m.def(
+      "success_rule", [] { return std::string(nt::success_rule()); },
+      "The one success rule per task kind, in one line (docs/outputs.md, Success).");
+
+  m.def(
       "compare",
       [](py::handle scenarios, py::object controllers, py::handle seeds, py::handle jobs,
          py::object out_dir, bool force) {
@@ -112,16 +151,14 @@ void bind_compare(py::module_& m) {
           d["seed_index"] = row.seed_index;
           d["seed"] = row.seed;
           d["refused"] = row.refused.empty() ? py::object(py::none()) : py::str(row.refused);
-          d["success"] = row.success;
-          d["convergence_time"] = row.convergence_time;
-          d["rms_error"] = row.rms_error;
-          d["max_error"] = row.max_error;
-          d["max_abs_beta"] = row.max_abs_beta;
-          d["joint_limit_violations"] = row.joint_limit_violations;
-          d["saturation_fraction"] = row.saturation_fraction;
-          d["omega_0_variation"] = row.omega_0_variation;
-          d["final_error_norm"] = row.final_error_norm;
-          d["solver_failures"] = row.solver_failures;
+          if (row.refused.empty()) {
+            for (const nt::MetricInfo& info : nt::metric_table())
+              d[info.name] = metric_object(info, row);
+          } else {
+            // A refused type has no figures: success False, the others None.
+            for (const nt::MetricInfo& info : nt::metric_table()) d[info.name] = py::none();
+            d["success"] = false;
+          }
           rows.append(d);
         }
         return rows;
@@ -130,7 +167,8 @@ void bind_compare(py::module_& m) {
       "out_dir"_a = py::none(), "force"_a = false,
       "Runs every scenario with every controller type, as `ntrailer compare` does, and returns "
       "comparison.csv's rows as dicts (refused: the one-line reason a type refused the task, "
-      "else None). controllers: names or ControllerType members (default all four); seeds: "
+      "else None; the figures under metric_table()'s names, failure None for a success). "
+      "controllers: names or ControllerType members (default all four); seeds: "
       "noise seeds per scenario with testbed models, the same for every controller; out_dir: "
       "also write the command's files there (comparison.csv, comparison.md, timing.json, "
       "timing.md, runs/), refusing an earlier comparison unless force.");

@@ -41,8 +41,8 @@ struct SweepResult {
 
 // Columns of runs.csv as numpy, typed by their role (not by the values a sweep happened to give):
 // run, group, draw int64; seed uint64; a varied parameter float64 when every value is a number,
-// else str; every metric float64 (flags 0/1; an empty cell, as for an invalid run, NaN); error
-// str.
+// else str; every metric float64 (flags 0/1; an empty cell, as for an invalid run, NaN) but
+// failure, str like error.
 py::object float_column(const std::vector<std::string>& cells) {
   py::array_t<double> a(py::ssize_t(cells.size()));
   for (std::size_t k = 0; k < cells.size(); ++k)
@@ -98,7 +98,7 @@ void build_views(SweepResult& r) {
       a = std::move(seeds);
     } else if (c < 4 + parameters) {
       a = all_numbers(cells[c]) ? float_column(cells[c]) : str_column(cells[c]);
-    } else if (c + 1 < cells.size()) {
+    } else if (c + 1 < cells.size() && header[c].cast<std::string>() != "failure") {
       a = float_column(cells[c]);
     } else {
       a = str_column(cells[c]);

@@ -15,11 +15,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 
 namespace ntrailer {
@@ -44,28 +46,6 @@ std::string settling_of(const Scenario& sc) {
          " s";
 }
 
-void fill(CompareRow& row, const RunSummary& s) {
-  const bool failed = s.status_counts[int(ControlStatus::invalid_input)] +
-                          s.status_counts[int(ControlStatus::numerical_failure)] >
-                      0;
-  row.convergence_time = s.convergence_time;
-  row.rms_error = s.rms_position_error;
-  row.max_error = s.max_position_error;
-  for (double b : s.max_abs_beta) row.max_abs_beta = std::max(row.max_abs_beta, b);
-  row.joint_limit_violations = s.joint_limit_violations;
-  row.saturation_fraction = s.saturation_fraction;
-  row.omega_0_variation = s.omega_0_variation;
-  row.final_error_norm = s.final_error_norm;
-  if (s.solver) row.solver_failures = s.solver->failures();
-  row.success = s.converged && !s.folded && !failed && s.joint_limit_violations == 0;
-}
-
-std::string num(double v) {
-  return format_number(v);
-}
-std::string opt(const std::optional<double>& v) {
-  return v ? format_number(*v) : std::string();
-}
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -192,6 +172,10 @@ CompareResult run_comparison(const std::vector<Scenario>& scenarios, const Compa
     for (int k = 0; k < (variants[v].sc ? variants[v].seeds : 1); ++k) tasks.push_back({v, k});
   std::vector<CompareRow> rows(tasks.size());
   std::vector<std::optional<KeptRun>> kept(variants.size());
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  std::mutex progress_mutex;
+  long done = 0;
   detail::parallel_for(tasks.size(), options.jobs, [&](std::size_t i) {
     const Variant& v = variants[tasks[i].variant];
     CompareRow& row = rows[i];
@@ -205,11 +189,12 @@ CompareResult run_comparison(const std::vector<Scenario>& scenarios, const Compa
     }
     Scenario sc = *v.sc;
     sc.testbed.seed = row.seed;
+    // The run's own name says its controller: summary.json's `name`, the overlays' label.
+    sc.name = row.scenario + " (" + to_string(v.type) + ")";
     try {
       RunResult r = run_scenario(sc, &row.step_cpu_seconds);
-      fill(row, r.summary);
+      static_cast<RunMetrics&>(row) = run_metrics(r.summary);
       if (keep_runs && tasks[i].seed == 0) {
-        sc.name = to_string(v.type);  // the overlay figures' label
         KeptRun k;
         k.scenario = row.scenario;
         k.controller = v.type;
@@ -228,6 +213,11 @@ CompareResult run_comparison(const std::vector<Scenario>& scenarios, const Compa
       refused.refused = e.what();
       row = std::move(refused);
     }
+    if (options.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++done, long(tasks.size()),
+                       std::chrono::duration<double>(Clock::now() - started).count());
+    }
   });
   result.rows = std::move(rows);
   if (keep_runs)
@@ -237,24 +227,35 @@ CompareResult run_comparison(const std::vector<Scenario>& scenarios, const Compa
 }
 
 std::string comparison_csv(const CompareResult& r) {
-  std::string s =
-      "scenario,controller,seed_index,seed,refused,success,convergence_time,rms_error,max_error,"
-      "max_abs_beta,joint_limit_violations,saturation_fraction,omega_0_variation,"
-      "final_error_norm,solver_failures\n";
+  std::string s = "scenario,controller,seed_index,seed,refused";
+  for (const MetricInfo& m : metric_table()) s += std::string(",") + m.name;
+  s += "\n";
   for (const CompareRow& row : r.rows) {
     s += csv_field(row.scenario) + "," + to_string(row.controller) + "," +
          std::to_string(row.seed_index) + "," + std::to_string(row.seed) + "," +
          csv_field(row.refused);
-    if (!row.refused.empty()) {
-      s += ",0,,,,,,,,,\n";
-      continue;
-    }
-    s += std::string(",") + (row.success ? "1" : "0") + "," + opt(row.convergence_time) + "," +
-         opt(row.rms_error) + "," + opt(row.max_error) + "," + num(row.max_abs_beta) + "," +
-         std::to_string(row.joint_limit_violations) + "," + num(row.saturation_fraction) + "," +
-         num(row.omega_0_variation) + "," + num(row.final_error_norm) + "," +
-         std::to_string(row.solver_failures) + "\n";
+    // A refused type has no figures: success 0, the other cells empty.
+    const bool ran = row.refused.empty();
+    for (const MetricInfo& m : metric_table())
+      s += "," + (ran || std::string(m.name) == "success" ? csv_field(metric_cell(m, row))
+                                                          : std::string());
+    s += "\n";
   }
+  return s;
+}
+
+std::string failure_summary(const std::vector<const CompareRow*>& rows) {
+  std::size_t count[kFailureCount] = {};
+  for (const CompareRow* row : rows)
+    if (row->refused.empty()) ++count[int(row->failure)];
+  std::vector<int> order;
+  for (int f = 1; f < kFailureCount; ++f)
+    if (count[f] > 0) order.push_back(f);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return count[a] > count[b]; });
+  std::string s;
+  for (int f : order)
+    s += (s.empty() ? "" : ", ") + std::string(to_string(Failure(f))) + " " +
+         std::to_string(count[f]);
   return s;
 }
 
@@ -263,24 +264,25 @@ std::string comparison_markdown(const CompareResult& r) {
   std::string s = "# Comparison\n\n";
   s += "Each scenario run with every controller on the same plant, sensors, drives and wheel "
        "scaling; over the same noise seeds (common random numbers) when the scenario has "
-       "testbed models. Success: converged, no fold, no failed step, no joint-limit violation. "
+       "testbed models. Success (one rule per task kind, docs/outputs.md): " +
+       std::string(success_rule()) +
+       ". Failures: the first reason of each failed run, and how many runs it failed. "
        "Convergence time over the successful runs; RMS error: mean over the seeds of each run's "
        "RMS position error after the settling time; max error, max |beta|: the largest over the "
        "seeds; violations: instants with some |beta_i| above its limit, summed; saturation and "
        "omega_0 variation: means. CPU time per control step: timing.md.\n";
   for (std::size_t si = 0; si < r.scenarios.size(); ++si) {
     s += "\n## " + md_escape(r.scenarios[si]) + "\n\nSettling time: " + r.settling[si] + ".\n\n";
-    s +=
-        "| controller | runs | success | convergence p50 [s] | convergence p95 [s] | RMS error [m] "
-        "| max error [m] | max \\|beta\\| [rad] | violations | saturation | omega_0 variation "
-        "[rad/s^2] | solver failures |\n";
-    s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    s += "| controller | runs | success | failures | convergence p50 [s] | convergence p95 [s] | "
+         "RMS error [m] | max error [m] | max \\|beta\\| [rad] | violations | saturation | "
+         "omega_0 variation [rad/s^2] | solver failures |\n";
+    s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
       const Group& gr = g[si][ci];
       const std::string name = to_string(r.controllers[ci]);
       if (gr.refused) {
         s += "| " + name + " | refused: " + md_escape(gr.refused->refused) +
-             " | | | | | | | | | | |\n";
+             " | | | | | | | | | | | |\n";
         continue;
       }
       const double n = double(gr.rows.size());
@@ -293,8 +295,9 @@ std::string comparison_markdown(const CompareResult& r) {
           ++ok;
           if (row->convergence_time) conv.push_back(*row->convergence_time);
         }
-        if (row->rms_error) rms += *row->rms_error, ++with_rms;
-        if (row->max_error) max_err = std::max(max_err, *row->max_error), has_err = true;
+        if (row->rms_position_error) rms += *row->rms_position_error, ++with_rms;
+        if (row->max_position_error)
+          max_err = std::max(max_err, *row->max_position_error), has_err = true;
         beta = std::max(beta, row->max_abs_beta);
         viol += row->joint_limit_violations;
         sat += row->saturation_fraction;
@@ -305,13 +308,36 @@ std::string comparison_markdown(const CompareResult& r) {
         return conv.empty() ? std::string("-") : short_num(percentile(conv, p));
       };
       s += "| " + name + " | " + std::to_string(gr.rows.size()) + " | " +
-           short_num(100.0 * double(ok) / n) + " % | " + pct(50) + " | " + pct(95) + " | " +
+           short_num(100.0 * double(ok) / n) + " % | " +
+           md_escape(ok == gr.rows.size() ? std::string("-") : failure_summary(gr.rows)) + " | " +
+           pct(50) + " | " + pct(95) + " | " +
            (with_rms ? short_num(rms / double(with_rms)) : std::string("-")) + " | " +
            (has_err ? short_num(max_err) : std::string("-")) + " | " + short_num(beta) + " | " +
            std::to_string(viol) + " | " + short_num(sat / n) + " | " + short_num(var / n) + " | " +
            std::to_string(fails) + " |\n";
     }
   }
+  return s;
+}
+
+std::string comparison_console_summary(const CompareResult& r) {
+  const auto g = groups(r);
+  std::string s;
+  for (std::size_t si = 0; si < r.scenarios.size(); ++si)
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      const Group& gr = g[si][ci];
+      s += "  " + one_line(shorten(r.scenarios[si])) + " / " + to_string(r.controllers[ci]) + ": ";
+      if (gr.refused) {
+        s += "refused: " + one_line(shorten(gr.refused->refused)) + "\n";
+        continue;
+      }
+      std::size_t ok = 0;
+      for (const CompareRow* row : gr.rows) ok += row->success;
+      s += std::to_string(ok) + "/" + std::to_string(gr.rows.size()) + " succeeded";
+      const std::string why = failure_summary(gr.rows);
+      if (!why.empty()) s += " (" + why + ")";
+      s += "\n";
+    }
   return s;
 }
 

@@ -1,5 +1,6 @@
 #include <ntrailer/io/output.hpp>
 
+#include <ntrailer/io/metrics.hpp>
 #include <ntrailer/io/recorder.hpp>
 
 #include <ntrailer/version.hpp>
@@ -199,6 +200,17 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
     j["rms_orientation_error"] = optional_json(s.rms_orientation_error);
     j["max_position_error"] = optional_json(s.max_position_error);
   }
+  if (s.evaluation_window) {
+    j["evaluation_window"] = *s.evaluation_window;
+    j["window_max_position_error"] = optional_json(s.window_max_position_error);
+  }
+  if (s.goal_error_norm) j["goal_error_norm"] = *s.goal_error_norm;
+  // Every figure of the metrics table under the name runs.csv and comparison.csv give it.
+  json metrics = json::object();
+  const RunMetrics m = run_metrics(s);
+  for (const MetricInfo& info : metric_table())
+    metrics[info.name] = json::parse(metric_json(info, m));
+  j["metrics"] = metrics;
   j["path_length"] = s.path_length;
   if (s.joint_limited) {
     json limits = json::array();

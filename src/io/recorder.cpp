@@ -1,6 +1,7 @@
 #include <ntrailer/io/recorder.hpp>
 
 #include <ntrailer/core/kinematics.hpp>
+#include <ntrailer/io/metrics.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -132,6 +133,8 @@ RunRecorder::RunRecorder(const Scenario& sc)
   s.v_0_max = plant_.max_linear_velocity();
   s.max_wheel_speed = sc.tractor.max_wheel_speed;
   s.joint_limited = limited_;
+  s.tolerance = tracking_ && !path_ ? sc.summary.tracking_tolerance : sc.controller.delta;
+  s.evaluation_window = evaluation_window(sc);
   if (tracking_ && !path_)
     s.settling_time = sc.summary.settling_time.value_or(sc.simulation.duration / 2);
   if (path_) {
@@ -339,6 +342,13 @@ RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
     s.converged = ps.goal_reached;
     s.convergence_time = ps.goal_time;
     s.path = ps;
+    // Judged against the goal itself, whatever the controller reports of it.
+    if (!sc_.path->plan.segments.empty()) {
+      const int n = n_;
+      const Posture<double> end{q[n], q[n + 1], q[n + 2]};
+      s.goal_error_norm = weighted_error_norm(
+          posture_error(sc_.path->plan.segments.back().end, end), sc_.controller.w);
+    }
   } else {
     // Convergence: the first instant from which the error stays within the bound to the end.
     const double bound = tracking_ ? sc_.summary.tracking_tolerance : sc_.controller.delta;
@@ -346,6 +356,19 @@ RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {
     while (first > 0 && norms_[first - 1] <= bound) --first;
     s.converged = first < norms_.size();
     if (s.converged) s.convergence_time = double(first) * sc_.simulation.control_period;
+    if (tracking_ && s.evaluation_window) {
+      // The window's instants: t_k >= duration - window, k = 0 .. periods.
+      const double start = s.duration - *s.evaluation_window;
+      const double tp = sc_.simulation.control_period;
+      double worst = 0;
+      std::size_t in_window = 0;
+      for (std::size_t k = norms_.size(); k-- > 0 && double(k) * tp >= start - 1e-9 * tp;) {
+        worst = std::max(worst, norms_[k]);
+        ++in_window;
+        if (std::isnan(norms_[k])) worst = norms_[k];
+      }
+      if (in_window > 0) s.window_max_position_error = worst;
+    }
     if (tracking_ && settled_ > 0) {
       s.rms_position_error = std::sqrt(sum_pos2_ / double(settled_));
       s.rms_orientation_error = std::sqrt(sum_theta2_ / double(settled_));

@@ -406,6 +406,9 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
   if (const auto& st = sc.summary.settling_time)
     if (!(*st >= 0 && *st <= sc.simulation.duration))
       fail("summary.settling_time", "must lie in [0, simulation.duration]", got_number(*st));
+  if (const auto& ew = sc.summary.evaluation_window)
+    if (!(*ew <= sc.simulation.duration))
+      fail("summary.evaluation_window", "must lie in (0, simulation.duration]", got_number(*ew));
 
   // testbed
   TestbedParams<double>& tb = sc.testbed;

@@ -347,6 +347,7 @@ const Table<SO> kSummary{
 const Table<SO> kSummaryTracking{
     {"settling_time", &SO::settling_time, "s"},
     {"tracking_tolerance", &SO::tracking_tolerance, "m", kPositive},
+    {"evaluation_window", &SO::evaluation_window, "s", kPositive},
     {"w", &SO::w, "1", {[](double v) { return v > 0 && v <= 1; }, "must lie in (0, 1]"}},
 };
 

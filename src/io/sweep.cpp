@@ -191,30 +191,6 @@ std::string got_runs(double v) {
 std::string num(double v) {
   return format_number(v);
 }
-std::string opt(const std::optional<double>& v) {
-  return v ? format_number(*v) : std::string();
-}
-
-const char* const kMetricColumns[] = {"success",
-                                      "converged",
-                                      "convergence_time",
-                                      "final_error_norm",
-                                      "final_e_theta",
-                                      "final_e_x",
-                                      "final_e_y",
-                                      "max_abs_beta",
-                                      "folded",
-                                      "saturation_fraction",
-                                      "max_abs_omega_0",
-                                      "omega_0_variation",
-                                      "tractor_reversals",
-                                      "failed_steps",
-                                      "rms_position_error",
-                                      "rms_estimation_position_error",
-                                      "rms_estimation_orientation_error",
-                                      "rms_omega_0_feedback_error",
-                                      "rms_omega_0c_feedback_error",
-                                      "error"};
 
 }  // namespace
 
@@ -503,28 +479,7 @@ SweepRow run_sweep_run(const SweepPlan& plan, long run) {
   try {
     const Scenario sc = sweep_scenario(plan, run, &row.values);
     row.seed = sc.testbed.seed;
-    const RunResult r = run_scenario(sc);
-    const RunSummary& s = r.summary;
-    row.converged = s.converged;
-    row.folded = s.folded;
-    row.convergence_time = s.convergence_time;
-    row.final_error_norm = s.final_error_norm;
-    row.final_e_theta = s.final_error[0];
-    row.final_e_x = s.final_error[1];
-    row.final_e_y = s.final_error[2];
-    for (double b : s.max_abs_beta) row.max_abs_beta = std::max(row.max_abs_beta, b);
-    row.saturation_fraction = s.saturation_fraction;
-    row.max_abs_omega_0 = s.max_abs_omega_0;
-    row.omega_0_variation = s.omega_0_variation;
-    row.tractor_reversals = s.tractor_reversals;
-    row.failed_steps = long(s.status_counts[int(ControlStatus::invalid_input)] +
-                            s.status_counts[int(ControlStatus::numerical_failure)]);
-    row.rms_position_error = s.rms_position_error;
-    row.rms_estimation_position_error = s.rms_estimation_position_error;
-    row.rms_estimation_orientation_error = s.rms_estimation_orientation_error;
-    row.rms_omega_0_feedback_error = s.rms_omega_0_feedback_error;
-    row.rms_omega_0c_feedback_error = s.rms_omega_0c_feedback_error;
-    row.success = row.converged && !row.folded && row.failed_steps == 0;
+    static_cast<RunMetrics&>(row) = run_metrics(run_scenario(sc).summary);
   } catch (const std::exception& e) {
     row.error = e.what();
   }
@@ -534,80 +489,53 @@ SweepRow run_sweep_run(const SweepPlan& plan, long run) {
 std::string sweep_csv_header(const SweepPlan& plan) {
   std::string h = "run,group,draw,seed";
   for (const std::string& c : plan.parameter_columns()) h += "," + csv_field(c);
-  for (const char* c : kMetricColumns) h += std::string(",") + c;
-  return h + "\n";
+  for (const MetricInfo& m : metric_table()) h += std::string(",") + m.name;
+  return h + ",error\n";
 }
 
 std::string sweep_csv_row(const SweepRow& r) {
   std::string s = std::to_string(r.run) + "," + std::to_string(r.group) + "," +
                   std::to_string(r.draw) + "," + std::to_string(r.seed);
   for (const std::string& v : r.values) s += "," + csv_field(v);
+  // A run whose scenario was invalid has no figures: success 0, the other cells empty.
   const bool ok = r.error.empty();
-  auto m = [&](const std::string& v) { s += "," + (ok ? v : std::string()); };
-  s += std::string(",") + (r.success ? "1" : "0");
-  m(r.converged ? "1" : "0");
-  m(opt(r.convergence_time));
-  m(num(r.final_error_norm));
-  m(num(r.final_e_theta));
-  m(num(r.final_e_x));
-  m(num(r.final_e_y));
-  m(num(r.max_abs_beta));
-  m(r.folded ? "1" : "0");
-  m(num(r.saturation_fraction));
-  m(num(r.max_abs_omega_0));
-  m(num(r.omega_0_variation));
-  m(std::to_string(r.tractor_reversals));
-  m(std::to_string(r.failed_steps));
-  m(opt(r.rms_position_error));
-  m(opt(r.rms_estimation_position_error));
-  m(opt(r.rms_estimation_orientation_error));
-  m(opt(r.rms_omega_0_feedback_error));
-  m(opt(r.rms_omega_0c_feedback_error));
+  for (const MetricInfo& m : metric_table())
+    s += "," +
+         (ok || std::string(m.name) == "success" ? csv_field(metric_cell(m, r)) : std::string());
   s += "," + csv_field(r.error);
   return s + "\n";
 }
 
 namespace {
 
+// A row read by its columns' names: the plan's header says which column holds which figure.
 SweepRow parse_fields(const SweepPlan& plan, const std::vector<std::string>& f,
                       const std::string& where) {
-  const std::size_t np = plan.parameter_columns().size();
-  const std::size_t expected = 4 + np + std::size(kMetricColumns);
-  if (f.size() != expected)
+  std::string head = sweep_csv_header(plan);
+  head.pop_back();
+  const std::vector<std::string> header = csv_split(head);
+  if (f.size() != header.size())
     throw SweepError(where + ": has " + std::to_string(f.size()) + " fields, expected " +
-                     std::to_string(expected));
-  auto d = [&](std::size_t i) { return std::stod(f[i]); };
-  auto o = [&](std::size_t i) {
-    return f[i].empty() ? std::optional<double>() : std::optional<double>(std::stod(f[i]));
-  };
+                     std::to_string(header.size()));
+  const std::size_t first_metric = 4 + plan.parameter_columns().size();
   SweepRow r;
   r.run = std::stol(f[0]);
   r.group = std::stol(f[1]);
   r.draw = std::stol(f[2]);
   r.seed = std::stoull(f[3]);
-  r.values.assign(f.begin() + 4, f.begin() + 4 + long(np));
-  std::size_t i = 4 + np;
-  r.error = f[expected - 1];
-  r.success = f[i] == "1";
-  if (!r.error.empty()) return r;
-  r.converged = f[i + 1] == "1";
-  r.convergence_time = o(i + 2);
-  r.final_error_norm = d(i + 3);
-  r.final_e_theta = d(i + 4);
-  r.final_e_x = d(i + 5);
-  r.final_e_y = d(i + 6);
-  r.max_abs_beta = d(i + 7);
-  r.folded = f[i + 8] == "1";
-  r.saturation_fraction = d(i + 9);
-  r.max_abs_omega_0 = d(i + 10);
-  r.omega_0_variation = d(i + 11);
-  r.tractor_reversals = int(std::stol(f[i + 12]));
-  r.failed_steps = std::stol(f[i + 13]);
-  r.rms_position_error = o(i + 14);
-  r.rms_estimation_position_error = o(i + 15);
-  r.rms_estimation_orientation_error = o(i + 16);
-  r.rms_omega_0_feedback_error = o(i + 17);
-  r.rms_omega_0c_feedback_error = o(i + 18);
+  r.values.assign(f.begin() + 4, f.begin() + long(first_metric));
+  r.error = f.back();
+  const std::vector<std::string> names(header.begin() + long(first_metric), header.end() - 1),
+      cells(f.begin() + long(first_metric), f.end() - 1);
+  if (!r.error.empty()) {
+    r.success = false;
+    return r;
+  }
+  try {
+    static_cast<RunMetrics&>(r) = read_metric_cells(names, cells);
+  } catch (const Error& e) {
+    throw SweepError(where + ": " + e.what());
+  }
   return r;
 }
 
@@ -650,6 +578,7 @@ nlohmann::json finite_or_null(double v) {
 nlohmann::json stats_json(const std::vector<const SweepRow*>& rows) {
   using nlohmann::json;
   long success = 0, converged = 0, folded = 0, invalid = 0;
+  long failures[kFailureCount] = {};
   double worst_beta = 0, sat = 0, max_omega = 0;
   std::vector<double> tconv, ferr, var, est, dw, dwc;
   for (const SweepRow* r : rows) {
@@ -658,6 +587,7 @@ nlohmann::json stats_json(const std::vector<const SweepRow*>& rows) {
       continue;
     }
     success += r->success;
+    ++failures[int(r->failure)];
     converged += r->converged;
     folded += r->folded;
     worst_beta = std::max(worst_beta, r->max_abs_beta);
@@ -699,6 +629,10 @@ nlohmann::json stats_json(const std::vector<const SweepRow*>& rows) {
     for (double e : v) m += e;
     return m / double(v.size());
   };
+  json reasons = json::object();
+  for (int f = 1; f < kFailureCount; ++f)
+    if (failures[f] > 0) reasons[to_string(Failure(f))] = failures[f];
+  j["failure_counts"] = reasons;
   if (!est.empty()) j["mean_rms_estimation_position_error"] = mean_of(est);
   if (!dw.empty()) j["mean_rms_omega_0_feedback_error"] = mean_of(dw);
   if (!dwc.empty()) j["mean_rms_omega_0c_feedback_error"] = mean_of(dwc);
@@ -735,7 +669,7 @@ std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepR
     all.push_back(&r);
     by_group[r.group].push_back(&r);
   }
-  j["success"] = "converged, not folded, no invalid or failed control step";
+  j["success"] = success_rule();
   j["overall"] = stats_json(all);
   json groups = json::array();
   const std::size_t axes = plan.grid.size();

@@ -9,10 +9,12 @@
 
 #include <ntrailer/compare/params.hpp>
 #include <ntrailer/core/error.hpp>
+#include <ntrailer/io/metrics.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/scenario.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,27 +32,19 @@ struct CompareOptions {
   /// testbed model has no noise and runs once (K = 1 for it).
   int seeds{1};
   int jobs{1};  ///< threads; 0: all cores
+  /// Called after each run, never from two threads at once: runs done, total, seconds since
+  /// start (the CLI's progress bar on a terminal).
+  std::function<void(long, long, double)> progress;
 };
 
-/// One run: scenario x controller x seed (comparison.csv's row).
-struct CompareRow {
+/// One run: scenario x controller x seed (comparison.csv's row): its identity and its figures
+/// (metrics.hpp: comparison.csv's metric columns are metric_table's, as runs.csv's).
+struct CompareRow : RunMetrics {
   std::string scenario;  ///< the scenario's name
   ControllerType controller{ControllerType::vfo};
   int seed_index{0};      ///< k in [0, K)
   std::uint64_t seed{0};  ///< the noise seed of run k (the scenario's own for k = 0)
   std::string refused;    ///< non-empty: the type refused the scenario (the one-line reason)
-  bool success{false};    ///< converged, no fold, no failed step, no joint-limit violation
-  std::optional<double> convergence_time;  ///< [s]
-  /// Position error after the settling time (tracking: summary.settling_time; path: over the
-  /// tracking instants); absent for a set-point [m].
-  std::optional<double> rms_error, max_error;
-  double max_abs_beta{0};                 ///< over time and joints [rad]
-  std::size_t joint_limit_violations{0};  ///< instants with some |beta_i| > beta_i,max
-  double saturation_fraction{0};          ///< share of instants with k_s < 1
-  double omega_0_variation{0};            ///< [rad/s^2], RunSummary::omega_0_variation
-  double final_error_norm{0};             ///< ||W e|| at the end
-  /// NMPC instants whose solve failed (a fallback applied); 0 for the other types.
-  std::size_t solver_failures{0};
   std::vector<double> step_cpu_seconds;  ///< per control step (timing.json only)
 };
 
@@ -69,9 +63,11 @@ struct CompareResult {
 std::vector<ControllerType> parse_controller_list(const std::string& text,
                                                   const std::string& key = "--controllers");
 
-/// Runs every scenario (names distinct: Error otherwise) with every controller over the seeds.
-/// `keep_runs`, when set, receives the directory layout's runs to keep: for each scenario x
-/// controller that ran, the scenario and result of seed 0 (for the overlay figures).
+/// Runs every scenario (names distinct: Error otherwise) with every controller over the seeds;
+/// each run's name is "SCENARIO (TYPE)", e.g. "e4 (nmpc)" (its summary.json `name`, the label
+/// of its curves in the overlay figures). `keep_runs`, when set, receives the directory
+/// layout's runs to keep: for each scenario x controller that ran, the scenario and result of
+/// seed 0 (for the overlay figures).
 struct KeptRun {
   std::string scenario;
   ControllerType controller{ControllerType::vfo};
@@ -83,8 +79,15 @@ CompareResult run_comparison(const std::vector<Scenario>& scenarios, const Compa
 
 /// comparison.csv's text: a header, one row per run, numbers in their shortest round-trip form.
 std::string comparison_csv(const CompareResult& result);
-/// comparison.md's text: per scenario a table of each controller's aggregate over its seeds.
+/// comparison.md's text: per scenario a table of each controller's aggregate over its seeds,
+/// its success rate beside the failures' reasons and counts.
 std::string comparison_markdown(const CompareResult& result);
+/// The failures of a scenario x controller's runs as "reason N, reason M" (most frequent first,
+/// then in Failure's order); "" when every run succeeded or the type refused.
+std::string failure_summary(const std::vector<const CompareRow*>& rows);
+/// The console's summary of `ntrailer compare`: one line per scenario x controller with its
+/// success rate and failures, or the reason it was refused.
+std::string comparison_console_summary(const CompareResult& result);
 /// timing.json and timing.md: CPU time per control step p50/p99/max per scenario x controller.
 std::string comparison_timing_json(const CompareResult& result);
 std::string comparison_timing_markdown(const CompareResult& result);

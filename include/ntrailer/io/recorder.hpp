@@ -1,7 +1,8 @@
 // The log and the summary of a run, kept once for every task, reference kind and ingredient:
 // RunRecorder owns the trajectory's columns and the summary's accumulators; run_scenario feeds
 // it one row per control instant from whichever loop it runs (perfect sensing or testbed) and
-// whichever controller (run_controllers.hpp). Column order: run.hpp, TrajectoryTable.
+// whichever controller (run_controllers.hpp). The columns and their order are stated once, in
+// trajectory_column_info; the record functions append each row's values in that order.
 #pragma once
 
 #include <ntrailer/core/simulation.hpp>

@@ -12,23 +12,10 @@
 
 namespace ntrailer {
 
-/// The log of a run: one row per control instant, columns by name, row-major values.
-/// Columns, in order (N trailers), each group present when its ingredient is:
-///   core (every run):
-///     t, beta_1..beta_N, theta_N, x_N, y_N, omega_0, v_0, e_theta, e_x, e_y,
-///     theta_r, x_r, y_r, omega_Nr, v_Nr, omega_N, v_N, omega_0c, v_0c, omega_R, omega_L, k_s,
-///     We_norm, theta_a, then the posture of every other segment theta_i, x_i, y_i for
-///     i = 0 (tractor) .. N-1;
-///   testbed (any testbed model on, see run_scenario):
-///     theta_N_hat, x_N_hat, y_N_hat, beta_m_1..beta_m_N, omega_R_actual, omega_L_actual,
-///     vision, e_theta_true, e_x_true, e_y_true;
-///   path (controller.task: path):
-///     segment (0-based), settling (1 while holding a cusp's or the goal's set-point, else 0),
-///     sigma (the strategy in use), s_r (reference arc length behind [m]), tractor_guided (1 on
-///     pulling segments, where the tractor is guided);
-///   joint limits (the vehicle has some): k_g (the joint guard's factor);
-/// plus `status` per row (a ControlStatus, kept apart since it is not a number) and, with joint
-/// limits, `mode` per row (a GuardMode). trajectory_columns (recorder.hpp) lists them.
+/// The log of a run: one row per control instant, columns by name, row-major values. The
+/// columns and their order are stated once, by trajectory_column_info (recorder.hpp), which
+/// also gives each its unit and meaning; `status` (a ControlStatus) and, with the joint guard,
+/// `mode` (a GuardMode) are kept apart since they are not numbers.
 struct TrajectoryTable {
   std::vector<std::string> columns;
   std::vector<double> values;  ///< rows() x columns.size(), row-major
@@ -110,6 +97,14 @@ struct RunSummary {
   // tracking only
   std::optional<double> settling_time;
   std::optional<double> rms_position_error, rms_orientation_error, max_position_error;
+  /// Tracking only: the evaluation window's length (metrics.hpp, evaluation_window) [s] and the
+  /// largest position error ||e*|| over its instants, t >= duration - window [m].
+  std::optional<double> evaluation_window, window_max_position_error;
+  /// Path only: ||W e|| of the last trailer against the path's goal at the last instant.
+  std::optional<double> goal_error_norm;
+  /// What the task is judged against: delta (set-point, path) or summary.tracking_tolerance
+  /// (tracking) [m].
+  double tolerance{0};
   double path_length{0};  ///< length of the guidance point's path [m]
   // joint limits (when the vehicle has them)
   bool joint_limited{false};

@@ -39,8 +39,13 @@ struct SummaryOptions {
   double folding_angle{Constants<double>::pi() / 2};
   /// Tracking: RMS errors are taken over t >= settling_time [s] (default: half the duration).
   std::optional<double> settling_time;
-  /// Tracking: converged once the position error stays <= this [m] (default 0.01).
+  /// Tracking: converged once the position error stays <= this [m] (default 0.01); success
+  /// asks the largest position error over the evaluation window to be within it.
   double tracking_tolerance{0.01};
+  /// Tracking: the length of the window at the run's end that success is judged over [s]
+  /// (default: the reference's last full period when it is periodic and fits in the run, else
+  /// the run after settling_time; at most simulation.duration).
+  std::optional<double> evaluation_window;
   /// Tracking: w of W in final_error_norm (default sqrt(0.001), the paper's set-point value).
   double w{0.0316227766016838};
   /// Testbed runs: the rms_omega_0(c)_feedback_error figures, for which a second copy of the

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <ntrailer/core/error.hpp>
+#include <ntrailer/io/metrics.hpp>
 #include <ntrailer/io/scenario.hpp>
 
 #include <atomic>
@@ -83,21 +84,13 @@ SweepPlan load_sweep_file(const std::string& path);
 Scenario sweep_scenario(const SweepPlan& plan, long run,
                         std::vector<std::string>* values = nullptr);
 
-/// One CSV row: the run's identity, its varied values and its summary metrics.
-struct SweepRow {
+/// One CSV row: the run's identity, its varied values and its figures (metrics.hpp: runs.csv's
+/// metric columns are metric_table's, in its order).
+struct SweepRow : RunMetrics {
   long run{0}, group{0}, draw{0};
   std::uint64_t seed{0};
   std::vector<std::string> values;
   std::string error;  ///< non-empty: the run's scenario was invalid (no metrics)
-  bool converged{false}, folded{false}, success{false};
-  std::optional<double> convergence_time;
-  double final_error_norm{0}, final_e_theta{0}, final_e_x{0}, final_e_y{0};
-  double max_abs_beta{0}, saturation_fraction{0}, max_abs_omega_0{0}, omega_0_variation{0};
-  int tractor_reversals{0};
-  long failed_steps{0};  ///< instants with status invalid_input or numerical_failure
-  std::optional<double> rms_position_error;  ///< tracking
-  std::optional<double> rms_estimation_position_error, rms_estimation_orientation_error;
-  std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
 };
 
 /// Runs run `run` of the plan (never throws for an invalid drawn scenario: see SweepRow::error).
@@ -134,9 +127,10 @@ std::vector<long> shard_runs(long total, const SweepShard& shard);
 std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<long>& runs,
                                      int jobs = 1, const std::atomic<bool>* stop = nullptr);
 
-/// One line of runs.csv (with or without its newline) read back into its row; the numbers read
-/// back exactly, so sweep_csv_row(parse_sweep_csv_row(plan, line)) is the line again. Throws
-/// SweepError "<where>: ..." for a line of another sweep or that cannot be read.
+/// One line of runs.csv (with or without its newline) read back into its row, each metric by its
+/// column's name in the plan's header; the numbers read back exactly, so
+/// sweep_csv_row(parse_sweep_csv_row(plan, line)) is the line again. Throws SweepError "<where>:
+/// ..." for a line of another sweep or that cannot be read.
 SweepRow parse_sweep_csv_row(const SweepPlan& plan, const std::string& line,
                              const std::string& where = "runs.csv");
 

@@ -312,9 +312,12 @@ std::optional<double> evaluation_window(const Scenario& sc) {
   if (sc.path || sc.controller.vfo.task != Task::tracking) return std::nullopt;
   const double duration = sc.simulation.duration;
   if (sc.summary.evaluation_window) return std::min(*sc.summary.evaluation_window, duration);
-  if (const std::optional<double> period = reference_period(sc); period && *period <= duration)
+  // The last full period only when it lies after the settling time: a window reaching into the
+  // approach would judge the transient, not the tracking.
+  const double settled = std::max(0.0, duration - sc.summary.settling_time.value_or(duration / 2));
+  if (const std::optional<double> period = reference_period(sc); period && *period <= settled)
     return *period;
-  return std::max(0.0, duration - sc.summary.settling_time.value_or(duration / 2));
+  return settled;
 }
 
 }  // namespace ntrailer

@@ -100,6 +100,11 @@ NOT_BOUND = {
     "RunStep": "SimulationResult.trajectory",
     "PathReport": "SimulationResult.trajectory (the path columns)",
     "ColumnInfo": "SimulationResult.summary['columns']",
+    # the metrics table: Python has metric_table() and the rows' dicts (failure by its name)
+    "MetricInfo": "metric_table()",
+    "RunMetrics": "compare()'s dicts and SweepResult.rows",
+    "Failure": "the rows' 'failure' as a str",
+    "RunKind": "SimulationResult.summary['task']",
     "RunRecorder": "SimulationResult (what the recorder produces)",
     # the reference as the scenario gives it: Scenario.to_dict()['reference']
     "UnicycleSpec": "Scenario.to_dict()['reference']['trajectory']",
@@ -149,6 +154,7 @@ FUNCTIONS = {
     "sweep_csv_header": "SweepResult.runs_csv", "sweep_csv_row": "SweepResult.runs_csv",
     "sweep_aggregate_json": "SweepResult.aggregate_json",
     "run_comparison": "compare", "write_comparison": "compare",
+    "metric_table": "metric_table", "success_rule": "success_rule",
     "check_actuators": "ActuatorParams.check", "check_path_limits": "PathLimits.check",
     "check_path_follower": "PathFollowerParams.check", "check_controller": "ControllerParams.check",
 }

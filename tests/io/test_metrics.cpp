@@ -344,8 +344,13 @@ TEST(Metrics, TheEvaluationWindowIsTheReferencesLastPeriodOrDeclared) {
   // settling time (default half the duration).
   EXPECT_NEAR(*reference_period(sc), 2 * M_PI / 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(*evaluation_window(sc), 0.5);
+  // 40 s: the period fits in the run but not after the settling time (20 s): the 20 s after it.
   std::string yaml = kNoisy;
   yaml.replace(yaml.find("duration: 1.0"), 13, "duration: 40.0");
+  EXPECT_DOUBLE_EQ(*evaluation_window(parse_scenario(yaml)), 20);
+  // 80 s: the last full period, [48.6, 80] s, lies after the settling time (40 s).
+  yaml = kNoisy;
+  yaml.replace(yaml.find("duration: 1.0"), 13, "duration: 80.0");
   EXPECT_NEAR(*evaluation_window(parse_scenario(yaml)), 2 * M_PI / 0.2, 1e-12);
   // Lissajous w_x / w_y = 0.3 / 0.2 = 3 / 2: x repeats after 3 turns, 2 pi 3 / 0.3 = 62.8 s.
   yaml = kNoisy;

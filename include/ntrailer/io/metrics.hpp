@@ -126,8 +126,8 @@ RunMetrics read_metric_cells(const std::vector<std::string>& header,
 /// A tracking run's evaluation window (summary.json's `evaluation_window`): its length [s],
 /// from summary.evaluation_window, else the reference's period (ellipse and circle 2 pi /
 /// |omega|, a Lissajous curve with commensurate rates 2 pi p / |w_x| for w_x / w_y = p / q,
-/// q <= 1000) when it fits in the run, else the run after the settling time. nullopt for a
-/// set-point or a path.
+/// q <= 1000) when it fits after the settling time, else the run after the settling time.
+/// nullopt for a set-point or a path.
 std::optional<double> evaluation_window(const Scenario& scenario);
 /// The reference's period [s] (see evaluation_window), nullopt when it has none.
 std::optional<double> reference_period(const Scenario& scenario);

@@ -43,8 +43,8 @@ struct SummaryOptions {
   /// asks the largest position error over the evaluation window to be within it.
   double tracking_tolerance{0.01};
   /// Tracking: the length of the window at the run's end that success is judged over [s]
-  /// (default: the reference's last full period when it is periodic and fits in the run, else
-  /// the run after settling_time; at most simulation.duration).
+  /// (default: the reference's last full period when it is periodic and fits after
+  /// settling_time, else the run after settling_time; at most simulation.duration).
   std::optional<double> evaluation_window;
   /// Tracking: w of W in final_error_norm (default sqrt(0.001), the paper's set-point value).
   double w{0.0316227766016838};

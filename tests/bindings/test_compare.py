@@ -78,3 +78,24 @@ def test_a_sweep_varies_the_controller_type_and_its_blocks():
     types = [plan.scenario(i).comparator.type for i in range(plan.total_runs)]
     assert types == [nt.ControllerType.vfo] * 2 + [nt.ControllerType.lqr] * 2
     assert [plan.scenario(i).comparator.lqr.q_position for i in range(4)] == [5, 50, 5, 50]
+
+
+def test_rows_carry_the_metrics_table_and_the_failure_reason(tmp_path):
+    names = [m["name"] for m in nt.metric_table()]
+    assert names[:2] == ["success", "failure"] and "rms_position_error" in names
+    assert "rms_error" not in names and "max_error" not in names
+    rows = nt.compare([short("tracking"), short("set_point")], controllers=["vfo", "lqr"],
+                      out_dir=tmp_path / "out")
+    header = (tmp_path / "out" / "comparison.csv").read_text().splitlines()[0].split(",")
+    assert header[5:] == names
+    for r in rows:
+        assert set(names) <= set(r)
+        if r["refused"] is None:
+            # the rule's verdict and its reason agree: a reason exactly when not a success
+            assert (r["failure"] is None) == r["success"]
+            assert r["failure"] is None or r["failure"] in {
+                "folded", "limit_violated", "solver_failure", "budget_exceeded",
+                "goal_not_reached", "not_converged", "tracking_error"}
+        else:
+            assert r["success"] is False and r["failure"] is None
+    assert "tracking" in nt.success_rule()

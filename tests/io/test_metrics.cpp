@@ -401,3 +401,45 @@ TEST(Metrics, OutputsMdListsEveryFigure) {
 }
 
 }  // namespace
+
+namespace {
+CompareRow compare_row(ControllerType type, int seed, Failure failure) {
+  CompareRow r;
+  r.scenario = "e4";
+  r.controller = type;
+  r.seed_index = seed;
+  r.failure = failure;
+  r.success = failure == Failure::none;
+  return r;
+}
+}  // namespace
+
+TEST(Metrics, FailuresStandBesideTheSuccessRateInComparisonMdAndTheConsole) {
+  CompareResult r;
+  r.scenarios = {"e4"};
+  r.controllers = {ControllerType::vfo, ControllerType::nmpc, ControllerType::lqr};
+  r.settling = {"t >= 35 s"};
+  r.rows = {compare_row(ControllerType::vfo, 0, Failure::none),
+            compare_row(ControllerType::vfo, 1, Failure::none),
+            compare_row(ControllerType::nmpc, 0, Failure::folded),
+            compare_row(ControllerType::nmpc, 1, Failure::tracking_error),
+            compare_row(ControllerType::nmpc, 2, Failure::folded),
+            compare_row(ControllerType::lqr, 0, Failure::none)};
+  r.rows.back().refused = "lqr cannot";
+  r.rows.back().success = false;
+  EXPECT_EQ(comparison_console_summary(r),
+            "  e4 / vfo: 2/2 succeeded\n"
+            "  e4 / nmpc: 0/3 succeeded (folded 2, tracking_error 1)\n"
+            "  e4 / lqr: refused: lqr cannot\n");
+  const std::string md = comparison_markdown(r);
+  EXPECT_NE(md.find("| vfo | 2 | 100 % | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| nmpc | 3 | 0 % | folded 2, tracking_error 1 |"), std::string::npos) << md;
+  // comparison.csv: the reason in its column, empty for a success and for a refusal.
+  const std::vector<std::string> csv = lines(comparison_csv(r));
+  ASSERT_EQ(csv.size(), 7u);
+  const std::vector<std::string> header = split(csv[0]);
+  const auto col = std::find(header.begin(), header.end(), "failure") - header.begin();
+  const std::vector<std::string> want = {"", "", "folded", "tracking_error", "folded", ""};
+  for (std::size_t k = 0; k < want.size(); ++k)
+    EXPECT_EQ(split(csv[k + 1])[std::size_t(col)], want[k]) << csv[k + 1];
+}

@@ -6,7 +6,7 @@ Every sweep of one controller has the same grid in the same order, so a grid poi
 `group` index across that controller's training scenarios. The score of a grid point, compared
 in this order (docs/comparison.md, "Fair tuning"):
 
-1. successes over all its training runs (success = converged, not folded, no failed step), more
+1. successes over all its training runs (success: the one rule per task kind, docs/outputs.md), more
    is better;
 2. the geometric mean over its successful runs of the task's error figure, smaller is better:
    the RMS position error after settling (tracking) or over the tracking instants (path), the

@@ -65,7 +65,7 @@ set_target_properties(ntrailer_core PROPERTIES EXPORT_NAME core)
 
 # Built-in scenarios: scenarios/*.yaml compiled in.
 set(NTRAILER_SCENARIOS e1a e1b e1c e2a e2b e2c e3 e4 e1a-paper e1b-paper e1c-paper e2a-paper
-                       e2b-paper e2c-paper e3-paper e4-paper)
+                       e2b-paper e2c-paper e3-paper e4-paper e4-physics)
 set(scenario_files "")
 foreach(s IN LISTS NTRAILER_SCENARIOS)
   list(APPEND scenario_files ${PROJECT_SOURCE_DIR}/scenarios/${s}.yaml)
@@ -102,6 +102,7 @@ add_library(ntrailer
   src/io/sweep.cpp
   src/io/compare.cpp
   src/testbed/testbed_instantiations.cpp
+  src/plant/mujoco_model.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)
@@ -112,6 +113,34 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE Threads::Threads ${NTRAILER_YAML_TARGET}
                       nlohmann_json::nlohmann_json PkgConfig::IPOPT
                       $<BUILD_INTERFACE:ntrailer_warnings>)
+# The physics plant (plant.model: mujoco): MuJoCo (libmujoco-dev), optional and private. Without
+# it the library builds with src/plant/mujoco_absent.cpp, which refuses such a run in one line.
+# Found by its header and library: Debian 12's mujoco::mujoco names a missing include folder
+# (/usr/include/libqhull_r), which CMake refuses at generation.
+find_path(NTRAILER_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(NTRAILER_MUJOCO_LIBRARY mujoco)
+set(ntrailer_mujoco_found OFF)
+if(NTRAILER_MUJOCO_INCLUDE_DIR AND NTRAILER_MUJOCO_LIBRARY)
+  set(ntrailer_mujoco_found ON)
+endif()
+option(NTRAILER_WITH_MUJOCO "Build the MuJoCo physics plant (libmujoco-dev)"
+       ${ntrailer_mujoco_found})
+if(NTRAILER_WITH_MUJOCO)
+  if(NOT ntrailer_mujoco_found)
+    message(FATAL_ERROR "NTRAILER_WITH_MUJOCO needs MuJoCo: install libmujoco-dev "
+                        "(scripts/install-deps.sh)")
+  endif()
+  target_sources(ntrailer PRIVATE src/plant/mujoco_plant.cpp)
+  if(NOT NTRAILER_MUJOCO_INCLUDE_DIR STREQUAL "/usr/include")  # never -I the system folder
+    set_source_files_properties(src/plant/mujoco_plant.cpp PROPERTIES
+                                INCLUDE_DIRECTORIES ${NTRAILER_MUJOCO_INCLUDE_DIR})
+  endif()
+  target_link_libraries(ntrailer PRIVATE ${NTRAILER_MUJOCO_LIBRARY})
+else()
+  target_sources(ntrailer PRIVATE src/plant/mujoco_absent.cpp)
+  message(STATUS "ntrailer: physics plant off (MuJoCo not found or NTRAILER_WITH_MUJOCO=OFF); "
+                 "scripts/install-deps.sh installs libmujoco-dev")
+endif()
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)
 

@@ -12,7 +12,8 @@ add_executable(ntrailer_bench
   bench_plant.cpp
   bench_sweep.cpp
   bench_cli.cpp
-  bench_nmpc.cpp)
+  bench_nmpc.cpp
+  bench_physics.cpp)
 target_link_libraries(ntrailer_bench PRIVATE ntrailer::ntrailer benchmark::benchmark
                       Threads::Threads ntrailer_warnings)
 # cli_e4/process starts the CLI built alongside.

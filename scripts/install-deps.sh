@@ -20,6 +20,8 @@ packages=(
   python3-venv python3-setuptools python3-wheel
   # sweeps on a Dask cluster, with a progress bar
   python3-distributed python3-tqdm
+  # the physics plant (plant.model: mujoco), optional at build time
+  libmujoco-dev
 )
 
 test_packages=(

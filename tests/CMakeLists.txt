@@ -21,6 +21,8 @@ endfunction()
 add_subdirectory(layers)
 
 ntrailer_add_gtest(test_regression regression/test_reference_runs.cpp)
+# The physics plant (MuJoCo); its MuJoCo cases skip themselves in a build without it.
+ntrailer_add_gtest(test_plant plant/test_plant.cpp)
 ntrailer_add_gtest(test_unit
   unit/test_angles.cpp
   unit/test_controller.cpp

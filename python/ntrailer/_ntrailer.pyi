@@ -476,6 +476,25 @@ class SimulationParams:
     @property
     def periods(self) -> int: ...
 
+class PlantParams:
+    @property
+    def model(self) -> str: ...
+    timestep: float
+    tractor_mass: float
+    tractor_inertia: float
+    trailer_mass: float
+    trailer_inertia: float
+    trailer_masses: list[float]
+    wheel_mass: float
+    friction: float
+    motor_torque: float
+    motor_speed: float
+    motor_gain: float
+    support_offset: float
+    file: str
+
+def mujoco_available() -> bool: ...
+
 class Scenario:
     @property
     def name(self) -> str: ...
@@ -512,6 +531,8 @@ class Scenario:
     def path(self) -> tuple[PathFollowerParams, PathPlan] | None: ...
     @property
     def testbed(self) -> TestbedParams: ...
+    @property
+    def plant(self) -> PlantParams: ...
     @property
     def joint_guard(self) -> JointGuardParams: ...
     @property

@@ -48,6 +48,29 @@ NTRAILER_BOUND_CLASS(ntrailer_python::SimulationResult)
 namespace ntrailer_python {
 
 void bind_scenario(py::module_& m) {
+  using Plant = nt::PlantParams;
+  py::class_<Plant>(m, "PlantParams",
+                    "The plant a run integrates (plant:): kinematic (Eq. 10) or the MuJoCo "
+                    "physics plant with its masses, friction and motors (docs/physics.md).")
+      .def_property_readonly(
+          "model",
+          [](const Plant& p) { return p.model == nt::PlantModel::mujoco ? "mujoco" : "kinematic"; },
+          "'kinematic' or 'mujoco'")
+      .def_readonly("timestep", &Plant::timestep, "physics step [s]")
+      .def_readonly("tractor_mass", &Plant::tractor_mass, "[kg]")
+      .def_readonly("tractor_inertia", &Plant::tractor_inertia, "yaw inertia [kg m^2]")
+      .def_readonly("trailer_mass", &Plant::trailer_mass, "[kg]")
+      .def_readonly("trailer_inertia", &Plant::trailer_inertia, "yaw inertia [kg m^2]")
+      .def_readonly("trailer_masses", &Plant::trailer_masses, "[kg] per trailer, or empty")
+      .def_readonly("wheel_mass", &Plant::wheel_mass, "[kg]")
+      .def_readonly("friction", &Plant::friction, "wheel-floor friction coefficient")
+      .def_readonly("motor_torque", &Plant::motor_torque, "drive torque limit [N m]")
+      .def_readonly("motor_speed", &Plant::motor_speed, "drive speed limit [rad/s]; inf: none")
+      .def_readonly("motor_gain", &Plant::motor_gain, "drive velocity gain [N m s/rad]")
+      .def_readonly("support_offset", &Plant::support_offset, "support ball ahead of the axle [m]")
+      .def_readonly("file", &Plant::file, "a user MJCF file, or empty: generated");
+  m.def("mujoco_available", &nt::mujoco_available,
+        "Whether this build has the MuJoCo physics plant (plant.model: mujoco).");
   py::class_<nt::Scenario>(m, "Scenario",
                            "A validated scenario (load_scenario). Read-only: change a scenario "
                            "through to_dict() and simulate(dict).")
@@ -80,6 +103,7 @@ void bind_scenario(py::module_& m) {
           },
           "(PathFollowerParams, PathPlan) for controller.task: path, else None")
       .def_readonly("testbed", &nt::Scenario::testbed, "sensors, estimator, actuators, seed")
+      .def_readonly("plant", &nt::Scenario::plant, "the plant the run integrates (plant:)")
       .def_readonly("joint_guard", &nt::Scenario::joint_guard)
       .def_readonly("comparator", &nt::Scenario::comparator,
                     "controller.type and the comparators' blocks (ComparatorParams)")

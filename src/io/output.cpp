@@ -400,7 +400,12 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
                bool overwrite) {
   const fs::path d(dir);
   // summary.json last: a directory holding it holds the rest of the same run.
-  const fs::path targets[] = {d / "trajectory.csv", d / "scenario.yaml", d / "summary.json"};
+  // With the physics plant, model.xml (the MJCF it ran) before summary.json.
+  const bool physics = sc.plant.model == PlantModel::mujoco;
+  std::vector<fs::path> targets{d / "trajectory.csv", d / "scenario.yaml"};
+  if (physics) targets.push_back(d / "model.xml");
+  targets.push_back(d / "summary.json");
+  const fs::path& summary_path = targets.back();
   const auto holds_a_run = [&] {
     for (const fs::path& t : targets)
       if (exists_no_follow(t)) return true;
@@ -413,6 +418,7 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
   // trajectory.csv is formatted straight into its temporary file in chunks: formatting numbers
   // cannot fail, and the 4.7 MB of E4 never have to be whole in memory.
   const std::string yaml = scenario_to_yaml(sc), json = summary_json(sc, result.summary);
+  const std::string model = physics ? plant_model_xml(sc.vehicle(), sc.plant) : std::string();
   require_whole_rows(result.trajectory);
   std::error_code ec;
   const bool created = fs::create_directories(d, ec);
@@ -424,7 +430,8 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
     tmp.paths.push_back(write_temporary(
         targets[0], [&](const auto& write) { format_trajectory_csv(result.trajectory, write); }));
     tmp.paths.push_back(write_temporary(targets[1], yaml));
-    tmp.paths.push_back(write_temporary(targets[2], json));
+    if (physics) tmp.paths.push_back(write_temporary(targets[2], model));
+    tmp.paths.push_back(write_temporary(summary_path, json));
 
     const DirectoryLock lock(d);
     for (const fs::path& t : targets) {
@@ -435,16 +442,19 @@ void write_run(const std::string& dir, const Scenario& sc, const RunResult& resu
     if (overwrite) {
       // The earlier summary.json goes first: a crash between the renames leaves an incomplete
       // run (no summary.json), never one run's trajectory beside the other's summary.
-      if (::unlink(targets[2].c_str()) != 0 && errno != ENOENT)
-        throw OutputError(shown(targets[2]) + ": cannot be replaced: " + error_text(errno));
-      for (std::size_t i = 0; i < std::size(targets); ++i)
+      if (::unlink(summary_path.c_str()) != 0 && errno != ENOENT)
+        throw OutputError(shown(summary_path) + ": cannot be replaced: " + error_text(errno));
+      // A kinematic run over a physics run's directory takes its model.xml away too.
+      if (!physics && ::unlink((d / "model.xml").c_str()) != 0 && errno != ENOENT)
+        throw OutputError(shown(d / "model.xml") + ": cannot be replaced: " + error_text(errno));
+      for (std::size_t i = 0; i < targets.size(); ++i)
         if (std::rename(tmp.paths[i].c_str(), targets[i].c_str()) != 0)
           throw OutputError(shown(targets[i]) + ": cannot be written: " + error_text(errno));
     } else {
       // Checked again under the lock; link(2) still refuses a file made by a writer that does
       // not take the lock, and what was linked before such a refusal is taken back.
       if (holds_a_run()) throw earlier_run(dir);
-      for (std::size_t i = 0; i < std::size(targets); ++i) {
+      for (std::size_t i = 0; i < targets.size(); ++i) {
         if (::link(tmp.paths[i].c_str(), targets[i].c_str()) == 0) continue;
         const int err = errno;
         for (std::size_t k = 0; k < i; ++k) ::unlink(targets[k].c_str());

@@ -90,14 +90,41 @@ std::vector<std::string> trajectory_columns(int n, bool testbed, bool path, bool
   return names;
 }
 
+// The physics plant's columns (plant.model: mujoco), after every other numeric column.
+std::vector<ColumnInfo> plant_column_info(int n) {
+  std::vector<ColumnInfo> c{
+      {"omega_R_plant", "rad/s", "physics plant: right driven wheel's actual speed"},
+      {"omega_L_plant", "rad/s", "physics plant: left driven wheel's actual speed"},
+      {"tau_R", "N m", "physics plant: right motor's torque (|tau| <= plant.motor_torque)"},
+      {"tau_L", "N m", "physics plant: left motor's torque (|tau| <= plant.motor_torque)"},
+      {"slip_R", "m/s", "physics plant: right wheel's slip, r omega_R - its centre's speed"},
+      {"slip_L", "m/s", "physics plant: left wheel's slip, r omega_L - its centre's speed"}};
+  for (int i = 0; i <= n; ++i)
+    c.push_back({"skid_" + std::to_string(i), "m/s",
+                 std::string("physics plant: lateral speed of ") +
+                     (i == 0 ? "the tractor's" : "trailer " + std::to_string(i) + "'s") +
+                     " axle midpoint (0 without side slip, Eq. 10)"});
+  return c;
+}
+
 std::vector<ColumnInfo> trajectory_column_info(const Scenario& sc) {
-  return trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
-                                sc.has_joint_guard(), sc.comparator.type == ControllerType::nmpc);
+  std::vector<ColumnInfo> c =
+      trajectory_column_info(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
+                             sc.has_joint_guard(), sc.comparator.type == ControllerType::nmpc);
+  if (sc.plant.model == PlantModel::mujoco) {
+    const auto text =
+        std::find_if(c.begin(), c.end(), [](const ColumnInfo& i) { return i.unit.empty(); });
+    const std::vector<ColumnInfo> p = plant_column_info(sc.trailer_count());
+    c.insert(text, p.begin(), p.end());
+  }
+  return c;
 }
 
 std::vector<std::string> trajectory_columns(const Scenario& sc) {
-  return trajectory_columns(sc.trailer_count(), sc.testbed.any_enabled(), bool(sc.path),
-                            sc.has_joint_guard(), sc.comparator.type == ControllerType::nmpc);
+  std::vector<std::string> names;
+  for (ColumnInfo& c : trajectory_column_info(sc))
+    if (!c.unit.empty()) names.push_back(std::move(c.name));
+  return names;
 }
 
 RunRecorder::RunRecorder(const Scenario& sc)
@@ -290,6 +317,14 @@ void RunRecorder::record(const TestbedSample<double, kDynamic>& x, const RunStep
     ++twin_samples_;
   }
   record_ingredients(x.base, step, e_true);
+}
+
+void RunRecorder::record_plant(const PhysicsState& p) {
+  auto& v = result_.trajectory.values;
+  for (double d :
+       {p.wheels.right, p.wheels.left, p.torques.right, p.torques.left, p.slip.right, p.slip.left})
+    v.push_back(d);
+  for (double d : p.skid) v.push_back(d);
 }
 
 RunResult RunRecorder::finish(const StateVector<double, kDynamic>& q) {

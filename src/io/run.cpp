@@ -3,11 +3,13 @@
 #include <ntrailer/core/simulation.hpp>
 #include <ntrailer/io/recorder.hpp>
 #include <ntrailer/io/run_controllers.hpp>
+#include <ntrailer/plant/plant.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
 #include <time.h>
 
 #include <algorithm>
+#include <optional>
 #include <variant>
 
 namespace ntrailer {
@@ -103,6 +105,12 @@ class TimedController {
 RunResult run_scenario(const Scenario& sc, std::vector<double>* step_cpu_seconds) {
   const Vehicle<double> plant = sc.vehicle();
   StateVector<double, kDynamic> q = sc.initial_state();
+  // The physics plant, placed at q(0); refused in a build without MuJoCo.
+  if (const std::optional<std::string> refusal = plant_refusal(sc.plant, mujoco_available()))
+    throw Error(ErrorKind::invalid_input, *refusal);
+  std::optional<MujocoPlant> physics;
+  if (sc.plant.model == PlantModel::mujoco)
+    physics.emplace(plant, sc.plant, plant_model_xml(plant, sc.plant), q);
   RunRecorder recorder(sc);
   RunController controller = make_controller(sc);
   std::visit(
@@ -114,19 +122,29 @@ RunResult run_scenario(const Scenario& sc, std::vector<double>* step_cpu_seconds
         std::vector<double> unused;
         TimedController<std::decay_t<decltype(ctrl)>> timed(
             ctrl, step_cpu_seconds ? *step_cpu_seconds : unused);
-        auto run = [&](auto& c) {
+        // The testbed loop on a stepper (the kinematic plant or the physics plant); with every
+        // testbed model off it feeds the controller the truth, as the core loop does.
+        auto on_testbed = [&](auto& c, auto& stepper, const MujocoPlant* physics) {
+          const auto plant_columns = [&] {
+            if (physics) recorder.record_plant(physics->state());
+          };
+          const int n = sc.trailer_count();
           if (!sc.testbed.any_enabled()) {
-            simulate_closed_loop(plant, c, sc.simulation, q,
-                                 [&](const SimulationSample<double, kDynamic>& x,
-                                     const RunStep& step) { recorder.record(x, step); });
+            simulate_testbed_with(
+                plant, stepper, c, sc.simulation, sc.testbed, q,
+                [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
+                  recorder.record(x.base, step);
+                  plant_columns();
+                });
             return;
           }
-          const int n = sc.trailer_count();
           if (!sc.summary.feedback_error) {
-            simulate_testbed(plant, c, sc.simulation, sc.testbed, q,
-                             [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
-                               recorder.record(x, step, nullptr);
-                             });
+            simulate_testbed_with(
+                plant, stepper, c, sc.simulation, sc.testbed, q,
+                [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
+                  recorder.record(x, step, nullptr);
+                  plant_columns();
+                });
             return;
           }
           // The twin: the same controller fed the true posture (and the same measured joints) at
@@ -134,13 +152,29 @@ RunResult run_scenario(const Scenario& sc, std::vector<double>* step_cpu_seconds
           // by the feedback error (estimation, camera noise). It keeps its own memory (theta_a,
           // guard, path phase).
           auto twin = ctrl;
-          simulate_testbed(
-              plant, c, sc.simulation, sc.testbed, q,
+          simulate_testbed_with(
+              plant, stepper, c, sc.simulation, sc.testbed, q,
               [&](const TestbedSample<double, kDynamic>& x, const RunStep& step) {
                 const Posture<double> truth{x.base.q[n], x.base.q[n + 1], x.base.q[n + 2]};
                 const RunStep t = twin.step(x.base.t, truth, x.beta_measured);
                 recorder.record(x, step, &t.control);
+                plant_columns();
               });
+        };
+        auto run = [&](auto& c) {
+          if (physics) {
+            MujocoStepper stepper{*physics};
+            on_testbed(c, stepper, &*physics);
+            return;
+          }
+          if (!sc.testbed.any_enabled()) {
+            simulate_closed_loop(plant, c, sc.simulation, q,
+                                 [&](const SimulationSample<double, kDynamic>& x,
+                                     const RunStep& step) { recorder.record(x, step); });
+            return;
+          }
+          KinematicStepper<double, kDynamic> stepper(plant);
+          on_testbed(c, stepper, nullptr);
         };
         if (step_cpu_seconds)
           run(timed);

@@ -402,6 +402,24 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
            got_number(sc.simulation.duration));
   }
 
+  // the physics plant: a mass per trailer, whole physics steps per substep
+  if (sc.plant.model == PlantModel::mujoco) {
+    const std::vector<double>& m = sc.plant.trailer_masses;
+    if (!m.empty() && int(m.size()) != n)
+      fail("plant.trailer_masses", "must list one mass per trailer (" + std::to_string(n) + ")",
+           std::to_string(m.size()) + " values");
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (!(m[i] > 0))
+        fail("plant.trailer_masses[" + std::to_string(i) + "]", "must be > 0", got_number(m[i]));
+    const double h = sc.simulation.control_period / sc.simulation.substeps;
+    const double steps = h / sc.plant.timestep;
+    if (!(std::round(steps) >= 1) || std::abs(steps - std::round(steps)) > 1e-6 * steps)
+      fail("plant.timestep",
+           "must divide simulation.control_period / simulation.substeps (" + got_number(h) +
+               " s) into whole steps",
+           got_number(sc.plant.timestep));
+  }
+
   // summary options
   if (const auto& st = sc.summary.settling_time)
     if (!(*st >= 0 && *st <= sc.simulation.duration))

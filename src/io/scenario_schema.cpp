@@ -2,6 +2,8 @@
 
 #include "csv_input.hpp"
 
+#include <ntrailer/io/input.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -406,6 +408,24 @@ const Table<SpeedFactor> kSpeedFactor{
     {"right", &SpeedFactor::right, "1", kPositive},
     {"left", &SpeedFactor::left, "1", kPositive},
 };
+
+// The physics plant (plant.hpp); plant.model, plant.trailer_masses and plant.file are read
+// beside the table.
+using Pl = PlantParams;
+const Table<Pl> kPlant{
+    {"timestep", &Pl::timestep, "s", kPositive},
+    {"tractor_mass", &Pl::tractor_mass, "kg", kPositive},
+    {"tractor_inertia", &Pl::tractor_inertia, "kg m^2", kPositive},
+    {"trailer_mass", &Pl::trailer_mass, "kg", kPositive},
+    {"trailer_inertia", &Pl::trailer_inertia, "kg m^2", kPositive},
+    {"wheel_mass", &Pl::wheel_mass, "kg", kPositive},
+    {"friction", &Pl::friction, "1", kPositive},
+    {"motor_torque", &Pl::motor_torque, "N m", kPositive},
+    {"motor_speed", &Pl::motor_speed, "rad/s", kPositive},
+    {"motor_gain", &Pl::motor_gain, "N m s/rad", kPositive},
+    {"support_offset", &Pl::support_offset, "m", kPositive},
+};
+const std::vector<std::string> kPlantModels{"kinematic", "mujoco"};
 
 // --- lists --------------------------------------------------------------------------------
 
@@ -1023,9 +1043,40 @@ std::uint64_t read_seed(const Section& top) {
   return std::uint64_t(v);
 }
 
-const std::vector<std::string> kTopKeys{"name",      "description", "vehicle",    "controller",
-                                        "reference", "initial",     "simulation", "summary",
-                                        "seed",      "sensors",     "estimation", "actuators"};
+void read_plant(const Section& top, Scenario& sc, bool overlay, const std::string& base_dir) {
+  if (!top.has("plant")) return;
+  const std::vector<std::string> keys = keys_of(kPlant, {"model"}, 0);
+  std::vector<std::string> all = keys;
+  all.insert(all.end(), {"trailer_masses", "file"});
+  const Section pl = top.section("plant", all);
+  PlantParams& p = sc.plant;
+  if (pl.has("model")) p.model = PlantModel(read_choice(pl, "model", kPlantModels));
+  read_fields(pl, kPlant, p, overlay);
+  read_numbers(pl, "trailer_masses", p.trailer_masses, overlay);
+  if (pl.has("file")) {
+    p.file = pl.text("file");
+    p.xml =
+        read_bounded_file(resolve_file(base_dir, p.file), kMaxDataFileBytes, pl.child_path("file"));
+  }
+  if (p.model == PlantModel::kinematic)
+    for (const std::string& k : all)
+      if (k != "model" && pl.has(k))
+        fail(pl.child_path(k), "applies to plant.model: mujoco only", shown(pl.node(k)));
+}
+
+// The kinematic plant has no keys but its name; the physics plant all of them.
+void write_plant(Tree& t, const Scenario& sc) {
+  const PlantParams& p = sc.plant;
+  t["model"] = kPlantModels[std::size_t(p.model)];
+  if (p.model == PlantModel::kinematic) return;
+  write_fields(t, kPlant, p);
+  if (!p.trailer_masses.empty()) t["trailer_masses"] = p.trailer_masses;
+  if (!p.file.empty()) t["file"] = p.file;
+}
+
+const std::vector<std::string> kTopKeys{
+    "name",    "description", "vehicle", "controller", "reference", "initial", "simulation",
+    "summary", "seed",        "sensors", "estimation", "actuators", "plant"};
 
 }  // namespace
 
@@ -1057,6 +1108,7 @@ void read_scenario_tree(const YAML::Node& root, Scenario& sc, const ReadContext&
                  overlay);
   read_estimation(top, sc, overlay);
   read_actuators(top, sc, overlay);
+  read_plant(top, sc, overlay, cx.base_dir);
 }
 
 Tree scenario_tree(const Scenario& sc) {
@@ -1073,6 +1125,7 @@ Tree scenario_tree(const Scenario& sc) {
   write_sensors(t["sensors"], sc);
   write_estimation(t["estimation"], sc);
   write_actuators(t["actuators"], sc);
+  write_plant(t["plant"], sc);
   return t;
 }
 

@@ -58,6 +58,15 @@ NOT_BOUND = {
     "TestbedSample": "SimulationResult.trajectory (the testbed columns)",
     "Random": "noise is seeded through TestbedParams.seed",
     "EstimatorHistory": "the estimators' internal ring of past instants",
+    # the physics plant's C++ side; Python runs it through plant.model: mujoco and reads
+    # PlantParams and the trajectory's plant columns
+    "PlantModel": "PlantParams.model ('kinematic' or 'mujoco')",
+    "MujocoNames": "docs/physics.md lists the names a user MJCF file needs",
+    "MujocoPlant": "SimulationResult.trajectory (the physics plant's columns)",
+    "MujocoStepper": "simulate() with plant.model: mujoco",
+    "KinematicStepper": "simulate() with the default plant",
+    "PhysicsState": "SimulationResult.trajectory (the physics plant's columns)",
+    "PhysicsModelInfo": "the run directory's model.xml",
     "EstimationMethod": "EstimatorParams.method gives its name as a str",
     "EulerJacobians": "a kernel of PostureEkf's prediction",
     "RandomStream": "noise is seeded through TestbedParams.seed",

@@ -123,8 +123,8 @@ std::vector<BadCase> bad_cases() {
        "vehicel: is not a known key; did you mean 'vehicle'? (got 'vehicel')"},
       {"unknown_section", sp("name: sp\n", "name: sp\nplots: true\n"),
        "plots: is not a known key here; known keys: name, description, vehicle, controller, "
-       "reference, initial, simulation, summary, seed, sensors, estimation, actuators (got "
-       "'plots')"},
+       "reference, initial, simulation, summary, seed, sensors, estimation, actuators, plant "
+       "(got 'plots')"},
       {"misspelt_trailer_key",
        sp("- {length: 0.229, hitch_offset: 0.048}\n    - {length",
           "- {lenght: 0.229, hitch_offset: 0.048}\n    - {length"),

@@ -38,7 +38,8 @@ std::vector<ColumnInfo> trajectory_column_info(int trailers, bool testbed, bool 
 std::vector<std::string> trajectory_columns(int trailers, bool testbed, bool path,
                                             bool joint_limited, bool solver = false);
 
-/// The same for a scenario's run: its trailers, testbed, path, joint limits and controller type.
+/// The same for a scenario's run: its trailers, testbed, path, joint limits and controller type,
+/// and with the physics plant (plant.model: mujoco) its columns after the other numeric ones.
 std::vector<ColumnInfo> trajectory_column_info(const Scenario& scenario);
 std::vector<std::string> trajectory_columns(const Scenario& scenario);
 
@@ -55,6 +56,9 @@ class RunRecorder {
   /// null when the scenario turns the feedback-error figures off (summary.feedback_error).
   void record(const TestbedSample<double, kDynamic>& x, const RunStep& step,
               const ControlOutput<double>* twin);
+
+  /// The physics plant's columns of the instant just recorded (plant.model: mujoco).
+  void record_plant(const PhysicsState& state);
 
   /// The table and the summary, with the final state q.
   RunResult finish(const StateVector<double, kDynamic>& q);

@@ -11,6 +11,7 @@
 #include <ntrailer/guard/joint_guard.hpp>
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/path/path_follower.hpp>
+#include <ntrailer/plant/plant.hpp>
 #include <ntrailer/reference/reference.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
@@ -138,6 +139,8 @@ struct Scenario {
   /// sensors.vision.period or .rate as given (at most one); testbed.vision.period_steps is derived
   /// from it and simulation.control_period. Neither: 4 control periods.
   std::optional<double> vision_period, vision_rate;
+  /// The plant the run integrates (section `plant:`): kinematic (Eq. 10) unless it says mujoco.
+  PlantParams plant;
 
   int trailer_count() const noexcept { return int(trailers.size()); }
   /// Whether any trailer has a joint limit (the run then reports violations against it).

@@ -14,6 +14,7 @@
 #include <ntrailer/testbed/sensors.hpp>
 
 #include <cstdint>
+#include <utility>
 
 namespace ntrailer {
 
@@ -108,15 +109,26 @@ struct TestbedSample {
   bool vision_delivered;                        ///< a camera frame arrived at this instant
 };
 
-/// Runs the testbed loop of a loop controller (core/loop_controller.hpp) from q (in place) and
-/// calls observe(const TestbedSample&, const Step&) at every control instant; Step is what the
-/// controller's step returned (the sample's reference and control refer into it). `plant` is the
-/// true vehicle; the controller holds its own model (lengths, offsets, r, b), which PbE uses too,
-/// and is fed the estimate and the measured joints.
-template <typename Scalar, int N, typename Controller, typename Observer>
-void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
-                      const SimulationParams<Scalar>& sim, const TestbedParams<Scalar, N>& tb,
-                      StateVector<Scalar, N>& q, Observer&& observe) noexcept {
+/// The kinematic plant: Eq. 10 integrated by RK4 over each substep (simulate_testbed's own).
+template <typename Scalar, int N>
+struct KinematicStepper {
+  const Vehicle<Scalar, N>& plant;
+  Rk4Workspace<Scalar, N> work;
+  explicit KinematicStepper(const Vehicle<Scalar, N>& v) : plant(v), work(v.trailer_count()) {}
+  void advance(StateVector<Scalar, N>& q, const Velocity<Scalar>& u0, Scalar h) noexcept {
+    rk4_step(plant, q, u0, h, work);
+  }
+};
+
+/// The testbed loop on any plant: `stepper.advance(q, u0, h)` moves the true state q over one
+/// substep h under the tractor's actual velocity u0 (KinematicStepper: Eq. 10; MujocoStepper,
+/// plant/plant.hpp: rigid bodies). `plant` is the true vehicle's geometry (what the drives'
+/// wheel speeds and the wheel encoders' model use); otherwise as simulate_testbed below.
+template <typename Scalar, int N, typename Stepper, typename Controller, typename Observer>
+void simulate_testbed_with(const Vehicle<Scalar, N>& plant, Stepper& stepper,
+                           Controller& controller, const SimulationParams<Scalar>& sim,
+                           const TestbedParams<Scalar, N>& tb, StateVector<Scalar, N>& q,
+                           Observer&& observe) noexcept {
   using Joints = JointVector<Scalar, N>;
   const int n = plant.trailer_count();
   const long periods = sim.periods();
@@ -131,7 +143,6 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
                           model_tractor.wheel_radius != true_tractor.wheel_radius ||
                           model_tractor.wheel_base != true_tractor.wheel_base;
 
-  Rk4Workspace<Scalar, N> work(n);
   Random vision_noise(tb.seed, std::uint64_t(RandomStream::vision_noise));
   Random dropout(tb.seed, std::uint64_t(RandomStream::vision_dropout));
   Random joint_noise(tb.seed, std::uint64_t(RandomStream::joint_encoders));
@@ -253,19 +264,32 @@ void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
         // turn exactly from theta_N; r_N phi_R,L' = v_N +- omega_N track / 2.
         const Scalar v_before = propagate_from_tractor(plant, q.head(n), u0)[1];
         const Scalar theta_before = q[n];
-        rk4_step(plant, q, u0, h, work);
+        stepper.advance(q, u0, h);
         const Scalar v_after = propagate_from_tractor(plant, q.head(n), u0)[1];
         const Scalar ds = h * (v_before + v_after) / Scalar(2);
         const Scalar dturn = (q[n] - theta_before) * tb.wheel_encoders.track / Scalar(2);
         wheel_angle_r += (ds + dturn) / tb.wheel_encoders.wheel_radius;
         wheel_angle_l += (ds - dturn) / tb.wheel_encoders.wheel_radius;
       } else {
-        rk4_step(plant, q, u0, h, work);
+        stepper.advance(q, u0, h);
       }
     }
     beta_m_prev = beta_m;
     command_prev = control.command;
   }
+}
+
+/// Runs the testbed loop of a loop controller (core/loop_controller.hpp) from q (in place) and
+/// calls observe(const TestbedSample&, const Step&) at every control instant; Step is what the
+/// controller's step returned (the sample's reference and control refer into it). `plant` is the
+/// true vehicle, integrated kinematically (Eq. 10); the controller holds its own model (lengths,
+/// offsets, r, b), which PbE uses too, and is fed the estimate and the measured joints.
+template <typename Scalar, int N, typename Controller, typename Observer>
+void simulate_testbed(const Vehicle<Scalar, N>& plant, Controller& controller,
+                      const SimulationParams<Scalar>& sim, const TestbedParams<Scalar, N>& tb,
+                      StateVector<Scalar, N>& q, Observer&& observe) noexcept {
+  KinematicStepper<Scalar, N> stepper(plant);
+  simulate_testbed_with(plant, stepper, controller, sim, tb, q, std::forward<Observer>(observe));
 }
 
 /// Runs the testbed loop from q (in place) and calls observe(const TestbedSample&) at every

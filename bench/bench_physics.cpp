@@ -10,6 +10,8 @@
 
 #include <time.h>
 
+#include <string>
+
 namespace ntrailer::bench {
 namespace {
 
@@ -19,9 +21,15 @@ double cpu_seconds() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+Scenario e4_physics(bool euler) {
+  Scenario sc = load_scenario("e4-physics");
+  if (euler) sc.plant.integrator = PlantIntegrator::euler;
+  return sc;
+}
+
 // 1 s of the plant (100 control periods of 10 physics steps) per iteration.
-void physics_plant(benchmark::State& state) {
-  const Scenario sc = load_scenario("e4-physics");
+void physics_plant(benchmark::State& state, bool euler) {
+  const Scenario sc = e4_physics(euler);
   const Vehicle<double> v = sc.vehicle();
   const std::string xml = plant_model_xml(v, sc.plant);
   double simulated = 0, cpu = 0;
@@ -40,8 +48,8 @@ void physics_plant(benchmark::State& state) {
 }
 
 // The whole run of e4-physics (70 s) per iteration.
-void physics_closed_loop(benchmark::State& state) {
-  const Scenario sc = load_scenario("e4-physics");
+void physics_closed_loop(benchmark::State& state, bool euler) {
+  const Scenario sc = e4_physics(euler);
   double simulated = 0, cpu = 0;
   for (auto _ : state) {
     const double t0 = cpu_seconds();
@@ -55,11 +63,16 @@ void physics_closed_loop(benchmark::State& state) {
 
 [[maybe_unused]] const bool registered = [] {
   if (!mujoco_available()) return false;
-  benchmark::RegisterBenchmark("physics/plant/N:3/dt:1ms", physics_plant)
-      ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("physics/e4-physics/N:3/dt:1ms", physics_closed_loop)
-      ->Unit(benchmark::kMillisecond)
-      ->Iterations(3);
+  for (const bool euler : {false, true}) {
+    const std::string integrator = euler ? "euler" : "implicit";
+    benchmark::RegisterBenchmark(("physics/plant/" + integrator + "/N:3/dt:1ms").c_str(),
+                                 physics_plant, euler)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("physics/e4-physics/" + integrator + "/N:3/dt:1ms").c_str(),
+                                 physics_closed_loop, euler)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
+  }
   return true;
 }();
 

@@ -479,6 +479,8 @@ class SimulationParams:
 class PlantParams:
     @property
     def model(self) -> str: ...
+    @property
+    def integrator(self) -> str: ...
     timestep: float
     tractor_mass: float
     tractor_inertia: float

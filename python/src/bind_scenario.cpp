@@ -56,6 +56,12 @@ void bind_scenario(py::module_& m) {
           "model",
           [](const Plant& p) { return p.model == nt::PlantModel::mujoco ? "mujoco" : "kinematic"; },
           "'kinematic' or 'mujoco'")
+      .def_property_readonly(
+          "integrator",
+          [](const Plant& p) {
+            return p.integrator == nt::PlantIntegrator::euler ? "euler" : "implicit";
+          },
+          "'implicit' or 'euler'")
       .def_readonly("timestep", &Plant::timestep, "physics step [s]")
       .def_readonly("tractor_mass", &Plant::tractor_mass, "[kg]")
       .def_readonly("tractor_inertia", &Plant::tractor_inertia, "yaw inertia [kg m^2]")

@@ -426,6 +426,7 @@ const Table<Pl> kPlant{
     {"support_offset", &Pl::support_offset, "m", kPositive},
 };
 const std::vector<std::string> kPlantModels{"kinematic", "mujoco"};
+const std::vector<std::string> kPlantIntegrators{"implicit", "euler"};
 
 // --- lists --------------------------------------------------------------------------------
 
@@ -1045,12 +1046,14 @@ std::uint64_t read_seed(const Section& top) {
 
 void read_plant(const Section& top, Scenario& sc, bool overlay, const std::string& base_dir) {
   if (!top.has("plant")) return;
-  const std::vector<std::string> keys = keys_of(kPlant, {"model"}, 0);
+  const std::vector<std::string> keys = keys_of(kPlant, {"model", "integrator"}, 0);
   std::vector<std::string> all = keys;
   all.insert(all.end(), {"trailer_masses", "file"});
   const Section pl = top.section("plant", all);
   PlantParams& p = sc.plant;
   if (pl.has("model")) p.model = PlantModel(read_choice(pl, "model", kPlantModels));
+  if (pl.has("integrator"))
+    p.integrator = PlantIntegrator(read_choice(pl, "integrator", kPlantIntegrators));
   read_fields(pl, kPlant, p, overlay);
   read_numbers(pl, "trailer_masses", p.trailer_masses, overlay);
   if (pl.has("file")) {
@@ -1069,6 +1072,7 @@ void write_plant(Tree& t, const Scenario& sc) {
   const PlantParams& p = sc.plant;
   t["model"] = kPlantModels[std::size_t(p.model)];
   if (p.model == PlantModel::kinematic) return;
+  t["integrator"] = kPlantIntegrators[std::size_t(p.integrator)];
   write_fields(t, kPlant, p);
   if (!p.trailer_masses.empty()) t["trailer_masses"] = p.trailer_masses;
   if (!p.file.empty()) t["file"] = p.file;

@@ -38,9 +38,11 @@ std::string flat_inertia(double yaw) {
 }
 
 void wheel(std::ostringstream& x, const std::string& indent, const std::string& name, double y,
-           double r, double mass) {
+           double r, double mass, double damping = 0) {
   x << indent << "<body name=\"" << name << "\" pos=\"" << vec({0, y, 0}) << "\">\n"
-    << indent << "  <joint name=\"" << name << "\" type=\"hinge\" axis=\"0 1 0\"/>\n"
+    << indent << "  <joint name=\"" << name << "\" type=\"hinge\" axis=\"0 1 0\"";
+  if (damping > 0) x << " damping=\"" << num(damping) << "\"";
+  x << "/>\n"
     << indent << "  <inertial pos=\"0 0 0\" mass=\"" << num(mass) << "\" diaginertia=\""
     << wheel_inertia(mass, r)
     << "\"/>\n"
@@ -63,6 +65,8 @@ std::optional<std::string> plant_refusal(const PlantParams& plant, bool availabl
 std::string mujoco_model_xml(const Vehicle<double>& v, const PlantParams& p) {
   const int n = v.trailer_count();
   const double r = v.tractor().wheel_radius, b = v.tractor().wheel_base, mu = p.friction;
+  const bool euler = p.integrator == PlantIntegrator::euler;
+  const double drive_damping = euler ? p.motor_gain : 0;
   std::ostringstream x;
   x << "<!-- ntrailer: the vehicle of the scenario as rigid bodies (docs/physics.md). Frames: "
        "each segment's origin at its axle midpoint, x forward, z up; hitch_i's angle is "
@@ -71,8 +75,9 @@ std::string mujoco_model_xml(const Vehicle<double>& v, const PlantParams& p) {
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     // Implicit: the drives' velocity gain on light wheels is stiff (k / I ~ 4000 1/s), which
     // explicit integration does not hold at a 1 ms step.
-    << "  <option timestep=\"" << num(p.timestep)
-    << "\" integrator=\"implicit\"/>\n"
+    << "  <option timestep=\"" << num(p.timestep) << "\" integrator=\""
+    << (euler ? "Euler" : "implicit")
+    << "\"/>\n"
     // No automatic collisions: the floor's contacts are the explicit pairs below.
     << "  <default><geom contype=\"0\" conaffinity=\"0\" rgba=\"0.6 0.6 0.7 1\"/></default>\n"
     << "  <worldbody>\n"
@@ -89,8 +94,8 @@ std::string mujoco_model_xml(const Vehicle<double>& v, const PlantParams& p) {
     << vec({p.support_offset, b / 2 - kWheelWidth, r / 2}) << "\"/>\n"
     << "      <geom name=\"support\" type=\"sphere\" pos=\"" << vec({p.support_offset, 0, ball - r})
     << "\" size=\"" << num(ball) << "\"/>\n";
-  wheel(x, "      ", MujocoNames::wheel_right, -b / 2, r, p.wheel_mass);
-  wheel(x, "      ", MujocoNames::wheel_left, b / 2, r, p.wheel_mass);
+  wheel(x, "      ", MujocoNames::wheel_right, -b / 2, r, p.wheel_mass, drive_damping);
+  wheel(x, "      ", MujocoNames::wheel_left, b / 2, r, p.wheel_mass, drive_damping);
 
   // Trailer i: a child of segment i - 1; at beta = 0 its axle midpoint lies L_hi + L_i behind
   // the one before (H_i = P_(i-1) - L_hi g, P_i = H_i - L_i g, Fig. 1); its load over its axle.
@@ -139,6 +144,11 @@ std::string mujoco_model_xml(const Vehicle<double>& v, const PlantParams& p) {
   x << "  <actuator>\n";
   for (const char* side : {"right", "left"}) {
     const std::string s(side);
+    if (euler) {  // the drive law at each step (MujocoPlant), its gain k the joint's damping
+      x << "    <motor name=\"motor_" << s << "\" joint=\"wheel_" << s
+        << "\" ctrllimited=\"false\"/>\n";
+      continue;
+    }
     x << "    <velocity name=\"motor_" << s << "\" joint=\"wheel_" << s << "\" kv=\""
       << num(p.motor_gain) << "\" forcelimited=\"true\" forcerange=\""
       << vec({-p.motor_torque, p.motor_torque}) << "\"";

@@ -7,6 +7,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -40,6 +41,10 @@ struct MujocoPlant::Impl {
   std::vector<int> hitch_qpos, hitch_joint, bodies;  // bodies: tractor, trailer_1..N
   int wheel_qvel[2]{0, 0}, wheel_body[2]{0, 0}, motor[2]{0, 0};
   double theta_N{0};
+  // The Euler drive law (PlantIntegrator::euler with the generated model).
+  bool drive_law{false};
+  double gain{0}, max_torque{0}, max_speed{0};
+  WheelSpeeds<double> drive_torque;
   PhysicsState state;
 
   explicit Impl(const Vehicle<double>& v) : vehicle(v), n(v.trailer_count()) {}
@@ -124,7 +129,9 @@ struct MujocoPlant::Impl {
       mj_objectVelocity(m, d, mjOBJ_XBODY, wheel_body[s], vel, 0);
       const double forward = vel[3] * R0[0] + vel[4] * R0[3] + vel[5] * R0[6];
       (s == 0 ? state.wheels.right : state.wheels.left) = w;
-      (s == 0 ? state.torques.right : state.torques.left) = d->actuator_force[motor[s]];
+      (s == 0 ? state.torques.right : state.torques.left) =
+          drive_law ? (s == 0 ? drive_torque.right : drive_torque.left)
+                    : d->actuator_force[motor[s]];
       (s == 0 ? state.slip.right : state.slip.left) = r * w - forward;
     }
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -147,7 +154,11 @@ struct MujocoPlant::Impl {
 MujocoPlant::MujocoPlant(const Vehicle<double>& vehicle, const PlantParams& plant,
                          const std::string& xml, const StateVector<double, kDynamic>& q0)
     : impl_(std::make_unique<Impl>(vehicle)) {
-  (void)plant;  // everything the plant's keys say is in the MJCF
+  // Everything else the plant's keys say is in the MJCF.
+  impl_->drive_law = plant.integrator == PlantIntegrator::euler && plant.xml.empty();
+  impl_->gain = plant.motor_gain;
+  impl_->max_torque = plant.motor_torque;
+  impl_->max_speed = plant.motor_speed;
   impl_->load(xml);
   impl_->map_names();
   impl_->place(q0);
@@ -161,10 +172,26 @@ void MujocoPlant::advance(StateVector<double, kDynamic>& q, const Velocity<doubl
                           double h) noexcept {
   Impl& s = *impl_;
   const WheelSpeeds<double> w = wheel_speeds(s.vehicle.tractor(), u0);
-  s.d->ctrl[s.motor[0]] = w.right;
-  s.d->ctrl[s.motor[1]] = w.left;
   const long steps = std::max(1L, std::lround(h / s.m->opt.timestep));
-  for (long k = 0; k < steps; ++k) mj_step(s.m, s.d);
+  if (!s.drive_law) {
+    s.d->ctrl[s.motor[0]] = w.right;
+    s.d->ctrl[s.motor[1]] = w.left;
+    for (long k = 0; k < steps; ++k) mj_step(s.m, s.d);
+  } else {
+    // tau = clip(k (omega* - omega), +-tau_max): its -k omega part is the joint's damping, which
+    // Euler integrates implicitly, the rest the motor's control at the step's start.
+    const double target[2] = {std::clamp(w.right, -s.max_speed, s.max_speed),
+                              std::clamp(w.left, -s.max_speed, s.max_speed)};
+    for (long k = 0; k < steps; ++k) {
+      for (int i = 0; i < 2; ++i) {
+        const double omega = s.d->qvel[s.wheel_qvel[i]];
+        const double tau = std::clamp(s.gain * (target[i] - omega), -s.max_torque, s.max_torque);
+        (i == 0 ? s.drive_torque.right : s.drive_torque.left) = tau;
+        s.d->ctrl[s.motor[i]] = tau + s.gain * omega;
+      }
+      mj_step(s.m, s.d);
+    }
+  }
   s.observe();
   s.read(q);
 }

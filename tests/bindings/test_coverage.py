@@ -61,6 +61,7 @@ NOT_BOUND = {
     # the physics plant's C++ side; Python runs it through plant.model: mujoco and reads
     # PlantParams and the trajectory's plant columns
     "PlantModel": "PlantParams.model ('kinematic' or 'mujoco')",
+    "PlantIntegrator": "PlantParams.integrator ('implicit' or 'euler')",
     "MujocoNames": "docs/physics.md lists the names a user MJCF file needs",
     "MujocoPlant": "SimulationResult.trajectory (the physics plant's columns)",
     "MujocoStepper": "simulate() with plant.model: mujoco",

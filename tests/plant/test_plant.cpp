@@ -141,7 +141,9 @@ TEST(PhysicsSchema, KeysAreReadWrittenBackAndRefusedInOneLine) {
   EXPECT_EQ(sc.plant.trailer_masses, (std::vector<double>{0.35, 0.35, 1.5}));
   // Written back and read again: the same text.
   const std::string yaml = scenario_to_yaml(sc);
-  EXPECT_NE(yaml.find("plant:\n  model: mujoco\n  timestep: 0.001\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("plant:\n  model: mujoco\n  integrator: implicit\n  timestep: 0.001\n"),
+            std::string::npos)
+      << yaml;
   EXPECT_EQ(scenario_to_yaml(parse_scenario(yaml, "again")), yaml);
   // The kinematic plant is written as its name only.
   const std::string kin = scenario_to_yaml(load_scenario("e4"));
@@ -151,6 +153,8 @@ TEST(PhysicsSchema, KeysAreReadWrittenBackAndRefusedInOneLine) {
   const std::string e4 = file_text("e4.yaml");
   EXPECT_EQ(refusal_of(e4 + "plant: {model: mujoko}\n"),
             "plant.model: must be kinematic or mujoco; did you mean 'mujoco'? (got 'mujoko')");
+  EXPECT_EQ(refusal_of(e4 + "plant: {model: mujoco, integrator: rk4}\n"),
+            "plant.integrator: must be implicit or euler (got 'rk4')");
   EXPECT_EQ(refusal_of(e4 + "plant: {model: mujoco, friction: -1}\n"),
             "plant.friction: must be > 0 (got -1)");
   EXPECT_EQ(refusal_of(e4 + "plant: {friction: 0.5}\n"),
@@ -255,6 +259,29 @@ TEST(PhysicsAgreement, E4AtLowSpeedAndHighFrictionFollowsTheKinematicPlant) {
   ASSERT_TRUE(phys.summary.rms_position_error);
   // Tracking after settling within a few millimetres, as on the kinematic plant (0.14 mm).
   EXPECT_LT(*phys.summary.rms_position_error, 0.005);
+}
+
+// The Euler integrator with the drive law split (its gain as the wheels' implicit damping)
+// integrates the same model: on E2A the two stay within a millimetre of each other, far inside
+// the drives' lag that separates either from the kinematic plant, and the torque limit holds.
+TEST(PhysicsAgreement, EulerAndImplicitIntegrateTheSameVehicle) {
+  REQUIRE_MUJOCO();
+  const RunResult a = run_scenario(with_plant("e2a.yaml", "  model: mujoco\n"));
+  const RunResult b =
+      run_scenario(with_plant("e2a.yaml", "  model: mujoco\n  integrator: euler\n"));
+  const TrajectoryTable &p = a.trajectory, &e = b.trajectory;
+  ASSERT_EQ(p.rows(), e.rows());
+  double max_position = 0, max_torque = 0;
+  for (std::size_t r = 0; r < p.rows(); ++r) {
+    max_position =
+        std::max(max_position, std::hypot(p.at(r, p.column("x_N")) - e.at(r, e.column("x_N")),
+                                          p.at(r, p.column("y_N")) - e.at(r, e.column("y_N"))));
+    max_torque = std::max(
+        {max_torque, std::abs(e.at(r, e.column("tau_R"))), std::abs(e.at(r, e.column("tau_L")))});
+  }
+  EXPECT_LT(max_position, 0.003);
+  EXPECT_LE(max_torque, 0.2);
+  EXPECT_TRUE(b.summary.converged);
 }
 
 // ---- determinism, columns, outputs --------------------------------------------------------

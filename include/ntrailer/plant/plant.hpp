@@ -29,13 +29,25 @@ enum class PlantModel {
   mujoco,     ///< rigid bodies, contact and motors in MuJoCo
 };
 
+/// How MuJoCo integrates the physics plant.
+enum class PlantIntegrator {
+  /// MuJoCo's implicit integrator: the drives are velocity actuators, their gain on the light
+  /// wheels (k / I ~ 4000 1/s) integrated implicitly with every other velocity-dependent force.
+  implicit,
+  /// MuJoCo's semi-implicit Euler, about twice as fast: the drives' gain k is the driven wheels'
+  /// joint damping (which Euler integrates implicitly) and the rest of the drive law,
+  /// clip(k (omega* - omega), +-tau_max) + k omega, is applied at each step.
+  euler,
+};
+
 /// The physics plant's parameters (scenario section `plant:`); every default is plausible for
 /// the paper's laboratory robot (r = 29.3 mm, b = 0.15 m, L_i = 0.229 m): a tractor of about
 /// 1.2 kg with its battery and two gear motors, trailers of about 0.35 kg.
 struct PlantParams {
   PlantModel model{PlantModel::kinematic};
-  double timestep{0.001};    ///< [s] > 0, MuJoCo's step; divides T_p / substeps into whole steps
-  double tractor_mass{1.2};  ///< [kg] > 0, the tractor's body without its driven wheels
+  double timestep{0.001};  ///< [s] > 0, MuJoCo's step; divides T_p / substeps into whole steps
+  PlantIntegrator integrator{PlantIntegrator::implicit};
+  double tractor_mass{1.2};        ///< [kg] > 0, the tractor's body without its driven wheels
   double tractor_inertia{0.006};   ///< [kg m^2] > 0, its yaw inertia about its centre of mass
   double trailer_mass{0.35};       ///< [kg] > 0, each trailer unless trailer_masses says
   double trailer_inertia{0.0017};  ///< [kg m^2] > 0, yaw inertia of a trailer of trailer_mass

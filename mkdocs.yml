@@ -36,6 +36,7 @@ nav:
       - Joint limits: joint-guard.md
       - "Comparators: LQR, pure pursuit": comparators.md
       - Testbed: testbed.md
+      - "Physics plant: MuJoCo": physics.md
       - Sweeps: sweeps.md
       - Comparing controllers: compare.md
       - "Sweeps on a cluster: Dask, Slurm": distributed.md

@@ -141,13 +141,14 @@ TEST(PhysicsSchema, KeysAreReadWrittenBackAndRefusedInOneLine) {
   EXPECT_EQ(sc.plant.trailer_masses, (std::vector<double>{0.35, 0.35, 1.5}));
   // Written back and read again: the same text.
   const std::string yaml = scenario_to_yaml(sc);
-  EXPECT_NE(yaml.find("plant:\n  model: mujoco\n  integrator: implicit\n  timestep: 0.001\n"),
-            std::string::npos)
+  EXPECT_NE(
+      yaml.find("plant:\n  model: \"mujoco\"\n  integrator: \"implicit\"\n  timestep: 0.001\n"),
+      std::string::npos)
       << yaml;
   EXPECT_EQ(scenario_to_yaml(parse_scenario(yaml, "again")), yaml);
   // The kinematic plant is written as its name only.
   const std::string kin = scenario_to_yaml(load_scenario("e4"));
-  EXPECT_NE(kin.find("plant:\n  model: kinematic\n"), std::string::npos);
+  EXPECT_NE(kin.find("plant:\n  model: \"kinematic\"\n"), std::string::npos);
   EXPECT_EQ(kin.find("friction"), std::string::npos);
 
   const std::string e4 = file_text("e4.yaml");

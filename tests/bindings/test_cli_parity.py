@@ -13,8 +13,9 @@ BUILTINS = [b.name for b in nt.builtin_scenarios()]
 
 def test_builtins_are_the_papers_experiments():
     paper = ["e1a", "e1b", "e1c", "e2a", "e2b", "e2c", "e3", "e4"]
-    # perfect sensing (the reference regression), then the same runs with the paper's sensing
-    assert BUILTINS == paper + [name + "-paper" for name in paper]
+    # perfect sensing (the reference regression), then the same runs with the paper's sensing,
+    # then E4 on the physics plant (docs/physics.md)
+    assert BUILTINS == paper + [name + "-paper" for name in paper] + ["e4-physics"]
 
 
 @pytest.mark.parametrize("name", BUILTINS)

@@ -102,6 +102,10 @@ add_library(ntrailer
   src/io/sweep.cpp
   src/io/compare.cpp
   src/testbed/testbed_instantiations.cpp
+  src/plan/map.cpp
+  src/plan/map_file.cpp
+  src/plan/planner.cpp
+  src/plan/plan_output.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)
@@ -109,9 +113,17 @@ find_package(Threads REQUIRED)
 # Ipopt's, so a consumer links it but never compiles against it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# The planner's Reeds-Shepp distance (libompl-dev), private like Ipopt: no public header
+# includes OMPL's.
+# Only libompl itself: OMPL_LIBRARIES also names Boost's development libraries, which the
+# runtime package does not need.
+find_package(ompl REQUIRED)
+find_library(NTRAILER_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIR} NO_DEFAULT_PATH REQUIRED)
 target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE Threads::Threads ${NTRAILER_YAML_TARGET}
-                      nlohmann_json::nlohmann_json PkgConfig::IPOPT
+                      nlohmann_json::nlohmann_json PkgConfig::IPOPT ${NTRAILER_OMPL_LIBRARY}
                       $<BUILD_INTERFACE:ntrailer_warnings>)
+set_source_files_properties(src/plan/planner.cpp PROPERTIES COMPILE_OPTIONS
+                            "-isystem;${OMPL_INCLUDE_DIR}")
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)
 

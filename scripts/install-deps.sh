@@ -14,6 +14,8 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   # the NMPC comparator's solver (Ipopt with MUMPS)
   coinor-libipopt-dev
+  # the planner's Reeds-Shepp distance (OMPL)
+  libompl-dev
   # Python module and figures (Debian's /usr/bin/python3)
   python3 python3-dev python3-numpy python3-matplotlib pybind11-dev
   # `pip install .` into a venv, offline (README, Python)

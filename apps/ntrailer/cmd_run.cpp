@@ -4,6 +4,7 @@
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/plotting.hpp>
 #include <ntrailer/io/run.hpp>
+#include <ntrailer/plan/plan_output.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -86,6 +87,7 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
                    print_warnings(sc);
                    const RunResult result = run_scenario(sc);
                    write_run(o->dir, sc, result, o->force);
+                   write_plan_csv(o->dir, sc);
                    if (!o->quiet) {
                      print_summary(sc, result.summary);
                      std::cout << "  wrote " << o->dir << "/trajectory.csv ("

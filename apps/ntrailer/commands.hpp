@@ -27,6 +27,7 @@ void add_run_commands(CLI::App& app,
 void add_plot_commands(CLI::App& app, std::vector<Command>& out);     // plot
 void add_sweep_commands(CLI::App& app, std::vector<Command>& out);    // sweep, merge
 void add_compare_commands(CLI::App& app, std::vector<Command>& out);  // compare
+void add_plan_commands(CLI::App& app, std::vector<Command>& out);     // plan
 
 /// A CLI11 check that the option is a finite number within [lo, hi] ((lo, hi] with open_below),
 /// and a whole number with `integer`: NaN, inf, out-of-range values and non-numbers are refused

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   ntrailer::cli::add_plot_commands(app, commands);
   ntrailer::cli::add_sweep_commands(app, commands);
   ntrailer::cli::add_compare_commands(app, commands);
+  ntrailer::cli::add_plan_commands(app, commands);
 
   // The first word names a command: anything else is refused here, also with --help after it
   // (CLI11 would print the help and exit 0), with the closest command's name.

@@ -1,4 +1,5 @@
 #include <ntrailer/io/output.hpp>
+#include <ntrailer/plan/plan_output.hpp>
 
 #include <ntrailer/io/recorder.hpp>
 
@@ -258,6 +259,8 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
                  {"max_tracking_error", p.max_tracking_error},
                  {"rms_tracking_orientation_error", p.rms_tracking_orientation_error},
                  {"end_errors", p.end_errors}};
+    // A planned path (reference.plan): the planner's figures, planning_time among them.
+    if (sc.path->planned) j["path"]["planner"] = json::parse(plan_figures_json(*sc.path->planned));
   }
   return j.dump(2) + "\n";
 }

@@ -111,6 +111,14 @@ std::string plan_key(const Scenario& sc) {
               sc.model_hitch_offsets};
   if (sc.model_wheel_radius) key.push_back(*sc.model_wheel_radius);
   if (sc.model_wheel_base) key.push_back(*sc.model_wheel_base);
+  if (sc.path && sc.path->plan_spec) {
+    // A planned path: its waypoints (the plan of this start and goal) and its limits.
+    Tree wps = Tree::array();
+    for (const Waypoint<double>& w : sc.path->waypoints)
+      wps.push_back({w.x, w.y, w.theta.value_or(std::nan(""))});
+    key.push_back(wps);
+    key.push_back(t["reference"]["plan"]);
+  }
   return key.dump();
 }
 
@@ -157,6 +165,72 @@ void build_path_plan(Scenario& sc, PlanCache* cache) {
          std::to_string(sc.trailer_count()) + " trailers");
   }
   if (cache) cache->insert(key, std::make_shared<const PathPlan<double>>(ps.plan));
+}
+
+// reference.plan: the planner's problem from the scenario (the controller's model, the bodies'
+// footprints, the map with the obstacles rasterised, initial as the start), solved at load time;
+// its waypoints become the path the follower drives, its first direction controller.sigma.
+void plan_path(Scenario& sc) {
+  PathScenario& ps = *sc.path;
+  const PlanSpec& spec = *ps.plan_spec;
+  const int n = sc.trailer_count();
+  const std::string why = "is required with reference.plan (the planner checks every body)";
+  if (!sc.tractor_footprint) fail("vehicle.tractor.footprint", why, "nothing");
+  std::vector<Footprint> trailers;
+  for (int i = 0; i < n; ++i) {
+    if (std::size_t(i) >= sc.trailer_footprints.size() || !sc.trailer_footprints[i])
+      fail("vehicle.trailers[" + std::to_string(i) + "].footprint", why, "nothing");
+    trailers.push_back(*sc.trailer_footprints[i]);
+  }
+  const Vehicle<double> model = sc.controller_model();
+  const StateVector<double, kDynamic> q0 = sc.initial_state();
+  OccupancyGrid grid;
+  if (spec.map_grid) {
+    grid = *spec.map_grid;
+  } else {
+    // Around the obstacles, the start's bodies and the goal, with room for the whole train.
+    double reach = 0;
+    for (const TrailerParams<double>& t : sc.trailers) reach += t.length + std::abs(t.hitch_offset);
+    std::vector<SegmentPose<double>> poses(std::size_t(n) + 1);
+    segment_poses(model, q0, poses);
+    double lo_x = spec.goal.x, hi_x = lo_x, lo_y = spec.goal.y, hi_y = lo_y;
+    auto add = [&](double x, double y) {
+      lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y),
+      hi_y = std::max(hi_y, y);
+    };
+    for (const auto& poly : spec.obstacles)
+      for (const Vec2<double>& v : poly) add(v.x(), v.y());
+    for (const SegmentPose<double>& p : poses) add(p.posture.x, p.posture.y);
+    const double pad = reach + 1.0, res = spec.resolution;
+    const double cells =
+        std::ceil((hi_x - lo_x + 2 * pad) / res) * std::ceil((hi_y - lo_y + 2 * pad) / res);
+    constexpr double kMaxCells = 4e7;
+    if (!(cells <= kMaxCells))
+      fail("reference.plan.resolution",
+           "must keep the planning grid within " + got_number(kMaxCells) + " cells (" +
+               got_number(cells) + " here)",
+           got_number(res));
+    grid = OccupancyGrid(lo_x - pad, lo_y - pad, res, int(std::ceil((hi_x - lo_x + 2 * pad) / res)),
+                         int(std::ceil((hi_y - lo_y + 2 * pad) / res)));
+  }
+  for (const auto& poly : spec.obstacles) grid.fill_polygon(poly);
+  grid.compute_distance_field();
+  PlanRequest rq{model, *sc.tractor_footprint, trailers, std::move(grid), q0, spec.goal};
+  PlannerParams pp;
+  pp.clearance = spec.clearance;
+  pp.time_limit = spec.time_limit;
+  pp.joint_reserve = sc.has_joint_limits() ? sc.joint_guard.reserve : 0.0;
+  pp.max_joint_angle = ps.follower.limits.max_joint_angle;
+  try {
+    ps.planned = std::make_shared<const PlanResult>(plan(rq, pp));
+  } catch (const PlanError& e) {
+    // The planner's keys are the request's: its start is initial, the rest reference.plan's.
+    const std::string key = e.key();
+    const std::string named = key == "start" ? "initial" : "reference.plan." + key;
+    throw ScenarioError(named + std::string(e.what()).substr(key.size()));
+  }
+  ps.waypoints = ps.planned->waypoints;
+  sc.controller.vfo.sigma = ps.planned->first_direction();
 }
 
 void resolve_vision(Scenario& sc) {
@@ -224,7 +298,8 @@ void check_plausible(const Scenario& sc) {
   constexpr double kMaxLength = 100;
   const Tree& vehicle = tree["vehicle"];
   for (const auto& item : vehicle["tractor"].items())
-    if (item.key() != "max_wheel_speed" && !(item.value().get<double>() <= kMaxLength))
+    if (item.key() != "max_wheel_speed" && item.key() != "footprint" &&
+        !(item.value().get<double>() <= kMaxLength))
       fail("vehicle.tractor." + item.key(), "must be at most " + got_number(kMaxLength) + " m",
            got_number(item.value().get<double>()));
   for (std::size_t i = 0; i < vehicle["trailers"].size(); ++i)
@@ -298,7 +373,12 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
   const int n = sc.trailer_count();
   check_plausible(sc);
 
-  // controller and its model
+  // controller and its model; a planned path sets sigma (its first segment's direction), a path
+  // of waypoints needs it
+  if (sc.path && sc.controller.vfo.sigma == 0) {
+    if (!sc.path->plan_spec) fail("controller.sigma", "is required", "nothing");
+    sc.controller.vfo.sigma = 1;  // until the plan says
+  }
   require(check_controller(sc.controller));
   for (const char* key : {"lengths", "hitch_offsets"}) {
     const bool lengths = std::string(key) == "lengths";
@@ -321,6 +401,7 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
   // reference
   const double sigma = sc.controller.vfo.sigma;
   if (sc.path) {
+    if (sc.path->plan_spec) plan_path(sc);
     build_path_plan(sc, cache);
     sc.reference = SetPoint<double>{sc.path->plan.segments.back().end};
   } else if (const auto* u = std::get_if<UnicycleSpec>(&sc.reference_spec)) {

@@ -129,6 +129,14 @@ const Table<Tr> kTrailer{
     {"joint_limit", &Tr::joint_limit, "rad"},
 };
 
+// A body's shape (vehicle.tractor.footprint, vehicle.trailers[i].footprint), around its axle
+// midpoint; front + rear > 0 is checked after the table.
+const Table<Footprint> kFootprint{
+    {"front", &Footprint::front, "m", kAny, true},
+    {"rear", &Footprint::rear, "m", kAny, true},
+    {"width", &Footprint::width, "m", kPositive, true},
+};
+
 using V = VfoParams<double>;
 const Table<V> kVfo{
     {"k_a", &V::k_a, "1/s", kAny, true},
@@ -446,11 +454,32 @@ void read_numbers(const Section& sec, const std::string& key, std::vector<double
 
 // --- sections -----------------------------------------------------------------------------
 
+// A body's `footprint` in its section, when it has one (an edit changes the keys it gives).
+void read_footprint(const Section& body, std::optional<Footprint>& f, bool overlay) {
+  if (!body.has("footprint")) return;
+  const Section s = body.section("footprint", keys_of(kFootprint));
+  const bool edit = overlay && f.has_value();
+  Footprint v = f.value_or(Footprint{});
+  read_fields(s, kFootprint, v, edit);
+  if (!(v.front + v.rear > 0))
+    fail(s.child_path("front"),
+         "must lie ahead of the rear end (front + rear > 0, rear = " + got_number(v.rear) + ")",
+         got_number(v.front));
+  f = v;
+}
+
+void write_footprint(Tree& t, const std::optional<Footprint>& f) {
+  if (f) write_fields(t["footprint"], kFootprint, *f);
+}
+
 void read_vehicle(const Section& veh, Scenario& sc, bool overlay) {
-  if (veh.has("tractor"))
-    read_fields(veh.section("tractor", keys_of(kTractor)), kTractor, sc.tractor, overlay);
-  else if (!overlay)
+  if (veh.has("tractor")) {
+    const Section t = veh.section("tractor", keys_of(kTractor, {"footprint"}));
+    read_fields(t, kTractor, sc.tractor, overlay);
+    read_footprint(t, sc.tractor_footprint, overlay);
+  } else if (!overlay) {
     veh.node("tractor");
+  }
   if (!veh.has("trailers")) {
     if (!overlay) veh.node("trailers");
     return;
@@ -458,10 +487,13 @@ void read_vehicle(const Section& veh, Scenario& sc, bool overlay) {
   const YAML::Node trailers = veh.node("trailers");
   if (overlay && is_elements(trailers)) {
     for (const auto& kv : trailers)
-      for (std::size_t i : addressed(kv.first.Scalar(), sc.trailers.size(), "vehicle.trailers"))
-        read_fields(
-            Section(kv.second, "vehicle.trailers[" + std::to_string(i) + "]", keys_of(kTrailer)),
-            kTrailer, sc.trailers[i], true);
+      for (std::size_t i : addressed(kv.first.Scalar(), sc.trailers.size(), "vehicle.trailers")) {
+        const Section t(kv.second, "vehicle.trailers[" + std::to_string(i) + "]",
+                        keys_of(kTrailer, {"footprint"}));
+        read_fields(t, kTrailer, sc.trailers[i], true);
+        sc.trailer_footprints.resize(sc.trailers.size());
+        read_footprint(t, sc.trailer_footprints[i], true);
+      }
     return;
   }
   if (!trailers.IsSequence() || trailers.size() == 0)
@@ -471,21 +503,27 @@ void read_vehicle(const Section& veh, Scenario& sc, bool overlay) {
          "must list at most " + std::to_string(kMaxScenarioTrailers) + " trailers",
          std::to_string(trailers.size()) + " trailers");
   sc.trailers.clear();
+  sc.trailer_footprints.clear();
   for (std::size_t i = 0; i < trailers.size(); ++i) {
     TrailerParams<double> p;
-    read_fields(
-        Section(trailers[i], "vehicle.trailers[" + std::to_string(i) + "]", keys_of(kTrailer)),
-        kTrailer, p, false);
+    const Section t(trailers[i], "vehicle.trailers[" + std::to_string(i) + "]",
+                    keys_of(kTrailer, {"footprint"}));
+    read_fields(t, kTrailer, p, false);
     sc.trailers.push_back(p);
+    std::optional<Footprint> f;
+    read_footprint(t, f, false);
+    sc.trailer_footprints.push_back(f);
   }
 }
 
 void write_vehicle(Tree& t, const Scenario& sc) {
   write_fields(t["tractor"], kTractor, sc.tractor);
+  write_footprint(t["tractor"], sc.tractor_footprint);
   Tree& list = t["trailers"] = Tree::array();
-  for (const TrailerParams<double>& p : sc.trailers) {
+  for (std::size_t i = 0; i < sc.trailers.size(); ++i) {
     Tree e = Tree::object();
-    write_fields(e, kTrailer, p);
+    write_fields(e, kTrailer, sc.trailers[i]);
+    if (i < sc.trailer_footprints.size()) write_footprint(e, sc.trailer_footprints[i]);
     list.push_back(e);
   }
 }
@@ -514,7 +552,14 @@ void read_controller(const Section& ctl, Scenario& sc, TaskKind& task, bool over
       fail("controller.task", "must be set_point, tracking or path", "'" + name + "'");
     sc.controller.vfo.task = task == TaskKind::set_point ? Task::set_point : Task::tracking;
   }
-  read_fields(ctl, kVfo, sc.controller.vfo, overlay);
+  // With a path, sigma may be left out: a plan sets each segment's direction, and resolve_scenario
+  // requires it for waypoints.
+  Table<V> vfo = kVfo;
+  if (task == TaskKind::path)
+    for (Field<V>& f : vfo)
+      if (std::string(f.key) == "sigma") f.required = false;
+  if (task == TaskKind::path && !overlay) sc.controller.vfo.sigma = 0;  // unset
+  read_fields(ctl, vfo, sc.controller.vfo, overlay);
   if (task != TaskKind::tracking) {
     read_fields(ctl, kVfoSetPoint, sc.controller.vfo, overlay);
     read_fields(ctl, kStopRule, sc.controller, overlay);
@@ -827,6 +872,86 @@ Tree path_tree(const PathScenario& ps) {
   return t;
 }
 
+// reference.plan: a path planned at load time from a map and obstacles to the goal.
+const Table<PlanSpec> kPlan{
+    {"clearance", &PlanSpec::clearance, "m", kNonNegative},
+    {"time_limit", &PlanSpec::time_limit, "s", kPositive},
+    {"resolution", &PlanSpec::resolution, "m", kPositive},
+};
+const std::vector<std::string> kPlanKeys{"map",        "obstacles",  "goal",   "clearance",
+                                         "time_limit", "resolution", "limits", "settle_timeout"};
+
+std::vector<std::vector<Vec2<double>>> read_obstacles(const Section& p) {
+  const std::string where = p.child_path("obstacles");
+  const YAML::Node list = p.node("obstacles");
+  if (!list.IsSequence())
+    fail(where, "must be a list of polygons, each a list of [x, y]", shown(list));
+  std::vector<std::vector<Vec2<double>>> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = where + "[" + std::to_string(i) + "]";
+    if (!list[i].IsSequence() || list[i].size() < 3)
+      fail(item, "must be a polygon of at least 3 vertices [x, y]", shown(list[i]));
+    std::vector<Vec2<double>> poly;
+    for (std::size_t k = 0; k < list[i].size(); ++k) {
+      const std::string v = item + "[" + std::to_string(k) + "]";
+      if (!list[i][k].IsSequence() || list[i][k].size() != 2)
+        fail(v, "must be [x, y]", shown(list[i][k]));
+      poly.emplace_back(parse_number(list[i][k][0], v + "[0]"),
+                        parse_number(list[i][k][1], v + "[1]"));
+    }
+    out.push_back(std::move(poly));
+  }
+  return out;
+}
+
+void read_plan(const Section& ref, Scenario& sc, bool overlay, const std::string& base_dir) {
+  const Section p = ref.section("plan", kPlanKeys);
+  if (!sc.path) sc.path.emplace();
+  PathScenario& ps = *sc.path;
+  const bool edit = overlay && ps.plan_spec.has_value();
+  if (!ps.plan_spec) ps.plan_spec.emplace();
+  PlanSpec& spec = *ps.plan_spec;
+  if (p.has("map")) {
+    spec.map = resolve_file(base_dir, p.text("map"));
+    spec.map_grid =
+        std::make_shared<const OccupancyGrid>(read_ros_map(spec.map, p.child_path("map")));
+  }
+  if (p.has("obstacles")) spec.obstacles = read_obstacles(p);
+  if (!edit && spec.map.empty() && spec.obstacles.empty())
+    fail(p.path(), "needs a map (a map_server YAML file) or obstacles (polygons), or both",
+         "neither");
+  if (p.has("goal"))
+    read_fields(p.section("goal", keys_of(kPosture)), kPosture, spec.goal, edit);
+  else if (!edit)
+    p.node("goal");
+  read_fields(p, kPlan, spec, edit);
+  if (p.has("limits")) {
+    const Section s = p.section("limits", keys_of(kPathLimits));
+    read_fields(s, kPathLimits, ps.follower.limits, overlay);
+    require(check_path_limits(ps.follower.limits), s.child_path(""));
+  }
+  read_fields(p, kPathFollower, ps.follower, overlay);
+}
+
+Tree plan_tree(const PathScenario& ps) {
+  const PlanSpec& spec = *ps.plan_spec;
+  Tree t = Tree::object();
+  if (!spec.map.empty()) t["map"] = spec.map;
+  if (!spec.obstacles.empty()) {
+    Tree& list = t["obstacles"] = Tree::array();
+    for (const auto& poly : spec.obstacles) {
+      Tree pt = Tree::array();
+      for (const Vec2<double>& v : poly) pt.push_back({v.x(), v.y()});
+      list.push_back(pt);
+    }
+  }
+  write_fields(t["goal"], kPosture, spec.goal);
+  write_fields(t, kPlan, spec);
+  write_fields(t["limits"], kPathLimits, ps.follower.limits);
+  write_fields(t, kPathFollower, ps.follower);
+  return t;
+}
+
 void read_reference(const Section& ref, Scenario& sc, TaskKind task, bool overlay,
                     const std::string& base_dir) {
   if (task == TaskKind::path) {
@@ -834,10 +959,21 @@ void read_reference(const Section& ref, Scenario& sc, TaskKind task, bool overla
       if (ref.has(key))
         fail(ref.child_path(key), "does not apply to the path task (reference.path)",
              shown(ref.node(key)));
+    if (ref.has("path") && ref.has("plan"))
+      fail("reference.plan", "excludes reference.path (give waypoints or a plan, not both)",
+           "a plan");
+    if (ref.has("plan")) {
+      if (sc.path && !sc.path->plan_spec) sc.path.reset();  // a plan replaces waypoints
+      read_plan(ref, sc, overlay, base_dir);
+      return;
+    }
+    if (ref.has("path") && sc.path) sc.path->plan_spec.reset(), sc.path->planned.reset();
     if (ref.has("path") || !overlay) read_path(ref, sc, overlay, base_dir);
     return;
   }
   sc.path.reset();
+  if (ref.has("plan"))
+    fail("reference.plan", "applies to the path task only (controller.task: path)", "a plan");
   if (ref.has("path"))
     fail("reference.path", "applies to the path task only (controller.task: path)", "a path");
   if (task == TaskKind::set_point) {
@@ -858,7 +994,9 @@ void read_reference(const Section& ref, Scenario& sc, TaskKind task, bool overla
 }
 
 void write_reference(Tree& t, const Scenario& sc) {
-  if (sc.path) {
+  if (sc.path && sc.path->plan_spec) {
+    t["plan"] = plan_tree(*sc.path);
+  } else if (sc.path) {
     t["path"] = path_tree(*sc.path);
   } else if (const auto* sp = std::get_if<SetPoint<double>>(&sc.reference_spec)) {
     write_fields(t["set_point"], kPosture, sp->posture);
@@ -1041,8 +1179,8 @@ void read_scenario_tree(const YAML::Node& root, Scenario& sc, const ReadContext&
     read_controller(top.section("controller", kControllerKeys), sc, task, overlay);
   if (task != TaskKind::path) sc.path.reset();
   if (top.has("reference") || !overlay)
-    read_reference(top.section("reference", {"set_point", "trajectory", "path"}), sc, task, overlay,
-                   cx.base_dir);
+    read_reference(top.section("reference", {"set_point", "trajectory", "path", "plan"}), sc, task,
+                   overlay, cx.base_dir);
   if (top.has("initial") || !overlay)
     read_initial(top.section("initial", {"beta", "theta", "x", "y"}), sc, overlay);
   if (top.has("simulation") || !overlay)

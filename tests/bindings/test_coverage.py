@@ -192,8 +192,10 @@ def test_every_listed_cpp_function_has_its_python_counterpart():
 
 # ---- scenario keys ---------------------------------------------------------------------------
 
+# scenarios/maps holds map_server files and planned scenarios (reference.plan), which the
+# Python module does not bind yet.
 SCENARIOS = sorted(p for p in (SOURCE / "scenarios").rglob("*.yaml")
-                   if "sweeps" not in p.relative_to(SOURCE / "scenarios").parts)
+                   if not {"sweeps", "maps"} & set(p.relative_to(SOURCE / "scenarios").parts))
 
 # Keys the writer emits whose Python home has another name or another place, by key path with
 # indices replaced by []. Values: an attribute path on the Scenario.

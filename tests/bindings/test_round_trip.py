@@ -12,8 +12,10 @@ import ntrailer as nt
 from conftest import same_bits
 
 SOURCE = Path(__file__).resolve().parents[2]
+# scenarios/maps holds map_server files and planned scenarios (reference.plan), which the
+# Python module does not bind yet.
 SCENARIOS = sorted(p for p in (SOURCE / "scenarios").rglob("*.yaml")
-                   if "sweeps" not in p.relative_to(SOURCE / "scenarios").parts)
+                   if not {"sweeps", "maps"} & set(p.relative_to(SOURCE / "scenarios").parts))
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: str(p.relative_to(SOURCE / "scenarios")))

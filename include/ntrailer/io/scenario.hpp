@@ -11,9 +11,11 @@
 #include <ntrailer/guard/joint_guard.hpp>
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/path/path_follower.hpp>
+#include <ntrailer/plan/planner.hpp>
 #include <ntrailer/reference/reference.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -64,9 +66,25 @@ inline constexpr double kMaxPathGridPoints = 1e7;
 /// Positions (initial, set-points, centres, waypoints) lie within this of the origin [m]: far
 /// enough for any site, near enough that no product of them overflows.
 inline constexpr double kMaxCoordinate = 1e6;
+/// A path to plan (reference.plan): the map, the obstacles and the goal as the scenario gave them
+/// (the map read at load time), and what the planner keeps. The planner's start is `initial`.
+struct PlanSpec {
+  /// The map_server YAML file, resolved against the scenario's folder; empty: no map.
+  std::string map;
+  std::shared_ptr<const OccupancyGrid> map_grid;     ///< read from `map`
+  std::vector<std::vector<Vec2<double>>> obstacles;  ///< polygons [m]
+  Posture<double> goal;                              ///< of the last trailer
+  double clearance{0.03};                            ///< [m] around every footprint
+  double time_limit{5.0};                            ///< [s] of planning CPU
+  double resolution{0.02};                           ///< [m] of the grid when there is no map
+};
+
 /// A waypoint path to follow (controller.task: path, reference.path): the follower's parameters
 /// and the plan, built and checked at load time with the controller's model.
 struct PathScenario {
+  /// Set for reference.plan: the waypoints are the planner's (planned at load time).
+  std::optional<PlanSpec> plan_spec;
+  std::shared_ptr<const PlanResult> planned;  ///< the planner's result, with plan_spec
   PathFollowerParams follower;
   /// The waypoints as the scenario gave them (inline or read from reference.path.file).
   std::vector<Waypoint<double>> waypoints;
@@ -105,6 +123,10 @@ struct Scenario {
   std::string description;
   TractorParams<double> tractor;
   std::vector<TrailerParams<double>> trailers;  ///< trailer 1 first
+  /// The bodies' shapes (vehicle.tractor.footprint, vehicle.trailers[i].footprint); a planned
+  /// path (reference.plan) needs all of them.
+  std::optional<Footprint> tractor_footprint;
+  std::vector<std::optional<Footprint>> trailer_footprints;  ///< one per trailer
   ControllerParams<double> controller;
   /// Which controller runs (controller.type) and every comparator's block (controller.nmpc,
   /// controller.lqr, controller.pure_pursuit), kept whichever type is chosen.

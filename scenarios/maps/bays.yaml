@@ -1,0 +1,8 @@
+# a row of four parking bays off a lane (scripts/make_planning_maps.py)
+image: bays.pgm
+resolution: 0.02
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary

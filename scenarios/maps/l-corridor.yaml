@@ -1,0 +1,8 @@
+# an L corridor to a dock (scripts/make_planning_maps.py)
+image: l-corridor.pgm
+resolution: 0.02
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary

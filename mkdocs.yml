@@ -33,6 +33,7 @@ nav:
       - The C++ library: library.md
       - Python: python.md
       - References and paths: paths.md
+      - Planning on a map: planning.md
       - Joint limits: joint-guard.md
       - "Comparators: LQR, pure pursuit": comparators.md
       - Testbed: testbed.md

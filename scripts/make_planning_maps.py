@@ -5,7 +5,7 @@ Each map is drawn from rectangles of obstacle on a free floor with a wall all ro
 per pixel, so that the files are small and the scenes exact:
 
   bays.pgm      a row of four parking bays off a lane (5.0 x 3.2 m)
-  l-corridor    an L-shaped corridor, 1.1 m wide, to a dock at its end (5.0 x 4.0 m)
+  l-corridor    an L of corridors 1.1 m wide, a dock at the top of its upright (6.0 x 4.0 m)
   yard.pgm      a yard with boxes placed by a seeded generator (6.0 x 5.0 m)
 
 Usage: scripts/make_planning_maps.py [OUT_DIR]   (default scenarios/maps)
@@ -63,10 +63,10 @@ def main():
         box(bays, x, 0, x + 0.06, 0.86)
     write(out, "bays", bays, "a row of four parking bays off a lane")
 
-    ell = blank(5.0, 4.0)
+    ell = blank(6.0, 4.0)
     walls(ell)
-    box(ell, 0, 1.2, 3.7, 4.0)      # the horizontal leg is y in [0.06, 1.2]
-    box(ell, 4.8, 0, 5.0, 4.0)      # the vertical leg is x in [3.7, 4.8]
+    box(ell, 0, 1.2, 3.7, 4.0)      # the horizontal leg is y in [0.06, 1.2], the whole width
+    box(ell, 4.8, 1.2, 6.0, 4.0)    # the vertical leg is x in [3.7, 4.8]
     box(ell, 3.7, 3.5, 4.05, 4.0)   # the dock: a bay 0.45 m wide at the top of the leg
     box(ell, 4.5, 3.5, 4.8, 4.0)
     write(out, "l-corridor", ell, "an L corridor to a dock")

@@ -271,4 +271,4 @@ ntrailer_add_gtest(test_lqr compare/test_lqr.cpp compare/allocation_counter.cpp)
 ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp compare/allocation_counter.cpp)
 
 # The planner: maps, footprints, joint limits, plans and their refusals (tests/plan).
-ntrailer_add_gtest(test_plan plan/test_planner.cpp)
+ntrailer_add_gtest(test_plan plan/test_planner.cpp plan/test_plan_scenario.cpp)

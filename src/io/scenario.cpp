@@ -1,6 +1,7 @@
 // Loading a scenario: text -> YAML -> the field tables (scenario_schema.cpp) -> the rules that
 // join sections and the objects the run uses (resolve_scenario).
 #include <ntrailer/io/scenario.hpp>
+#include <ntrailer/plan/planner.hpp>
 
 #include <ntrailer/compare/lqr.hpp>
 #include <ntrailer/compare/pure_pursuit.hpp>

@@ -1,5 +1,7 @@
 #include "scenario_schema.hpp"
 
+#include <ntrailer/plan/map.hpp>
+
 #include "csv_input.hpp"
 
 #include <algorithm>

@@ -434,14 +434,15 @@ class Search {
         since = 0;
       }
     }
-    // The goal itself ends the path (within the goal tolerances of the last sample).
+    // The path ends where the planned motion ends: on the goal after a shot, else within the
+    // goal tolerances of it. Bending the last centimetres onto the goal instead would ask for a
+    // curvature no primitive has and leave that stretch unchecked against the map.
+    const Q& end = states.back();
     Waypoint<double> g;
-    g.x = rq_.goal.x, g.y = rq_.goal.y, g.theta = rq_.goal.theta;
-    // Keep theta_N continuous with the plan (the follower's set-point takes it as given).
-    g.theta = states.back()[n_] + wrap(rq_.goal.theta - states.back()[n_]);
+    g.x = end[n_ + 1], g.y = end[n_ + 2], g.theta = end[n_];
     const Waypoint<double>& prev = out.waypoints.back();
-    if (std::hypot(prev.x - g.x, prev.y - g.y) < pp_.waypoint_spacing / 2 &&
-        out.waypoints.size() > 1 && !prev.theta)
+    if (out.waypoints.size() > 1 && !prev.theta &&
+        std::hypot(prev.x - g.x, prev.y - g.y) < pp_.waypoint_spacing / 2)
       out.waypoints.pop_back();
     out.waypoints.push_back(g);
   }

@@ -110,7 +110,8 @@ void expect_plan_valid(const PlanRequest& r, const PlannerParams& p, const PlanR
   EXPECT_LE(std::hypot(last[n + 1] - r.goal.x, last[n + 2] - r.goal.y),
             p.goal_position_tolerance + 1e-9);
   EXPECT_GE(out.waypoints.size(), 2u);
-  EXPECT_EQ(out.waypoints.back().x, r.goal.x);
+  EXPECT_EQ(out.waypoints.back().x, last[n + 1]);  // the path ends where the plan does
+  EXPECT_EQ(out.waypoints.back().y, last[n + 2]);
 }
 
 TEST(Planner, ReversesIntoABayBetweenTwoBoxesForOneToThreeTrailers) {

@@ -11,7 +11,7 @@
 #include <ntrailer/guard/joint_guard.hpp>
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/path/path_follower.hpp>
-#include <ntrailer/plan/planner.hpp>
+#include <ntrailer/plan/footprint.hpp>
 #include <ntrailer/reference/reference.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 
@@ -66,6 +66,9 @@ inline constexpr double kMaxPathGridPoints = 1e7;
 /// Positions (initial, set-points, centres, waypoints) lie within this of the origin [m]: far
 /// enough for any site, near enough that no product of them overflows.
 inline constexpr double kMaxCoordinate = 1e6;
+class OccupancyGrid;  // ntrailer/plan/map.hpp
+struct PlanResult;    // ntrailer/plan/planner.hpp
+
 /// A path to plan (reference.plan): the map, the obstacles and the goal as the scenario gave them
 /// (the map read at load time), and what the planner keeps. The planner's start is `initial`.
 struct PlanSpec {

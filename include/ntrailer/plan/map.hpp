@@ -10,6 +10,7 @@
 
 #include <ntrailer/core/error.hpp>
 #include <ntrailer/core/types.hpp>
+#include <ntrailer/plan/footprint.hpp>
 
 #include <cstdint>
 #include <string>
@@ -28,15 +29,6 @@ class PlanError : public Error {
 
  private:
   std::string key_;
-};
-
-/// A body's shape: a rectangle in the body's frame around its axle midpoint (the tractor's wheel
-/// axle, a trailer's axle), `front` ahead of it along the heading, `rear` behind it, `width`
-/// across (centred). front + rear > 0, width > 0.
-struct Footprint {
-  double front{0};  ///< [m]
-  double rear{0};   ///< [m]
-  double width{0};  ///< [m]
 };
 
 /// An occupancy grid: cell (i, j) covers [x0 + i res, x0 + (i + 1) res) x [y0 + j res, ...).

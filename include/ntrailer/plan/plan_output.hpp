@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ntrailer/io/scenario.hpp>
+#include <ntrailer/plan/planner.hpp>
 
 #include <string>
 

@@ -18,8 +18,7 @@
 // may occupy), times heuristic_weight. Expansion to the goal: a Reeds-Shepp shot for the last
 // trailer, taken when all of its pieces run in the direction where the last trailer drives,
 // simulated through the chain and checked like a primitive; else a node within the goal
-// tolerances ends the search and the path's last waypoint is the goal itself (the path follower
-// settles the rest with the set-point task).
+// tolerances ends the search, and the path ends there (the follower's goal is the planned end).
 #pragma once
 
 #include <ntrailer/core/vehicle.hpp>
@@ -51,10 +50,10 @@ struct PlannerParams {
   double joint_cell{0.2};                ///< [rad] joint-angle cell
   double reverse_cost{1.2};              ///< cost factor of backward travel
   double cusp_cost{0.6};                 ///< [m] added at every change of direction
-  double steer_cost{0.02};               ///< [m per 1/m] per change of curvature
-  double heuristic_weight{1.6};          ///< inflation of the heuristic (weighted A*)
-  double goal_position_tolerance{0.04};  ///< [m] of the last trailer's axle midpoint
-  double goal_heading_tolerance{0.08};   ///< [rad] of theta_N
+  double steer_cost{0.05};               ///< [m per 1/m] per change of curvature
+  double heuristic_weight{2.5};          ///< inflation of the heuristic (weighted A*)
+  double goal_position_tolerance{0.03};  ///< [m] of the last trailer's axle midpoint
+  double goal_heading_tolerance{0.05};   ///< [rad] of theta_N
   double shot_distance{2.0};  ///< [m] a Reeds-Shepp shot is tried within this of the goal
   long max_expansions{400000};
   double waypoint_spacing{0.04};  ///< [m] of the last trailer's travel between waypoints

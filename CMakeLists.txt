@@ -230,7 +230,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         ${PROJECT_BINARY_DIR}/ntrailerConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
-        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv" PATTERN "*.pgm")
 
 if(NTRAILER_BUILD_APPS)
   add_executable(ntrailer_joint_limit_study tools/joint_limit_study.cpp)

@@ -272,3 +272,10 @@ ntrailer_add_gtest(test_pure_pursuit compare/test_pure_pursuit.cpp compare/alloc
 
 # The planner: maps, footprints, joint limits, plans and their refusals (tests/plan).
 ntrailer_add_gtest(test_plan plan/test_planner.cpp plan/test_plan_scenario.cpp)
+# The shipped example maps planned and driven, footprints checked at every instant (minutes).
+add_executable(test_plan_maps plan/test_plan_maps.cpp)
+target_link_libraries(test_plan_maps PRIVATE ntrailer::ntrailer GTest::gtest_main ntrailer_warnings)
+target_compile_definitions(test_plan_maps PRIVATE
+  NTRAILER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(test_plan_maps DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "slow;release-only"
+                     TIMEOUT 600)

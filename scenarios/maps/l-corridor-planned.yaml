@@ -29,6 +29,6 @@ reference:
     goal: {x: 4.275, y: 3.72, theta: -1.5707963267948966}
     clearance: 0.03
     limits: {max_speed: 0.08, min_speed: 0.01, max_acceleration: 0.03}
-    time_limit: 5.0
+    time_limit: 20.0   # this corner takes about 10 s of CPU for N = 3 (docs/planning.md)
 initial: {beta: [0.0, 0.0, 0.0], theta: 0.0, x: 0.6, y: 0.63}
 simulation: {duration: 150.0, control_period: 0.01, substeps: 10}

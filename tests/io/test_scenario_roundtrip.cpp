@@ -27,6 +27,9 @@ std::vector<std::string> shipped_scenarios() {
   for (const auto& e : fs::recursive_directory_iterator(NTRAILER_SCENARIO_DIR)) {
     if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
     if (e.path().parent_path().filename() == "sweeps") continue;  // sweep files, not scenarios
+    // map_server files and planned scenarios, whose summary.json holds the planning CPU time
+    // (tests/plan/test_plan_scenario.cpp reads them back)
+    if (e.path().parent_path().filename() == "maps") continue;
     files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());

@@ -126,8 +126,8 @@ TEST(ExitCodes, AnUnknownCommandIsTwoEvenWithHelpAfterIt) {
                   "--help lists them)");
   expect_one_line(run_cli(dir, {"frobnicate"}), 2,
                   "ntrailer: frobnicate: is not a command; the commands are simulate, "
-                  "scenarios, show, new, validate, plot, sweep, merge, compare (ntrailer --help "
-                  "lists them)");
+                  "scenarios, show, new, validate, plot, sweep, merge, compare, plan (ntrailer "
+                  "--help lists them)");
   // The same check leaves the real commands and the top-level options alone.
   EXPECT_EQ(run_cli(dir, {"scenarios"}).exit_code, 0);
   EXPECT_EQ(run_cli(dir, {"--version"}).exit_code, 0);

@@ -42,9 +42,16 @@ add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/input.cpp ${root}/src/i
             ${root}/src/compare/lqr.cpp ${root}/src/compare/nmpc.cpp
             ${root}/src/compare/nmpc_problem.cpp ${root}/src/compare/pure_pursuit.cpp
             ${root}/src/core/instantiations.cpp ${root}/src/testbed/testbed_instantiations.cpp
+            ${root}/src/plan/map.cpp ${root}/src/plan/map_file.cpp ${root}/src/plan/planner.cpp
             ${builtin_cpp})
+# reference.plan: the planner's Reeds-Shepp distance (OMPL, libompl itself only).
+find_package(ompl REQUIRED)
+find_library(NTRAILER_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIR} NO_DEFAULT_PATH REQUIRED)
+set_source_files_properties(${root}/src/plan/planner.cpp PROPERTIES COMPILE_OPTIONS
+                            "-isystem;${OMPL_INCLUDE_DIR}")
 target_include_directories(ntrailer_fuzz_scenario PUBLIC ${root}/include)
 target_link_libraries(ntrailer_fuzz_scenario PUBLIC Eigen3::Eigen PkgConfig::IPOPT Threads::Threads
+                      ${NTRAILER_OMPL_LIBRARY}
                       PRIVATE ${yaml_target} nlohmann_json::nlohmann_json)
 target_compile_options(ntrailer_fuzz_scenario PUBLIC ${sanitize} -fsanitize=fuzzer-no-link)
 target_link_options(ntrailer_fuzz_scenario PUBLIC ${sanitize})

@@ -205,7 +205,7 @@ void plan_path(Scenario& sc) {
     const double pad = reach + 1.0, res = spec.resolution;
     const double cells =
         std::ceil((hi_x - lo_x + 2 * pad) / res) * std::ceil((hi_y - lo_y + 2 * pad) / res);
-    constexpr double kMaxCells = 4e7;
+    constexpr double kMaxCells = 1e7;  // about 160 MB while the field is computed
     if (!(cells <= kMaxCells))
       fail("reference.plan.resolution",
            "must keep the planning grid within " + got_number(kMaxCells) + " cells (" +

@@ -877,7 +877,12 @@ Tree path_tree(const PathScenario& ps) {
 // reference.plan: a path planned at load time from a map and obstacles to the goal.
 const Table<PlanSpec> kPlan{
     {"clearance", &PlanSpec::clearance, "m", kNonNegative},
-    {"time_limit", &PlanSpec::time_limit, "s", kPositive},
+    // Bounded, like every run's cost: an hour of CPU at most (the search is also capped in
+    // expansions).
+    {"time_limit",
+     &PlanSpec::time_limit,
+     "s",
+     {[](double v) { return v > 0 && v <= 3600; }, "must lie in (0, 3600]"}},
     {"resolution", &PlanSpec::resolution, "m", kPositive},
 };
 const std::vector<std::string> kPlanKeys{"map",        "obstacles",  "goal",   "clearance",

@@ -23,6 +23,14 @@ SOURCE = Path(__file__).resolve().parents[2]
 # Public C++ types with no Python class of the same name, each with where Python has it instead
 # or why it is not bound. A name here that gains a binding, or leaves the headers, fails the test.
 NOT_BOUND = {
+    # the planner (include/ntrailer/plan/, reference.plan): not bound in Python yet
+    "PlanError": "ScenarioError (a scenario's reference.plan refusals)",
+    "Footprint": "not bound yet (vehicle.*.footprint)",
+    "OccupancyGrid": "not bound yet (reference.plan.map)",
+    "PlannerParams": "not bound yet",
+    "PlanRequest": "not bound yet",
+    "PlanResult": "not bound yet",
+    "PlanSpec": "not bound yet (reference.plan)",
     # errors: one Python error per kind of mistake (see common.cpp)
     "InvalidParameter": "ParameterError",
     "PathError": "ParameterError",

@@ -95,7 +95,7 @@ TEST(PlanScenario, EachBrokenKeyGetsItsExactMessage) {
       {replace(kValid, "    clearance: 0.03\n", "    clearance: -0.01\n"),
        "reference.plan.clearance: must be >= 0 (got -0.01)"},
       {replace(kValid, "    time_limit: 5.0\n", "    time_limit: 0\n"),
-       "reference.plan.time_limit: must be > 0 (got 0)"},
+       "reference.plan.time_limit: must lie in (0, 3600] (got 0)"},
       {replace(kValid, "    goal: {x: 1.5, y: -1.1, theta: 1.5707963267948966}\n", ""),
        "reference.plan.goal: is required (got nothing)"},
       {replace(kValid, "    time_limit: 5.0\n", "    time_limits: 5.0\n"),

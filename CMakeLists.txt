@@ -104,6 +104,10 @@ add_library(ntrailer
   src/io/compare.cpp
   src/testbed/testbed_instantiations.cpp
   src/plant/mujoco_model.cpp
+  src/plan/map.cpp
+  src/plan/map_file.cpp
+  src/plan/planner.cpp
+  src/plan/plan_output.cpp
   ${builtin_cpp})
 add_library(ntrailer::ntrailer ALIAS ntrailer)
 find_package(Threads REQUIRED)
@@ -111,8 +115,14 @@ find_package(Threads REQUIRED)
 # Ipopt's, so a consumer links it but never compiles against it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# The planner's Reeds-Shepp distance (libompl-dev), private like Ipopt: no public header
+# includes OMPL's.
+# Only libompl itself: OMPL_LIBRARIES also names Boost's development libraries, which the
+# runtime package does not need.
+find_package(ompl REQUIRED)
+find_library(NTRAILER_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIR} NO_DEFAULT_PATH REQUIRED)
 target_link_libraries(ntrailer PUBLIC ntrailer_core PRIVATE Threads::Threads ${NTRAILER_YAML_TARGET}
-                      nlohmann_json::nlohmann_json PkgConfig::IPOPT
+                      nlohmann_json::nlohmann_json PkgConfig::IPOPT ${NTRAILER_OMPL_LIBRARY}
                       $<BUILD_INTERFACE:ntrailer_warnings>)
 # The physics plant (plant.model: mujoco): MuJoCo (libmujoco-dev), optional and private. Without
 # it the library builds with src/plant/mujoco_absent.cpp, which refuses such a run in one line.
@@ -142,6 +152,8 @@ else()
   message(STATUS "ntrailer: physics plant off (MuJoCo not found or NTRAILER_WITH_MUJOCO=OFF); "
                  "scripts/install-deps.sh installs libmujoco-dev")
 endif()
+set_source_files_properties(src/plan/planner.cpp PROPERTIES COMPILE_OPTIONS
+                            "-isystem;${OMPL_INCLUDE_DIR}")
 set_target_properties(ntrailer PROPERTIES POSITION_INDEPENDENT_CODE ON
                       VERSION ${PROJECT_VERSION} EXPORT_NAME ntrailer)
 
@@ -248,7 +260,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ntrailerConfig.cmake
         ${PROJECT_BINARY_DIR}/ntrailerConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ntrailer)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ntrailer/scenarios
-        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv" PATTERN "*.pgm")
 
 if(NTRAILER_BUILD_APPS)
   add_executable(ntrailer_joint_limit_study tools/joint_limit_study.cpp)

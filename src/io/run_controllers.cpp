@@ -6,17 +6,25 @@ namespace ntrailer {
 
 namespace {
 
-// As JointLimitedController without recovery: k_g u_0 held over the period.
+// As JointLimitedController without recovery: k_g u_0 (law scale) or the filtered command (law
+// filter) held over the period.
 GuardReport<double> apply_guard(const Vehicle<double>& m, const JointGuardParams<double>& guard,
                                 const Eigen::Ref<const Eigen::VectorXd>& beta,
-                                ControlOutput<double>& control) noexcept {
+                                ControlOutput<double>& control,
+                                JointFilter<double>& filter) noexcept {
   GuardReport<double> g;
   if (control.status == ControlStatus::invalid_input) return g;
-  const JointGuardFactor<double> f =
-      guard.guard
-          ? joint_guard_factor(m, beta, control.command, guard.control_period, guard.reserve)
-          : JointGuardFactor<double>{};
-  control.command = f.factor * control.command;
+  JointGuardFactor<double> f;
+  if (guard.guard && guard.law == JointGuardLaw::filter) {
+    const GuardedCommand<double> c = guard_command(m, beta, control.command, guard, filter);
+    control.command = c.command;
+    f = {c.factor, c.limiting_joint};
+  } else {
+    f = guard.guard
+            ? joint_guard_factor(m, beta, control.command, guard.control_period, guard.reserve)
+            : JointGuardFactor<double>{};
+    control.command = f.factor * control.command;
+  }
   control.wheels = wheel_speeds(m.tractor(), control.command);
   g.factor = f.factor;
   g.limiting_joint = f.limiting_joint;
@@ -83,7 +91,7 @@ PathLoopController::PathLoopController(const Vehicle<double>& model,
                                        const PathFollowerParams& params,
                                        const PathPlan<double>& plan,
                                        const std::optional<JointGuardParams<double>>& guard)
-    : follower_(model, params), guard_(guard) {
+    : follower_(model, params), guard_(guard), filter_(model.trailer_count()) {
   if (guard_) {
     if (const CheckResult c = check_path_guard(*guard_); !c) detail::raise(c);
     for (int i = 0; i < model.trailer_count(); ++i)
@@ -104,7 +112,7 @@ RunStep PathLoopController::step(double t, const Posture<double>& q_N,
   const Progress p = follower_.progress();
   out.path = PathReport{s.mode,     s.segment,      s.sigma,         s.distance,
                         s.guidance, p.cusps_passed, p.cusp_timeouts, p.goal_reached};
-  if (guard_) out.guard = apply_guard(*follower_.model(), *guard_, beta, out.control);
+  if (guard_) out.guard = apply_guard(*follower_.model(), *guard_, beta, out.control, filter_);
   return out;
 }
 
@@ -138,7 +146,7 @@ RunStep ComparatorLoopController<C>::step(double t, const Posture<double>& q_N,
   RunStep out;
   out.control = s.control;
   out.reference = s.reference;
-  if (guard_) out.guard = apply_guard(controller_.model(), *guard_, beta, out.control);
+  if (guard_) out.guard = apply_guard(controller_.model(), *guard_, beta, out.control, filter_);
   out.path = timed_path_report(reference_, t, out.control);
   return out;
 }

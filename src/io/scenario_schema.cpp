@@ -251,6 +251,12 @@ const Table<G> kJointGuard{
     {"release_check_interval", &G::release_check_interval, "s"},
     {"reserve", &G::reserve, "rad"},
 };
+// mode: filter only (written only then, so that a scale guard's echo is what it always was).
+const Table<G> kJointGuardFilter{
+    {"filter_rate", &G::filter_rate, "1/s", kPositive},
+    {"filter_turn_length", &G::filter_turn_length, "m", kPositive},
+};
+const std::vector<std::string> kJointGuardLaws{"scale", "filter"};
 
 using P = Posture<double>;
 const Table<P> kPosture{
@@ -531,9 +537,14 @@ void read_controller(const Section& ctl, Scenario& sc, TaskKind& task, bool over
     if (!(v > 0)) fail(ctl.child_path(key), "must be > 0", got_number(v));
     (std::string(key) == "wheel_radius" ? sc.model_wheel_radius : sc.model_wheel_base) = v;
   }
-  if (ctl.has("joint_guard"))
-    read_fields(ctl.section("joint_guard", keys_of(kJointGuard)), kJointGuard, sc.joint_guard,
-                overlay);
+  if (ctl.has("joint_guard")) {
+    std::vector<std::string> keys = keys_of(kJointGuard, {"mode"});
+    for (const Field<G>& f : kJointGuardFilter) keys.emplace_back(f.key);
+    const Section g = ctl.section("joint_guard", keys);
+    read_fields(g, kJointGuard, sc.joint_guard, overlay);
+    if (g.has("mode")) sc.joint_guard.law = JointGuardLaw(read_choice(g, "mode", kJointGuardLaws));
+    read_fields(g, kJointGuardFilter, sc.joint_guard, overlay);
+  }
   read_comparator(ctl, sc.comparator, task == TaskKind::path, overlay);
 }
 
@@ -556,6 +567,10 @@ void write_controller(Tree& t, const Scenario& sc) {
   if (sc.model_wheel_radius) t["wheel_radius"] = *sc.model_wheel_radius;
   if (sc.model_wheel_base) t["wheel_base"] = *sc.model_wheel_base;
   write_fields(t["joint_guard"], kJointGuard, sc.joint_guard);
+  if (sc.joint_guard.law == JointGuardLaw::filter) {
+    t["joint_guard"]["mode"] = kJointGuardLaws[std::size_t(sc.joint_guard.law)];
+    write_fields(t["joint_guard"], kJointGuardFilter, sc.joint_guard);
+  }
   write_comparator(t, sc.comparator, task == TaskKind::path);
 }
 

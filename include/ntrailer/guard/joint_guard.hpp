@@ -4,6 +4,8 @@
 #pragma once
 
 #include <ntrailer/core/cascade.hpp>
+#include <ntrailer/core/joint_bound.hpp>
+#include <ntrailer/core/joint_filter.hpp>
 #include <ntrailer/core/kinematics.hpp>
 #include <ntrailer/core/scaling.hpp>
 #include <ntrailer/core/vehicle.hpp>
@@ -15,145 +17,6 @@
 #include <optional>
 
 namespace ntrailer {
-
-/// Slack [rad, relative to 1 + beta_max] the guard keeps from each limit so that a discrete
-/// integration of the motion and rounding cannot cross it: 1e-9 in double, 1e-5 in float.
-template <typename Scalar>
-inline constexpr Scalar kJointGuardNumericMargin = std::numeric_limits<Scalar>::digits > 30
-                                                       ? Scalar(1e-9)
-                                                       : Scalar(1e-5);
-
-/// The guard's verdict on one command.
-template <typename Scalar>
-struct JointGuardFactor {
-  Scalar factor{1};        ///< k_g in [0, 1]: the command to apply is k_g u_0
-  int limiting_joint{-1};  ///< 0-based joint that sets k_g < 1, or -1
-};
-
-namespace detail {
-// Largest k in [0, 1] with a k^2 + b k <= c (a >= 0): the joint's excursion over one period,
-// bounded above by k r T + k^2 D T^2 / 2, must not exceed the slack c to its limit.
-template <typename Scalar>
-Scalar largest_admissible_factor(Scalar a, Scalar b, Scalar c) noexcept {
-  using std::sqrt;
-  if (!(c > 0)) {
-    // At (or, through rounding, past) the limit: only a motion away from it is admissible, as
-    // long as the net excursion a k^2 + b k stays <= 0.
-    if (!(b < 0)) return Scalar(0);
-    return a > 0 ? std::min(Scalar(1), -b / a) : Scalar(1);
-  }
-  if (a + b <= c) return Scalar(1);
-  const Scalar disc = sqrt(b * b + Scalar(4) * a * c);
-  // Both forms are the positive root; each avoids cancellation on its side of b = 0.
-  const Scalar k = b > 0 ? Scalar(2) * c / (b + disc) : (disc - b) / (Scalar(2) * a);
-  return std::min(Scalar(1), std::max(Scalar(0), k));
-}
-}  // namespace detail
-
-/// The joint-limit guard: the largest k_g in [0, 1] such that, with u_0 = k_g u held over the
-/// next period T (zero-order hold), no joint of the true continuous motion leaves
-/// |beta_i| <= beta_i,max, provided the model is the vehicle and the joints start inside.
-///
-/// Eq. 10-11 give beta' = A(beta) u_0, linear in u_0. At the current beta the rate r_i is exact;
-/// over the period the rate changes by at most D_i tau, where D_i >= |beta_i''| for *any* beta is
-/// propagated along the chain from |omega_0|, |v_0| (bounds on |omega_i|, |v_i| and their time
-/// derivatives, docs/joint-guard.md). With k_g u both scale: r_i by k_g and D_i by k_g^2, so
-///   beta_i(t_k + tau) <= beta_i + k_g r_i tau + k_g^2 D_i tau^2 / 2  for tau in [0, T],
-/// convex in tau: the bound holds on the whole period iff it holds at tau = T. Each side of each
-/// joint gives a k_g^2 (D_i T^2 / 2) +- k_g r_i T <= beta_i,max -+ beta_i; the guard takes the
-/// smallest largest root. The margin D_i T^2 / 2 is what the zero-order hold and the motion's
-/// curvature within the period can add; no integration scheme enters the bound.
-/// Direction and sense of u are kept, so the tractor's curvature is too. `reserve` [rad, >= 0,
-/// below every limit] tightens every limit to beta_i,max - reserve, for what the model does not
-/// see (a drive's lag, encoder errors). noexcept, no allocation.
-template <typename Scalar, int N, typename Derived>
-JointGuardFactor<Scalar> joint_guard_factor(const Vehicle<Scalar, N>& model,
-                                            const Eigen::MatrixBase<Derived>& beta,
-                                            const Velocity<Scalar>& u, Scalar period,
-                                            Scalar reserve = 0) noexcept {
-  using std::abs;
-  using std::cos;
-  using std::hypot;
-  using std::sin;
-  JointGuardFactor<Scalar> out;
-  // Exact velocities at the current beta (Eq. 8), and bounds valid for every beta.
-  Velocity<Scalar> w = u;
-  Scalar Om = abs(u[0]), V = abs(u[1]);  // >= |omega_(i-1)|, |v_(i-1)|
-  Scalar dOm = 0, dV = 0;                // >= |omega_(i-1)'|, |v_(i-1)'| (u_0 is held)
-  const Scalar half_T2 = period * period / Scalar(2);
-  for (int i = 0; i < model.trailer_count(); ++i) {
-    const Scalar L = model.lengths()[i], Lh = abs(model.hitch_offsets()[i]);
-    const Velocity<Scalar> next = detail::apply_joint(
-        L, model.hitch_offsets()[i], Scalar(cos(beta[i])), Scalar(sin(beta[i])), w);
-    const Scalar rate = w[0] - next[0];  // beta_i' = omega_(i-1) - omega_i (Eq. 10)
-    w = next;
-    // |omega_i| = |-L_h c omega + s v| / L <= hypot(L_h omega, v) / L, |v_i| <= hypot(L_h omega,
-    // v).
-    const Scalar Om_i = hypot(Lh * Om, V) / L, V_i = hypot(Lh * Om, V);
-    const Scalar B = Om + Om_i;  // >= |beta_i'|
-    // Differentiating Eq. 8 in time with beta_i' bounded by B:
-    // |omega_i'| <= (L_h (|omega'| + B |omega|) + |v'| + B |v|) / L, |v_i'| <= L (that numerator).
-    const Scalar num = Lh * (dOm + B * Om) + dV + B * V;
-    const Scalar dOm_i = num / L, dV_i = num;
-    const Scalar D = dOm + dOm_i;  // >= |beta_i''|
-    Om = Om_i, V = V_i, dOm = dOm_i, dV = dV_i;
-
-    const Scalar limit = model.joint_limits()[i] - reserve;
-    if (!(limit < Constants<Scalar>::infinity())) continue;
-    // The bound is for the continuous motion; kNumericMargin keeps a discrete integration of it
-    // (RK4 at these step sizes errs by < 1e-12 rad per period) and rounding inside too.
-    const Scalar margin = kJointGuardNumericMargin<Scalar> * (Scalar(1) + limit);
-    const Scalar a = D * half_T2, b = rate * period;
-    const Scalar k = std::min(detail::largest_admissible_factor(a, b, limit - margin - beta[i]),
-                              detail::largest_admissible_factor(a, -b, limit - margin + beta[i]));
-    if (k < out.factor) {
-      out.factor = k;
-      out.limiting_joint = i;
-    }
-  }
-  return out;
-}
-
-/// A sufficient test, without trigonometry, that joint_guard_factor(model, beta, u, period,
-/// reserve) returns k_g = 1 (and no limiting joint): every joint is so far from its limit that
-/// the whole command is admissible. false says nothing (the guard must then be evaluated).
-/// Derivation: joint_guard_factor returns 1 for joint i when, on both sides, the slack
-/// c_i = beta_i,max - reserve - margin_i -+ beta_i is > 0 and a_i + |b_i| <= c_i, with
-/// a_i = D_i T^2 / 2 and b_i = beta_i' T (largest_admissible_factor's first exit). Its bounds
-/// use hypot(L_h Om, V) for |omega_i| L and |v_i|; hypot(x, y) <= |x| + |y|, so replacing every
-/// hypot by the sum gives bounds Om', V', dOm', dV', B' >= Om, V, dOm, dV, B along the whole
-/// chain (every other operation is +, * or / of non-negative numbers, monotone in each
-/// argument), and |beta_i'| = |omega_(i-1) - omega_i| <= Om_(i-1) + Om_i = B <= B'. Hence
-/// a_i + |b_i| <= a'_i + b'_i. Rounding: the guard's and this test's values are each within a
-/// relative (1 + eps)^(12 N) of the exact ones (at most twelve roundings per joint, hypot
-/// within one ulp); requiring 2 (a'_i + b'_i) <= c'_i, with c'_i = beta_i,max - reserve - margin_i
-/// - |beta_i| (<= both c_i, rounding being monotone), covers that as long as
-/// (1 + eps)^(24 N) < 2: N < 1.4e6 in float and far more in double. noexcept, no allocation.
-template <typename Scalar, int N, typename Derived>
-bool joint_guard_inactive(const Vehicle<Scalar, N>& model, const Eigen::MatrixBase<Derived>& beta,
-                          const Velocity<Scalar>& u, Scalar period, Scalar reserve = 0) noexcept {
-  using std::abs;
-  Scalar Om = abs(u[0]), V = abs(u[1]), dOm = 0, dV = 0;
-  const Scalar half_T2 = period * period / Scalar(2);
-  bool inactive = true;  // no early exit: the loop is short and branch-free
-  for (int i = 0; i < model.trailer_count(); ++i) {
-    const Scalar L = model.lengths()[i], Lh = abs(model.hitch_offsets()[i]);
-    const Scalar V_i = Lh * Om + V, Om_i = V_i / L;  // hypot replaced by the sum
-    const Scalar B = Om + Om_i;
-    const Scalar num = Lh * (dOm + B * Om) + dV + B * V;
-    const Scalar dOm_i = num / L;
-    const Scalar D = dOm + dOm_i;
-    Om = Om_i, V = V_i, dOm = dOm_i, dV = num;
-    const Scalar limit = model.joint_limits()[i] - reserve;
-    const Scalar margin = kJointGuardNumericMargin<Scalar> * (Scalar(1) + limit);
-    const Scalar c = limit - margin - abs(beta[i]);
-    // A joint without a limit is skipped, as by the guard; a non-finite beta_i never passes.
-    const bool unlimited = !(limit < Constants<Scalar>::infinity());
-    inactive &= abs(beta[i]) <= std::numeric_limits<Scalar>::max() &&
-                (unlimited || (c > 0 && Scalar(2) * (D * half_T2 + B * period) <= c));
-  }
-  return inactive;
-}
 
 /// Which law the guarded controller applies at an instant.
 enum class GuardMode : unsigned char {
@@ -177,14 +40,27 @@ constexpr const char* to_string(GuardMode m) noexcept {
   return "unknown";
 }
 
+/// How the guard keeps the joints inside their limits.
+enum class JointGuardLaw : unsigned char {
+  scale = 0,  ///< k_g u_0: the largest factor that keeps the limits over the period (slows down)
+  filter,     ///< the joint-limit filter (core/joint_filter.hpp): turns away at full speed
+};
+
+constexpr const char* to_string(JointGuardLaw m) noexcept {
+  return m == JointGuardLaw::filter ? "filter" : "scale";
+}
+
 /// Tuning of the guard and of the recovery.
 template <typename Scalar>
 struct JointGuardParams {
-  bool guard{true};                      ///< scale commands so that no joint crosses its limit
-  bool recovery{true};                   ///< pull up when the guard blocks progress
-  Scalar control_period{Scalar(0.01)};   ///< T [s] over which each command is held, > 0
-  Scalar block_factor{Scalar(0.1)};      ///< k_g below this counts as blocked, in [0, 1)
-  Scalar block_time{Scalar(0.5)};        ///< [s] blocked this long (unfinished task) -> pull-up
+  bool guard{true};                         ///< scale commands so that no joint crosses its limit
+  JointGuardLaw law{JointGuardLaw::scale};  ///< the guard's law (YAML `mode`)
+  Scalar filter_rate{Scalar(4)};            ///< law filter: JointFilterParams::rate [1/s]
+  Scalar filter_turn_length{Scalar(0.05)};  ///< law filter: JointFilterParams::turn_length [m]
+  bool recovery{true};                      ///< pull up when the guard blocks progress
+  Scalar control_period{Scalar(0.01)};      ///< T [s] over which each command is held, > 0
+  Scalar block_factor{Scalar(0.1)};         ///< k_g below this counts as blocked, in [0, 1)
+  Scalar block_time{Scalar(0.5)};           ///< [s] blocked this long (unfinished task) -> pull-up
   Scalar release_fraction{Scalar(0.2)};  ///< pull-up ends once every |beta_i| <= this * beta_i,max
   Scalar pull_up_speed{Scalar(0.15)};    ///< v_0 of the pull-up [m/s], > 0 (wheel limits apply)
   Scalar max_pull_up_time{Scalar(30)};   ///< [s] a pull-up longer than this gives up and resumes
@@ -212,6 +88,62 @@ struct JointGuardParams {
   /// [s] between two rollouts during a pull-up, > 0
   Scalar release_check_interval{Scalar(0.5)};
 };
+
+/// The filter's parameters among the guard's.
+template <typename Scalar>
+JointFilterParams<Scalar> filter_params(const JointGuardParams<Scalar>& p) noexcept {
+  return JointFilterParams<Scalar>{p.filter_rate, p.filter_turn_length};
+}
+
+/// The guard's law applied to one command u_0 at joints beta: k_g u_0 (law scale, `factor` =
+/// k_g) or the filtered command (law filter, `factor` = its progress); `factor` is what the
+/// recovery compares with block_factor. noexcept, no allocation.
+template <typename Scalar>
+struct GuardedCommand {
+  Velocity<Scalar> command{Velocity<Scalar>::Zero()};
+  Scalar factor{1};
+  int limiting_joint{-1};
+};
+
+template <typename Scalar, int N, typename Derived>
+GuardedCommand<Scalar> guard_command(const Vehicle<Scalar, N>& model,
+                                     const Eigen::MatrixBase<Derived>& beta,
+                                     const Velocity<Scalar>& u, const JointGuardParams<Scalar>& p,
+                                     JointFilter<Scalar, N>& filter) noexcept {
+  if (!p.guard) return {u, Scalar(1), -1};
+  if (p.law == JointGuardLaw::filter) {
+    const FilteredCommand<Scalar> f =
+        filter.filter(model, beta, u, filter_params(p), p.control_period, p.reserve);
+    return {f.command, f.progress, f.limiting_joint};
+  }
+  // Far from every limit the guard's answer is k_g = 1 (joint_guard_inactive's derivation),
+  // found without its N sine-cosine pairs and 2 N hypot.
+  if (joint_guard_inactive(model, beta, u, p.control_period, p.reserve)) return {u, Scalar(1), -1};
+  const JointGuardFactor<Scalar> g =
+      joint_guard_factor(model, beta, u, p.control_period, p.reserve);
+  return {g.factor * u, g.factor, g.limiting_joint};
+}
+
+namespace detail {
+// The recovery's deadlock watch, one call per step. Law scale: the time k_g has stayed below
+// block_factor, reset by any step above it. Law filter: the same on the progress averaged over
+// block_time (a first-order filter with that time constant, from 1), since a filter held at its
+// barriers flickers above the threshold from one step to the next without getting anywhere.
+template <typename Scalar>
+struct BlockWatch {
+  Scalar time{0};
+  Scalar average{1};
+  // Whether the task counts as blocked after this step; `counts`: the step may count.
+  bool update(Scalar factor, bool counts, const JointGuardParams<Scalar>& p) noexcept {
+    if (p.law == JointGuardLaw::filter) {
+      average += std::min(Scalar(1), p.control_period / p.block_time) * (factor - average);
+      factor = average;
+    }
+    time = counts && factor < p.block_factor ? time + p.control_period : Scalar(0);
+    return time > p.block_time;
+  }
+};
+}  // namespace detail
 
 /// Checks the guard's parameters.
 template <typename Scalar>
@@ -257,6 +189,7 @@ CheckResult check_joint_guard(const JointGuardParams<Scalar>& p) noexcept {
   if (!isfinite(p.release_check_interval) || !(p.release_check_interval > 0))
     return CheckResult::fail("joint_guard", -1, "release_check_interval",
                              double(p.release_check_interval), "must be > 0");
+  if (p.law == JointGuardLaw::filter) return check_joint_filter(filter_params(p), p.control_period);
   return CheckResult::pass();
 }
 
@@ -264,7 +197,9 @@ CheckResult check_joint_guard(const JointGuardParams<Scalar>& p) noexcept {
 template <typename Scalar>
 struct GuardReport {
   GuardMode mode{GuardMode::task};
-  Scalar factor{1};        ///< k_g applied to the command (1 when the guard is off)
+  /// k_g applied to the command (1 when the guard is off); law filter: the filtered command's
+  /// progress along the cascade's (FilteredCommand::progress)
+  Scalar factor{1};
   int limiting_joint{-1};  ///< 0-based
   int pull_ups{0};         ///< pull-ups started so far
   int timeouts{0};         ///< pull-ups that gave up after max_pull_up_time
@@ -300,7 +235,8 @@ class JointLimitedController {
         guard_(guard),
         probe_(model, params),
         probe_state_(model.trailer_count() + 3),
-        probe_work_(model.trailer_count()) {
+        probe_work_(model.trailer_count()),
+        filter_(model.trailer_count()) {
     if (const CheckResult c = check_joint_guard(guard); !c) detail::raise(c);
     for (int i = 0; i < model.trailer_count(); ++i)
       if (!(guard.reserve < model.joint_limits()[i]))
@@ -350,7 +286,7 @@ class JointLimitedController {
     probe_.reset();
     probe_state_.head(n) = beta;
     probe_state_[n] = q_N.theta, probe_state_[n + 1] = q_N.x, probe_state_[n + 2] = q_N.y;
-    Scalar blocked = 0;
+    detail::BlockWatch<Scalar> watch;
     const long horizon_steps = long(std::ceil(guard_.release_horizon / T));
     const bool tracking = controller_.params().vfo.task == Task::tracking;
     if (tracking && !preview_) return false;
@@ -361,10 +297,10 @@ class JointLimitedController {
       const ControlOutput<Scalar> out = probe_.step(r, p, probe_state_.head(n));
       if (out.status == ControlStatus::goal_reached) return true;
       if (out.status != ControlStatus::ok) return false;
-      const JointGuardFactor<Scalar> g = guard(model, probe_state_.head(n), out.command);
-      blocked = g.factor < guard_.block_factor ? blocked + T : Scalar(0);
-      if (blocked > guard_.block_time) return false;
-      rk4_step(model, probe_state_, Velocity<Scalar>(g.factor * out.command), T, probe_work_);
+      const GuardedCommand<Scalar> g =
+          guard_command(model, probe_state_.head(n), out.command, guard_, filter_);
+      if (watch.update(g.factor, true, guard_)) return false;
+      rk4_step(model, probe_state_, g.command, T, probe_work_);
     }
     return true;
   }
@@ -385,7 +321,7 @@ class JointLimitedController {
       if (released(model, reference, beta, q_N) || pull_up_time_ > guard_.max_pull_up_time) {
         if (pull_up_time_ > guard_.max_pull_up_time) ++report_.timeouts;
         mode_ = GuardMode::resumed;
-        blocked_time_ = 0;
+        watch_ = {};
         // The pull-up may have turned the vehicle by a multiple of 2 pi while theta_a (Eq. 27,
         // continuous) did not: the VFO restarts on the branch of theta_a nearest theta_N, as at
         // t = 0, rather than unwinding those turns.
@@ -394,14 +330,10 @@ class JointLimitedController {
       }
     }
 
-    JointGuardFactor<Scalar> g = guard(model, beta, out.command);
+    GuardedCommand<Scalar> g = guard_command(model, beta, out.command, guard_, filter_);
     if (mode_ != GuardMode::pull_up) {
       const bool unfinished = out.status == ControlStatus::ok;
-      if (guard_.recovery && unfinished && g.factor < guard_.block_factor)
-        blocked_time_ += guard_.control_period;
-      else
-        blocked_time_ = 0;
-      if (guard_.recovery && blocked_time_ > guard_.block_time) {
+      if (watch_.update(g.factor, guard_.recovery && unfinished, guard_)) {
         mode_ = GuardMode::pull_up;  // from this instant on
         pull_up_time_ = since_check_ = 0;
         ++report_.pull_ups;
@@ -418,9 +350,9 @@ class JointLimitedController {
       out.saturated = s.saturated;
       out.status = ControlStatus::ok;
       out.command = s.command;
-      g = guard(model, beta, out.command);
+      g = guard_command(model, beta, out.command, guard_, filter_);
     }
-    out.command = g.factor * out.command;
+    out.command = g.command;
     out.wheels = wheel_speeds(model.tractor(), out.command);
     ++steps_;
     report_.mode = (mode_ == GuardMode::resumed && g.factor < 1) ? GuardMode::guarded : mode_;
@@ -437,23 +369,13 @@ class JointLimitedController {
   void reset() noexcept {
     controller_.reset();
     mode_ = GuardMode::task;
-    blocked_time_ = pull_up_time_ = since_check_ = 0;
+    watch_ = {};
+    pull_up_time_ = since_check_ = 0;
     steps_ = 0;
     report_ = GuardReport<Scalar>{};
   }
 
  private:
-  JointGuardFactor<Scalar> guard(const Vehicle<Scalar, N>& model,
-                                 const Eigen::Ref<const Joints>& beta,
-                                 const Velocity<Scalar>& u) const noexcept {
-    // Far from every limit the guard's answer is k_g = 1 (joint_guard_inactive's derivation),
-    // found without its N sine-cosine pairs and 2 N hypot.
-    if (!guard_.guard ||
-        joint_guard_inactive(model, beta, u, guard_.control_period, guard_.reserve))
-      return JointGuardFactor<Scalar>{};
-    return joint_guard_factor(model, beta, u, guard_.control_period, guard_.reserve);
-  }
-
   // Whether the pull-up ends now. With predictive_release, for a set-point or a tracking task
   // with a reference preview: every release_check_interval, a rollout of the guarded VFO from
   // the current state on the model (Eq. 10, RK4 over T) that neither blocks (k_g < block_factor
@@ -532,7 +454,7 @@ class JointLimitedController {
   CascadedVfoController<Scalar, N> controller_;
   JointGuardParams<Scalar> guard_;
   GuardMode mode_{GuardMode::task};
-  Scalar blocked_time_{0};
+  detail::BlockWatch<Scalar> watch_;
   Scalar pull_up_time_{0};
   GuardReport<Scalar> report_;
   Scalar since_check_{0};
@@ -543,6 +465,7 @@ class JointLimitedController {
   CascadedVfoController<Scalar, N> probe_;  // the rollout's controller
   StateVector<Scalar, N> probe_state_;
   Rk4Workspace<Scalar, N> probe_work_;
+  JointFilter<Scalar, N> filter_;  // law filter's workspace
 };
 
 }  // namespace ntrailer

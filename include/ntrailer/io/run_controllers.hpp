@@ -123,6 +123,7 @@ class PathLoopController {
  private:
   PathFollower follower_;
   std::optional<JointGuardParams<double>> guard_;
+  JointFilter<double> filter_;  // the guard's law filter (its workspace)
 };
 
 /// The NMPC on its reference. Copying gives a fresh controller of the same construction (the
@@ -161,7 +162,10 @@ class ComparatorLoopController {
  public:
   ComparatorLoopController(C controller, const TimedReference& reference,
                            const std::optional<JointGuardParams<double>>& guard)
-      : controller_(std::move(controller)), reference_(reference), guard_(guard) {}
+      : controller_(std::move(controller)),
+        reference_(reference),
+        guard_(guard),
+        filter_(controller_.model().trailer_count()) {}
   /// noexcept, no allocation.
   RunStep step(double t, const Posture<double>& q_N,
                const Eigen::Ref<const Eigen::VectorXd>& beta) noexcept;
@@ -171,6 +175,7 @@ class ComparatorLoopController {
   C controller_;
   TimedReference reference_;
   std::optional<JointGuardParams<double>> guard_;
+  JointFilter<double> filter_;  // the guard's law filter (its workspace)
 };
 using LqrLoopController = ComparatorLoopController<LqrController>;
 using PurePursuitLoopController = ComparatorLoopController<PurePursuitController>;

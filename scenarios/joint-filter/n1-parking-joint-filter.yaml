@@ -1,0 +1,36 @@
+# Comparison study, N = 1: n1-parking with every joint limited to |beta_i| <= 0.25 rad; VFO runs inside
+# the joint guard with its pull-up recovery (as e2a-joint-limits), NMPC with the limits as
+# constraints. The limit binds: the unguarded parking reaches more (docs/comparison.md).
+name: n1-parking-joint-filter
+description: N = 1, backward parking with |beta_i| <= 0.25 rad; paper's sensing
+vehicle:
+  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
+  trailers:
+    - {length: 0.229, hitch_offset: 0.048, joint_limit: 0.25}
+controller:
+  pure_pursuit: {lookahead_time: 1.0, min_lookahead: 0.05, k_along: 1.0}
+  lqr: {q_position: 40.0, q_orientation: 1.0, q_joint: 1.0, r_omega: 1.0, r_v: 1.0}
+  nmpc: {horizon: 40, q_position: 60.0, q_joint: 0.0, r_omega: 0.03, r_v: 0.03}
+  task: set_point
+  k_a: 1.0
+  k_p: 2.0
+  eta: 0.8
+  sigma: -1
+  epsilon: 0.01
+  w: 0.0316227766016838    # sqrt(0.001)
+  delta: 0.02
+  joint_guard: {guard: true, recovery: true, reserve: 0.03, mode: filter}
+reference:
+  set_point: {theta: 0.0, x: -0.7, y: 0.0}
+initial: {beta: [0.0], theta: 0.5, x: 0.3, y: 0.4}
+simulation: {duration: 80.0, control_period: 0.01, substeps: 10}
+seed: 1
+sensors:
+  vision: {period: 0.04, latency: 0.008, position_resolution: 0.0004,
+           orientation_resolution: 0.0052359877559829887, position_noise: 0.0003,
+           orientation_noise: 0.002}
+  joint_encoders: {bits: 14}
+estimation: {odometry: pbe, vision_weight: 0.02}
+actuators: {time_constant: 0.02}
+# The comparison table uses none of the feedback-error figures; without their twin the NMPC costs half.
+summary: {feedback_error: false}

@@ -8,6 +8,7 @@ add_executable(ntrailer_bench
   bench_main.cpp
   bench_step.cpp
   bench_guard.cpp
+  bench_joint_filter.cpp
   bench_compare.cpp
   bench_plant.cpp
   bench_sweep.cpp

@@ -66,6 +66,7 @@ add_test(NAME consumer.find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS "install" TIMEOUT 300)
 ntrailer_add_gtest(test_joint_guard guard/test_joint_guard.cpp)
+ntrailer_add_gtest(test_joint_filter guard/test_joint_filter.cpp unit/allocation_counter.cpp)
 add_subdirectory(compare)
 ntrailer_add_gtest(test_plotting unit/test_plotting.cpp)
 

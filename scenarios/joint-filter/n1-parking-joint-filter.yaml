@@ -1,3 +1,5 @@
+# Joint limits at full speed (docs/joint-guard.md, "Evidence for the filter"): the comparison
+# study's n1-parking-joint-limits with the guard's law filter (controller.joint_guard.mode).
 # Comparison study, N = 1: n1-parking with every joint limited to |beta_i| <= 0.25 rad; VFO runs inside
 # the joint guard with its pull-up recovery (as e2a-joint-limits), NMPC with the limits as
 # constraints. The limit binds: the unguarded parking reaches more (docs/comparison.md).

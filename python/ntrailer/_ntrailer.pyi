@@ -374,6 +374,9 @@ class JointGuardParams:
     predictive_release: bool
     release_horizon: float
     release_check_interval: float
+    mode: str
+    filter_rate: float
+    filter_turn_length: float
     def __init__(self) -> None: ...
 
 class NmpcParams:

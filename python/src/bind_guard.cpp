@@ -34,7 +34,18 @@ void bind_guard(py::module_& m) {
                      "release when a rollout of the resumed task finds no block")
       .def_readwrite("release_horizon", &GuardParams::release_horizon, "rollout length [s]")
       .def_readwrite("release_check_interval", &GuardParams::release_check_interval,
-                     "[s] between rollouts");
+                     "[s] between rollouts")
+      .def_property(
+          "mode", [](const GuardParams& p) { return std::string(nt::to_string(p.law)); },
+          [](GuardParams& p, const std::string& v) {
+            if (v != "scale" && v != "filter")
+              throw py::value_error("mode must be scale or filter (got '" + v + "')");
+            p.law = v == "filter" ? nt::JointGuardLaw::filter : nt::JointGuardLaw::scale;
+          },
+          "the guard's law: 'scale' (k_g u_0) or 'filter' (the joint-limit filter)")
+      .def_readwrite("filter_rate", &GuardParams::filter_rate, "mode filter: alpha [1/s]")
+      .def_readwrite("filter_turn_length", &GuardParams::filter_turn_length,
+                     "mode filter: l [m] of the cost (l d omega_N)^2 + (d v_N)^2");
 
   using Report = nt::GuardReport<double>;
   py::class_<Report>(m, "GuardReport", "What the guarded controller did at its last step.")

@@ -46,6 +46,11 @@ NOT_BOUND = {
     "SetPointSampler": "ReferenceSampler samples a SetPoint",
     "SteadyTurn": "the planner's steady-turn kernel; build_path exposes its result",
     "JointGuardFactor": "joint_guard_factor returns (factor, limiting_joint)",
+    "JointGuardLaw": "JointGuardParams.mode, as its string ('scale' or 'filter')",
+    "JointFilterParams": "JointGuardParams.filter_rate and filter_turn_length",
+    "JointFilter": "runs inside JointLimitedController and the runs with mode filter",
+    "FilteredCommand": "JointFilter's result; GuardReport.factor carries its progress",
+    "GuardedCommand": "a step of JointLimitedController's guard",
     "ControllerInterface": "abstract; PathFollower carries all its methods",
     # the LQR and pure-pursuit comparators (compare/): run through controller.type
     "LqrController": "not bound yet: a run reaches it through controller.type",

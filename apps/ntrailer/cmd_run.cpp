@@ -116,11 +116,9 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
   show->add_option("name", *name, "Built-in scenario name")->required();
   out.push_back({show, [name] {
                    const BuiltinScenario* b = find_builtin_scenario(*name);
-                   if (!b) {
-                     std::cerr << "ntrailer: no built-in scenario '" << *name
-                               << "' (`ntrailer scenarios` lists them)\n";
-                     return kExitBadInput;
-                   }
+                   if (!b)  // main prints it as one line, the name shortened
+                     throw Error(ErrorKind::refused, "no built-in scenario '" + *name +
+                                                         "' (`ntrailer scenarios` lists them)");
                    std::cout << b->yaml;
                    return 0;
                  }});

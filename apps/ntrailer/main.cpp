@@ -41,6 +41,9 @@ int exit_code(ntrailer::ErrorKind kind) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every message quotes an argument at most kMaxQuotedArgumentBytes long and is one line,
+  // whichever layer wrote it (error_line).
+  const std::vector<std::string> args(argv + (argc > 0 ? 1 : 0), argv + std::max(argc, 1));
   CLI::App app{"ntrailer " + std::string(ntrailer::kVersion) +
                ": cascaded VFO control of N-trailer robots"};
   app.set_version_flag("--version", std::string(ntrailer::kVersion));
@@ -75,7 +78,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line, whatever the argument held.
-    std::cerr << "ntrailer: " << ntrailer::one_line(ntrailer::shorten(e.what(), 300)) << "\n";
+    std::cerr << "ntrailer: " << ntrailer::error_line(e.what(), args) << "\n";
     return kExitBadInput;
   }
   // A file-size limit (ulimit -f) makes write(2) fail with EFBIG, reported like any write
@@ -87,11 +90,11 @@ int main(int argc, char** argv) {
       if (*c.app) return c.run();
     return kExitFailure;
   } catch (const ntrailer::Error& e) {
-    std::cerr << (e.kind() == ntrailer::ErrorKind::invalid_input ? "" : "ntrailer: ") << e.what()
-              << "\n";
+    std::cerr << (e.kind() == ntrailer::ErrorKind::invalid_input ? "" : "ntrailer: ")
+              << ntrailer::error_line(e.what(), args) << "\n";
     return exit_code(e.kind());
   } catch (const std::exception& e) {
-    std::cerr << "ntrailer: " << e.what() << "\n";
+    std::cerr << "ntrailer: " << ntrailer::error_line(e.what(), args) << "\n";
     return kExitFailure;
   }
 }

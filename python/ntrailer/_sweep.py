@@ -153,10 +153,22 @@ def sweep(sweep, client=None, *, jobs=None, batch=None, resume_dir=None, progres
     def checkpoint(done):
         _core._sweep_checkpoint(plan, text, lines, resume_dir, done)
 
+    def checked(k, result):
+        """Batch k's rows, or SweepError (a ValueError) when they are not exactly its runs as the
+        plan gives them: then nothing of the result reaches `lines`, nor resume_dir."""
+        nonlocal wrong_result
+        try:
+            return _core._sweep_check_batch(plan, batches[k], result,
+                                            f"batch {k} (runs {batches[k][0]}..{batches[k][-1]})")
+        except BaseException:
+            wrong_result = True
+            raise
+
+    wrong_result = False
     try:
         if client is None:
-            for b in batches:
-                lines.extend(_core._sweep_batch(plan, b, threads))
+            for k, b in enumerate(batches):
+                lines.extend(checked(k, _core._sweep_batch(plan, b, threads)))
                 bar.update(len(b))
                 if resume_dir is not None and time.monotonic() - last >= CHECKPOINT_SECONDS:
                     checkpoint(False)
@@ -165,20 +177,36 @@ def sweep(sweep, client=None, *, jobs=None, batch=None, resume_dir=None, progres
             from distributed import as_completed
             futures = [client.submit(_run_batch, text, source, directory, plan.fingerprint, b,
                                      pure=False) for b in batches]
+            index = {id(f): k for k, f in enumerate(futures)}
+            finished = set()
             try:
                 for future in as_completed(futures):
-                    rows = future.result()
+                    k = index.get(id(future))
+                    if k is None or k in finished:
+                        wrong_result = True
+                        raise _core.ScenarioError(
+                            "client: returned a batch that was not submitted or twice "
+                            f"(batch {k}); resume_dir keeps its last checkpoint")
+                    finished.add(k)
+                    rows = checked(k, future.result())
                     lines.extend(rows)
                     bar.update(len(rows))
                     if resume_dir is not None and time.monotonic() - last >= CHECKPOINT_SECONDS:
                         checkpoint(False)
                         last = time.monotonic()
+                if len(finished) != len(batches):
+                    wrong_result = True
+                    raise _core.ScenarioError(
+                        f"client: returned {len(finished)} of {len(batches)} batches; "
+                        "resume_dir keeps its last checkpoint")
             finally:
                 client.cancel([f for f in futures if not f.done()])
         complete = True
     finally:
         bar.close()
-        if resume_dir is not None:
+        # A wrong result from a worker or the client leaves resume_dir at its last checkpoint
+        # (every row in it checked); any other stop (Ctrl-C, a lost cluster) keeps what is done.
+        if resume_dir is not None and not wrong_result:
             checkpoint(complete)
     if client is not None:
         threads = _threads(client)

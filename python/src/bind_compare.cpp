@@ -78,19 +78,26 @@ void bind_compare(py::module_& m) {
       [](py::handle scenarios, py::object controllers, py::handle seeds, py::handle jobs,
          py::object out_dir, bool force) {
         std::vector<nt::Scenario> list;
-        for (py::handle s : scenarios) list.push_back(to_scenario(s));
+        for (const py::object& s :
+             one_or_list(scenarios, "scenarios", "a scenario (dict, name, path or Scenario)",
+                         [](py::handle h) {
+                           return PyUnicode_Check(h.ptr()) || PyDict_Check(h.ptr()) ||
+                                  py::hasattr(h, "__fspath__") || py::isinstance<nt::Scenario>(h);
+                         }))
+          list.push_back(to_scenario(s));
         nt::CompareOptions o;
         if (!controllers.is_none()) {
           // Names or ControllerType members, checked as the CLI checks --controllers.
-          if (py::len(controllers) == 0)
+          const std::vector<py::object> items = one_or_list(
+              controllers, "controllers", "a controller name or ControllerType", [](py::handle h) {
+                return PyUnicode_Check(h.ptr()) || py::isinstance<nt::ControllerType>(h);
+              });
+          if (items.empty())
             throw nt::ScenarioError("controllers", "must name at least one controller", "none");
           std::string text;
-          for (py::handle c : controllers) {
-            const std::string name = py::isinstance<py::str>(c)
-                                         ? c.cast<std::string>()
-                                         : std::string(nt::to_string(c.cast<nt::ControllerType>()));
-            text += (text.empty() ? "" : ",") + name;
-          }
+          for (std::size_t i = 0; i < items.size(); ++i)
+            text += (text.empty() ? "" : ",") +
+                    controller_name(items[i], "controllers[" + std::to_string(i) + "]");
           o.controllers = nt::parse_controller_list(text, "controllers");
         }
         o.seeds = int(checked_integer(seeds, 1, nt::kMaxCompareSeeds, "seeds"));

@@ -4,6 +4,8 @@
 // sweep_csv_header / sweep_csv_row / sweep_aggregate_json, so the numbers are the CLI's.
 #include "bindings.hpp"
 
+#include <ntrailer/io/input.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -107,12 +109,13 @@ void build_views(SweepResult& r) {
   }
 }
 
+// A sweep file, read as the CLI reads it (a regular file, at most kMaxScenarioBytes).
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw nt::SweepError(path + ": cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return nt::read_bounded_file(path, nt::kMaxScenarioBytes, "");
+  } catch (const nt::ScenarioError& e) {
+    throw nt::SweepError(e.what());
+  }
 }
 
 // Calls progress(done, total, seconds) under the GIL; True prints a line on sys.stderr.
@@ -238,11 +241,26 @@ SweepSource read_sweep_source(py::handle sweep) {
   return s;
 }
 
-std::vector<nt::SweepRow> parse_lines(const nt::SweepPlan& plan, const py::list& lines) {
+// Rows that travelled as runs.csv lines (from a worker, a client, a resume directory), read as
+// strictly as runs.csv itself and checked against the plan (parse_sweep_csv_row), each run at
+// most once: a wrong row is a ValueError naming `where` and the line, before anything is written.
+std::vector<nt::SweepRow> parse_lines(const nt::SweepPlan& plan, const py::list& lines,
+                                      const std::string& where = "lines") {
   std::vector<nt::SweepRow> rows;
   rows.reserve(lines.size());
-  for (const py::handle l : lines)
-    rows.push_back(nt::parse_sweep_csv_row(plan, l.cast<std::string>()));
+  std::vector<bool> seen(std::size_t(plan.total_runs()), false);
+  std::size_t k = 0;
+  for (const py::handle l : lines) {
+    const std::string at = where + "[" + std::to_string(k++) + "]";
+    if (!PyUnicode_Check(l.ptr()))
+      throw py::type_error(at + ": must be a runs.csv line (str) (got " +
+                           std::string(py::str(py::type::of(l).attr("__name__"))) + ")");
+    nt::SweepRow r = nt::parse_sweep_csv_row(plan, l.cast<std::string>(), at);
+    if (seen[std::size_t(r.run)])
+      throw nt::SweepError(at + ": run: " + std::to_string(r.run) + " is given twice");
+    seen[std::size_t(r.run)] = true;
+    rows.push_back(std::move(r));
+  }
   return rows;
 }
 
@@ -387,6 +405,30 @@ void bind_sweep(py::module_& m) {
       "plan"_a, "runs"_a, "jobs"_a = 1,
       "Runs these runs on `jobs` threads with the GIL released; their runs.csv lines, in order.");
   m.def(
+      "_sweep_check_batch",
+      [](const nt::SweepPlan& plan, const std::vector<long>& runs, const py::handle result,
+         const std::string& where) {
+        // What a worker or a client returned for a batch: exactly the batch's runs, in order,
+        // each row as runs.csv reads it and as the plan gives it.
+        if (!PyList_Check(result.ptr()))
+          throw nt::SweepError(where + ": must be the batch's list of runs.csv lines (got " +
+                               std::string(py::str(py::type::of(result).attr("__name__"))) + ")");
+        const py::list lines = py::reinterpret_borrow<py::list>(result);
+        const std::vector<nt::SweepRow> rows = parse_lines(plan, lines, where);
+        if (rows.size() != runs.size())
+          throw nt::SweepError(where + ": holds " + std::to_string(rows.size()) +
+                               " rows for a batch of " + std::to_string(runs.size()) + " runs");
+        for (std::size_t k = 0; k < rows.size(); ++k)
+          if (rows[k].run != runs[k])
+            throw nt::SweepError(where + "[" + std::to_string(k) + "]: run: must be " +
+                                 std::to_string(runs[k]) + ", the batch's run " +
+                                 std::to_string(k) + " (got " + std::to_string(rows[k].run) + ")");
+        return lines;
+      },
+      "plan"_a, "runs"_a, "result"_a, "where"_a,
+      "The runs.csv lines a batch returned, checked: SweepError unless they are the rows of "
+      "exactly these runs, in order, as the plan gives them.");
+  m.def(
       "_sweep_kept",
       [](const nt::SweepPlan& plan, py::handle dir) {
         return row_lines(nt::read_sweep_results(plan, fspath(dir)));
@@ -397,6 +439,7 @@ void bind_sweep(py::module_& m) {
       [](const nt::SweepPlan& plan, const std::string& text, const py::list& lines, py::handle dir,
          bool complete) {
         const std::string d = fspath(dir);
+        // Checked before the first byte is written: a wrong row leaves the directory as it was.
         std::vector<nt::SweepRow> rows = parse_lines(plan, lines);
         nt::write_sweep_results(plan, std::move(rows), d, complete);
         nt::write_file_atomically((std::filesystem::path(d) / "sweep.yaml").string(), text);

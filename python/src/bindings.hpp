@@ -90,6 +90,16 @@ std::string python_to_json(py::handle value, const std::string& root);
 /// path (str or os.PathLike).
 nt::Scenario to_scenario(py::handle arg);
 
+/// The items of an argument that takes one or several: `one(arg)` true (a str, a dict, ...) is a
+/// list of that one item (a string is never split into letters); a list or tuple its items;
+/// anything else a TypeError "<what>: must be <expected> or a list of them (got <type>)".
+std::vector<py::object> one_or_list(py::handle arg, const std::string& what,
+                                    const std::string& expected, bool (*one)(py::handle));
+
+/// A controller given by name (str) or as a ControllerType member; else TypeError
+/// "<where>: must be a controller name, one of vfo, ... (got <type>)".
+std::string controller_name(py::handle value, const std::string& where);
+
 /// A posture given as a Posture or a sequence [theta, x, y].
 Posture posture_from(py::handle h);
 

@@ -105,12 +105,20 @@ namespace {
 // fine).
 class JsonWalk {
  public:
-  explicit JsonWalk(std::string root) : path_(std::move(root)) {}
+  explicit JsonWalk(std::string root) : root_(root), path_(std::move(root)) {}
 
   py::object walk(py::handle o, int depth) {
     const bool dict = PyDict_Check(o.ptr());
     const bool list = PyList_Check(o.ptr()) || PyTuple_Check(o.ptr());
     if (dict || list) {
+      // Sizes first: a million trailers is refused before megabytes of text are made of them.
+      const std::size_t n = std::size_t(PyObject_Length(o.ptr()));
+      if (list && path_ == root_ + ".vehicle.trailers" && n > std::size_t(nt::kMaxScenarioTrailers))
+        throw nt::ScenarioError(
+            "vehicle.trailers",
+            "must list at most " + std::to_string(nt::kMaxScenarioTrailers) + " trailers",
+            std::to_string(n) + " trailers");
+      charge(2 + 2 * n);
       if (depth >= kMaxPythonNesting)
         throw nt::ScenarioError(path_ + ": is nested more than " +
                                 std::to_string(kMaxPythonNesting) + " levels deep");
@@ -119,9 +127,20 @@ class JsonWalk {
       open_.erase(o.ptr());
       return out;
     }
-    if (PyBool_Check(o.ptr()) || o.is_none() || PyUnicode_Check(o.ptr()) || PyLong_Check(o.ptr()))
+    if (PyUnicode_Check(o.ptr())) {
+      charge(std::size_t(PyUnicode_GetLength(o.ptr())) + 2);
       return py::reinterpret_borrow<py::object>(o);
-    if (PyFloat_Check(o.ptr())) return number(PyFloat_AsDouble(o.ptr()));
+    }
+    if (PyBool_Check(o.ptr()) || o.is_none() || PyLong_Check(o.ptr())) {
+      charge(PyLong_Check(o.ptr()) && !PyBool_Check(o.ptr())
+                 ? std::size_t(_PyLong_NumBits(o.ptr()) / 3 + 2)
+                 : 5);
+      return py::reinterpret_borrow<py::object>(o);
+    }
+    if (PyFloat_Check(o.ptr())) {
+      charge(24);
+      return number(PyFloat_AsDouble(o.ptr()));
+    }
     if (py::isinstance<py::array>(o)) return walk(o.attr("tolist")(), depth);
     if (py::hasattr(o, "dtype") && py::hasattr(o, "item")) return walk(o.attr("item")(), depth);
     if (py::hasattr(o, "__fspath__")) return py::module_::import("os").attr("fspath")(o);
@@ -143,6 +162,7 @@ class JsonWalk {
       if (!PyUnicode_Check(kv.first.ptr()))
         throw nt::ScenarioError(path_ + ": keys must be strings (got " +
                                 std::string(py::repr(kv.first)) + ")");
+      charge(std::size_t(PyUnicode_GetLength(kv.first.ptr())) + 4);
       const std::size_t mark = path_.size();
       path_ += "." + kv.first.cast<std::string>();
       d[kv.first] = walk(kv.second, depth + 1);
@@ -163,8 +183,19 @@ class JsonWalk {
     return std::move(l);
   }
 
+  // Counts (at least) the bytes of JSON text the value becomes: past kMaxScenarioBytes, the
+  // loader would refuse the text; refused here before it is made.
+  void charge(std::size_t bytes) {
+    bytes_ += bytes;
+    if (bytes_ > nt::kMaxScenarioBytes)
+      throw nt::ScenarioError(root_ + ": is larger than " + std::to_string(nt::kMaxScenarioBytes) +
+                              " bytes as a scenario text (the limit of a scenario file)");
+  }
+
+  std::string root_;
   std::string path_;
   std::unordered_set<PyObject*> open_;
+  std::size_t bytes_{0};
 };
 
 }  // namespace
@@ -183,6 +214,32 @@ nt::Scenario to_scenario(py::handle arg) {
   if (py::hasattr(arg, "__fspath__")) return nt::load_scenario(fspath(arg));
   throw py::type_error("scenario: must be a dict, a built-in name, a path or a Scenario (got " +
                        std::string(py::str(py::type::of(arg).attr("__name__"))) + ")");
+}
+
+std::vector<py::object> one_or_list(py::handle arg, const std::string& what,
+                                    const std::string& expected, bool (*one)(py::handle)) {
+  std::vector<py::object> items;
+  if (one(arg)) {
+    items.push_back(py::reinterpret_borrow<py::object>(arg));
+    return items;
+  }
+  if (!PyList_Check(arg.ptr()) && !PyTuple_Check(arg.ptr()))
+    throw py::type_error(what + ": must be " + expected + " or a list of them (got " +
+                         std::string(py::str(py::type::of(arg).attr("__name__"))) + ")");
+  for (py::handle x : arg) items.push_back(py::reinterpret_borrow<py::object>(x));
+  return items;
+}
+
+std::string controller_name(py::handle value, const std::string& where) {
+  if (PyUnicode_Check(value.ptr())) return value.cast<std::string>();
+  if (py::isinstance<nt::ControllerType>(value))
+    return std::string(nt::to_string(value.cast<nt::ControllerType>()));
+  std::string names;
+  for (const std::string& n : enum_names<nt::ControllerType>())
+    names += (names.empty() ? "" : ", ") + n;
+  throw py::type_error(where + ": must be a controller name, one of " + names +
+                       ", or a ControllerType (got " +
+                       std::string(py::str(py::type::of(value).attr("__name__"))) + ")");
 }
 
 Posture posture_from(py::handle h) {

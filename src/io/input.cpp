@@ -7,14 +7,17 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 namespace ntrailer {
 namespace {
 
-// Paths are quoted longer than values: the tail of a path is often what tells two apart.
-constexpr std::size_t kMaxQuotedPathBytes = 240;
+// Paths are quoted longer than values (the tail of a path is often what tells two apart), but
+// within the 200 bytes a message quotes of any argument.
+constexpr std::size_t kMaxQuotedPathBytes = 200;
 
 // The length of the well-formed UTF-8 sequence starting at text[i] (RFC 3629, Table 3-7 of
 // the Unicode standard), or 0 when none starts there.
@@ -150,6 +153,19 @@ std::string shorten(std::string_view s, std::size_t max_bytes) {
   return std::string(s.substr(0, end)) + "... (" + std::to_string(s.size()) + " bytes)";
 }
 
+std::string error_line(std::string_view message, const std::vector<std::string>& arguments) {
+  std::string m(message);
+  for (const std::string& a : arguments) {
+    if (a.size() <= kMaxQuotedArgumentBytes) continue;
+    const std::string short_a = shorten(a, kMaxQuotedArgumentBytes);
+    for (std::size_t at = m.find(a); at != std::string::npos; at = m.find(a, at + short_a.size()))
+      m.replace(at, a.size(), short_a);
+  }
+  // A long argument may also be quoted already cut by a layer (a prefix of it): cut what is left
+  // of the message as a whole.
+  return one_line(shorten(m, kMaxMessageBytes));
+}
+
 std::optional<long> checked_periods(double duration, double period, long max) noexcept {
   if (!std::isfinite(duration) || !std::isfinite(period) || !(period > 0)) return std::nullopt;
   const std::optional<long> k = checked_integer<long>(std::round(duration / period));
@@ -157,42 +173,69 @@ std::optional<long> checked_periods(double duration, double period, long max) no
   return k;
 }
 
-std::string read_bounded_file(const std::string& path, std::size_t max_bytes,
-                              const std::string& key_path) {
-  const std::string quoted = "'" + shorten(path, kMaxQuotedPathBytes) + "'";
-  // "<key>: names <what> (got '<path>')" or "<path>: is <what>".
-  const auto fail = [&](const std::string& names, const std::string& is) {
+namespace {
+
+// Throws the messages of read_bounded_file: "<key>: names <what> (got '<path>')" or
+// "<path>: is <what>".
+struct FileFailure {
+  const std::string& path;
+  const std::string& key_path;
+  [[noreturn]] void fail(const std::string& names, const std::string& is) const {
     if (key_path.empty()) throw ScenarioError(shorten(path, kMaxQuotedPathBytes) + ": " + is);
-    throw ScenarioError(key_path + ": " + names + " (got " + quoted + ")");
-  };
-  const auto fail_errno = [&](const char* doing, int error) {
+    throw ScenarioError(key_path + ": " + names + " (got '" + shorten(path, kMaxQuotedPathBytes) +
+                        "')");
+  }
+  [[noreturn]] void fail_errno(const char* doing, int error) const {
     const std::string reason = std::strerror(error);
     if (error == ENOENT) fail("names a file that does not exist", "does not exist");
     if (error == ELOOP) fail("names a symbolic link loop", "is a symbolic link loop");
     fail(std::string("names a file that cannot be ") + doing + ": " + reason,
          std::string("cannot be ") + doing + ": " + reason);
-  };
-  const auto fail_kind = [&](mode_t mode) {
+  }
+  [[noreturn]] void fail_kind(mode_t mode) const {
     const std::string kind = file_kind(mode);
     fail("names " + kind + ", not a file", "is " + kind + ", not a file");
-  };
-  if (path.empty()) fail("is an empty file name", "is an empty file name");
+  }
+  [[noreturn]] void too_large(std::size_t max_bytes) const {
+    const std::string t = "larger than " + std::to_string(max_bytes) + " bytes";
+    fail("names a file " + t, "is " + t);
+  }
+};
+
+// Opens a regular file for reading without ever blocking or opening a device: stat first (a
+// device is never opened), fstat after the open for the file we got. Fills `st`.
+int open_regular_file(const FileFailure& f, struct stat& st) {
+  const std::string& path = f.path;
+  if (path.empty()) f.fail("is an empty file name", "is an empty file name");
   if (path.find('\0') != std::string::npos)
-    fail("names a file with a NUL byte in its name", "has a NUL byte in its name");
+    f.fail("names a file with a NUL byte in its name", "has a NUL byte in its name");
+  if (::stat(path.c_str(), &st) != 0) f.fail_errno("opened", errno);
+  if (!S_ISREG(st.st_mode)) f.fail_kind(st.st_mode);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) f.fail_errno("opened", errno);
+  if (::fstat(fd, &st) != 0) {
+    const int error = errno;
+    ::close(fd);
+    f.fail_errno("read", error);
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    f.fail_kind(st.st_mode);
+  }
+  return fd;
+}
 
-  // stat first, so that a device is never opened; fstat after the open for the file we got.
+thread_local FileReadLog* t_file_log = nullptr;
+
+}  // namespace
+
+std::string read_bounded_file(const std::string& path, std::size_t max_bytes,
+                              const std::string& key_path) {
+  const FileFailure f{path, key_path};
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) fail_errno("opened", errno);
-  if (!S_ISREG(st.st_mode)) fail_kind(st.st_mode);
-  FileDescriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)};
-  if (file.fd < 0) fail_errno("opened", errno);
-  if (::fstat(file.fd, &st) != 0) fail_errno("read", errno);
-  if (!S_ISREG(st.st_mode)) fail_kind(st.st_mode);
-
-  const std::string too_large = "larger than " + std::to_string(max_bytes) + " bytes";
+  FileDescriptor file{open_regular_file(f, st)};
   // A regular file's size is known: a sparse one is refused without reading its zeros.
-  if (st.st_size > 0 && std::uintmax_t(st.st_size) > max_bytes)
-    fail("names a file " + too_large, "is " + too_large);
+  if (st.st_size > 0 && std::uintmax_t(st.st_size) > max_bytes) f.too_large(max_bytes);
   std::string text;
   // st_size is a hint only (the file may grow or shrink while it is read).
   if (st.st_size > 0) text.reserve(std::min<std::size_t>(std::size_t(st.st_size), max_bytes) + 1);
@@ -204,13 +247,176 @@ std::string read_bounded_file(const std::string& path, std::size_t max_bytes,
     const ssize_t got = ::read(file.fd, buffer, want);
     if (got < 0) {
       if (errno == EINTR) continue;
-      fail_errno("read", errno);
+      f.fail_errno("read", errno);
     }
-    if (got == 0) return text;
+    if (got == 0) {
+      FileReadLog::note(path, text);
+      return text;
+    }
     text.append(buffer, std::size_t(got));
   }
-  fail("names a file " + too_large, "is " + too_large);
-  return text;  // not reached: fail throws
+  f.too_large(max_bytes);
+}
+
+// ---- cells ----------------------------------------------------------------------------------
+
+std::optional<double> parse_number_cell(std::string_view cell) noexcept {
+  // The grammar first (from_chars alone would take "inf", "nan" and "1e5garbage"'s prefix).
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < cell.size() && cell[i] >= '0' && cell[i] <= '9') ++i;
+    return i > from;
+  };
+  if (i < cell.size() && cell[i] == '-') ++i;
+  if (!digits()) return std::nullopt;
+  if (i < cell.size() && cell[i] == '.') {
+    ++i;
+    if (!digits()) return std::nullopt;
+  }
+  if (i < cell.size() && (cell[i] == 'e' || cell[i] == 'E')) {
+    ++i;
+    if (i < cell.size() && (cell[i] == '+' || cell[i] == '-')) ++i;
+    if (!digits()) return std::nullopt;
+  }
+  if (i != cell.size()) return std::nullopt;
+  double v = 0;
+  const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (r.ec != std::errc() || r.ptr != cell.data() + cell.size() || !std::isfinite(v))
+    return std::nullopt;
+  return v;
+}
+
+namespace {
+
+// Digits only, no leading zero but "0" itself.
+bool canonical_digits(std::string_view d) noexcept {
+  if (d.empty() || d.size() > 20) return false;
+  for (char c : d)
+    if (c < '0' || c > '9') return false;
+  return d.size() == 1 || d[0] != '0';
+}
+
+}  // namespace
+
+std::optional<long long> parse_integer_cell(std::string_view cell, long long lo,
+                                            long long hi) noexcept {
+  const bool negative = !cell.empty() && cell[0] == '-';
+  const std::string_view d = negative ? cell.substr(1) : cell;
+  if (!canonical_digits(d) || (negative && d == "0")) return std::nullopt;
+  long long v = 0;
+  const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (r.ec != std::errc() || r.ptr != cell.data() + cell.size() || v < lo || v > hi)
+    return std::nullopt;
+  return v;
+}
+
+std::optional<std::uint64_t> parse_unsigned_cell(std::string_view cell) noexcept {
+  if (!canonical_digits(cell)) return std::nullopt;
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) return std::nullopt;
+  return v;
+}
+
+std::optional<bool> parse_flag_cell(std::string_view cell) noexcept {
+  if (cell == "0") return false;
+  if (cell == "1") return true;
+  return std::nullopt;
+}
+
+std::string content_hash(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// ---- the log of files read ----------------------------------------------------------------
+
+FileReadLog::FileReadLog() noexcept : previous_(t_file_log) {
+  t_file_log = this;
+}
+
+FileReadLog::~FileReadLog() {
+  t_file_log = previous_;
+}
+
+void FileReadLog::note(const std::string& path, std::string_view bytes) {
+  FileReadLog* log = t_file_log;
+  if (!log) return;
+  for (const Entry& e : log->entries_)
+    if (e.path == path) return;
+  log->entries_.push_back({path, content_hash(bytes)});
+}
+
+// ---- line by line ---------------------------------------------------------------------------
+
+BoundedLineReader::BoundedLineReader(const std::string& path, std::size_t max_bytes,
+                                     std::size_t max_line_bytes)
+    : path_(path), max_bytes_(max_bytes), max_line_bytes_(max_line_bytes) {
+  const std::string no_key;
+  const FileFailure f{path_, no_key};
+  struct stat st {};
+  fd_ = open_regular_file(f, st);
+  if (st.st_size > 0 && std::uintmax_t(st.st_size) > max_bytes_) {
+    ::close(fd_);
+    fd_ = -1;
+    f.too_large(max_bytes_);
+  }
+}
+
+BoundedLineReader::~BoundedLineReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool BoundedLineReader::fill() {
+  if (eof_) return false;
+  char chunk[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd_, chunk, sizeof chunk);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const std::string no_key;
+      FileFailure{path_, no_key}.fail_errno("read", errno);
+    }
+    if (got == 0) {
+      eof_ = true;
+      return false;
+    }
+    total_ += std::size_t(got);
+    if (total_ > max_bytes_) FileFailure{path_, std::string()}.too_large(max_bytes_);
+    if (pos_ > 0) {
+      buffer_.erase(0, pos_);
+      pos_ = 0;
+    }
+    buffer_.append(chunk, std::size_t(got));
+    return true;
+  }
+}
+
+bool BoundedLineReader::next(std::string& line) {
+  for (;;) {
+    const std::size_t nl = buffer_.find('\n', pos_);
+    if (nl != std::string::npos) {
+      if (nl - pos_ > max_line_bytes_) break;
+      line.assign(buffer_, pos_, nl - pos_);
+      pos_ = nl + 1;
+      ++line_;
+      return true;
+    }
+    if (buffer_.size() - pos_ > max_line_bytes_) break;
+    if (!fill()) {
+      if (pos_ >= buffer_.size()) return false;
+      line.assign(buffer_, pos_, std::string::npos);
+      pos_ = buffer_.size();
+      ++line_;
+      return true;
+    }
+  }
+  throw ScenarioError(shorten(path_, kMaxQuotedPathBytes) + ":" + std::to_string(line_ + 1) +
+                      ": is a line longer than " + std::to_string(max_line_bytes_) + " bytes");
 }
 
 }  // namespace ntrailer

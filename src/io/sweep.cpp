@@ -8,16 +8,20 @@
 
 #include "parallel.hpp"
 #include "scenario_schema.hpp"
+#include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -256,11 +260,52 @@ SweepPlan parse_sweep(const std::string& text, const std::string& source,
 }
 
 namespace {
+
+// The sweep's fingerprint: FNV-1a of its text and its base's (the 0.2.0 fingerprint, which
+// sweeps that read no data file keep), then of each data file's content hash.
+std::string sweep_fingerprint(const std::string& text, const std::string& base_text,
+                              const std::vector<std::string>& data_hashes) {
+  if (data_hashes.empty()) return fnv1a_hex(text, base_text);
+  std::string all = base_text;
+  for (const std::string& h : data_hashes) all += std::string(1, '\0') + h;
+  return fnv1a_hex(text, all);
+}
+
+// A grid value that may name a file (text that is not a number or a flag, or a list or mapping
+// holding such text).
+bool may_name_file(const YAML::Node& n) {
+  if (n.IsSequence() || n.IsMap()) {
+    for (const auto& e : n)
+      if (may_name_file(n.IsMap() ? e.second : e)) return true;
+    return false;
+  }
+  if (!n.IsScalar()) return false;
+  const std::string& t = n.Scalar();
+  return !parse_number_cell(t) && t != "true" && t != "false" && t != "True" && t != "False";
+}
+
+// Applies each grid value that may name a file to the base alone, on this thread, so that the
+// open FileReadLog records the files the runs will read (an error is the run's, not ours).
+void read_grid_files(const detail::SweepData& data, const std::vector<SweepAxis>& grid) {
+  detail::ReadContext edit;
+  edit.overlay = true;
+  edit.base_dir = data.directory;
+  for (std::size_t a = 0; a < grid.size(); ++a)
+    for (const YAML::Node& value : data.grid[a]) {
+      if (!may_name_file(value)) continue;
+      for (const std::string& path : grid[a].paths) try {
+          Scenario sc = data.base;
+          detail::read_scenario_tree(overlay_at(split_path(path, path), value), sc, edit);
+        } catch (const std::exception&) {
+        }
+    }
+}
+
 SweepPlan parse_sweep_checked(const std::string& text, const std::string& source,
                               const std::string& directory) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(detail::join_surrogate_escapes(text));
   } catch (const YAML::Exception& e) {
     throw SweepError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
@@ -294,6 +339,9 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
     }
     base_file = p.string();
   }
+  // Every file read from here on (the base, its data files, files the grid's values name) is
+  // logged with its content hash for the fingerprint.
+  FileReadLog read_log;
   // The base is loaded once, its relative files resolved against its own folder.
   try {
     data->base = base_file.empty() ? load_scenario(plan.base) : load_scenario_file(base_file);
@@ -415,7 +463,6 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   constexpr double kMaxSweepRuns = 1e6;  // rows held in memory: about 300 MB at the limit
   if (runs > kMaxSweepRuns)
     bad("draws", "the sweep must not exceed 1e6 runs (grid points x draws)", got_runs(runs));
-  plan.fingerprint = fnv1a_hex(text, plan.base_text);
   plan.data = data;
   // Run 0 must be a valid scenario: catches wrong paths before any work.
   try {
@@ -423,6 +470,16 @@ SweepPlan parse_sweep_checked(const std::string& text, const std::string& source
   } catch (const ScenarioError& e) {
     throw SweepError(source + ": run 0: " + e.what());
   }
+  read_grid_files(*data, plan.grid);
+  plan.inputs.push_back({source, content_hash(text)});
+  plan.inputs.push_back({base_file.empty() ? plan.base : base_file, content_hash(plan.base_text)});
+  std::vector<std::string> data_hashes;
+  for (const FileReadLog::Entry& e : read_log.entries())
+    if (e.path != base_file) {
+      plan.inputs.push_back({e.path, e.hash});
+      data_hashes.push_back(e.hash);
+    }
+  plan.fingerprint = sweep_fingerprint(text, plan.base_text, data_hashes);
   return plan;
 }
 }  // namespace
@@ -437,6 +494,46 @@ SweepPlan load_sweep_file(const std::string& path) {
   const std::string dir = fs::path(path).parent_path().string();
   return parse_sweep(text, path, dir.empty() ? "." : dir);
 }
+
+namespace {
+
+// The value picked on each axis at grid point `group`: the last axis varies fastest.
+std::vector<std::size_t> grid_pick(const SweepPlan& plan, long group) {
+  long rest = group;
+  std::vector<std::size_t> pick(plan.grid.size());
+  for (std::size_t a = plan.grid.size(); a-- > 0;) {
+    const long n = long(plan.grid[a].values.size());
+    pick[a] = std::size_t(rest % n);
+    rest /= n;
+  }
+  return pick;
+}
+
+// The random draws' values at draw index `draw`, as text: the same draw index gives the same
+// values at every grid point.
+std::vector<std::string> draw_values(const SweepPlan& plan, long draw) {
+  Random rng(plan.seed, std::uint64_t(draw));
+  std::vector<std::string> out;
+  out.reserve(plan.draws.size());
+  for (const SweepDraw& d : plan.draws) {
+    double x = 0;
+    switch (d.kind) {
+      case SweepDraw::Kind::uniform:
+        x = rng.uniform(d.a, d.b);
+        break;
+      case SweepDraw::Kind::normal:
+        x = rng.normal(d.a, d.b);
+        break;
+      case SweepDraw::Kind::integer:
+        x = d.a + double(rng.next() % std::uint64_t(d.b - d.a + 1));
+        break;
+    }
+    out.push_back(format_number(x));
+  }
+  return out;
+}
+
+}  // namespace
 
 Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string>* values) {
   const long group = run / plan.draws_per_point, draw = run % plan.draws_per_point;
@@ -456,36 +553,15 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
     }
   };
   std::vector<std::string> vals;
-  // Grid: the last axis varies fastest.
-  long rest = group;
-  std::vector<std::size_t> pick(plan.grid.size());
-  for (std::size_t a = plan.grid.size(); a-- > 0;) {
-    const long n = long(plan.grid[a].values.size());
-    pick[a] = std::size_t(rest % n);
-    rest /= n;
-  }
+  const std::vector<std::size_t> pick = grid_pick(plan, group);
   for (std::size_t a = 0; a < plan.grid.size(); ++a) {
     for (const std::string& p : plan.grid[a].paths) apply(p, data.grid[a][pick[a]]);
     vals.push_back(plan.grid[a].values[pick[a]]);
   }
-  // Random draws: the same draw index gives the same values at every grid point.
-  Random rng(plan.seed, std::uint64_t(draw));
-  for (const SweepDraw& d : plan.draws) {
-    double x = 0;
-    switch (d.kind) {
-      case SweepDraw::Kind::uniform:
-        x = rng.uniform(d.a, d.b);
-        break;
-      case SweepDraw::Kind::normal:
-        x = rng.normal(d.a, d.b);
-        break;
-      case SweepDraw::Kind::integer:
-        x = d.a + double(rng.next() % std::uint64_t(d.b - d.a + 1));
-        break;
-    }
-    const std::string text = format_number(x);
-    apply(d.path, YAML::Node(text));
-    vals.push_back(text);
+  const std::vector<std::string> drawn = draw_values(plan, draw);
+  for (std::size_t k = 0; k < plan.draws.size(); ++k) {
+    apply(plan.draws[k].path, YAML::Node(drawn[k]));
+    vals.push_back(drawn[k]);
   }
   if (!plan.seed_swept)
     sc.testbed.seed = derive_seed(plan.seed ^ kNoiseSeedStream, std::uint64_t(draw));
@@ -493,6 +569,35 @@ Scenario sweep_scenario(const SweepPlan& plan, long run, std::vector<std::string
   sc.name = data.base.name + "#" + std::to_string(run);
   detail::resolve_scenario(sc, &data.plans);
   return sc;
+}
+
+SweepRunIdentity sweep_run_identity(const SweepPlan& plan, long run) {
+  SweepRunIdentity id;
+  id.group = run / plan.draws_per_point;
+  id.draw = run % plan.draws_per_point;
+  const std::vector<std::size_t> pick = grid_pick(plan, id.group);
+  for (std::size_t a = 0; a < plan.grid.size(); ++a)
+    id.values.push_back(plan.grid[a].values[pick[a]]);
+  for (std::string& v : draw_values(plan, id.draw)) id.values.push_back(std::move(v));
+  if (!plan.seed_swept) {
+    id.seed = derive_seed(plan.seed ^ kNoiseSeedStream, std::uint64_t(id.draw));
+  } else {
+    // The value set at "seed" (the last one applied wins, as in sweep_scenario), read as the
+    // scenario reads a seed: decimal digits.
+    std::optional<std::string> text;
+    for (std::size_t a = 0; a < plan.grid.size(); ++a)
+      for (const std::string& p : plan.grid[a].paths)
+        if (p == "seed") text = id.values[a];
+    for (std::size_t k = 0; k < plan.draws.size(); ++k)
+      if (plan.draws[k].path == "seed") text = id.values[plan.grid.size() + k];
+    if (text && !text->empty() && text->size() <= 20 &&
+        std::all_of(text->begin(), text->end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      errno = 0;
+      const unsigned long long v = std::strtoull(text->c_str(), nullptr, 10);
+      if (errno != ERANGE) id.seed = std::uint64_t(v);
+    }
+  }
+  return id;
 }
 
 SweepRow run_sweep_run(const SweepPlan& plan, long run) {
@@ -569,45 +674,113 @@ std::string sweep_csv_row(const SweepRow& r) {
 
 namespace {
 
+// The strict reading of one runs.csv row, cell by cell: "<where>: <column>: <rule> (got
+// '<cell>')". The rules are the writer's (sweep_csv_row): identity cells are integers, flags
+// "0"/"1", metric cells finite numbers, optional ones empty or a number, an invalid run's metric
+// cells all empty.
+class RowCells {
+ public:
+  RowCells(const std::vector<std::string>& f, const std::vector<std::string>& names,
+           const std::string& where)
+      : f_(f), names_(names), where_(where) {}
+
+  [[noreturn]] void fail(std::size_t i, const std::string& rule) const {
+    throw SweepError(where_ + ": " + names_[i] + ": " + rule + " (got '" + shorten(f_[i]) + "')");
+  }
+  long long integer(std::size_t i, long long lo, long long hi) const {
+    const auto v = parse_integer_cell(f_[i], lo, hi);
+    if (!v)
+      fail(i, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return *v;
+  }
+  std::uint64_t seed(std::size_t i) const {
+    const auto v = parse_unsigned_cell(f_[i]);
+    if (!v) fail(i, "must be an integer in [0, 2^64)");
+    return *v;
+  }
+  bool flag(std::size_t i) const {
+    const auto v = parse_flag_cell(f_[i]);
+    if (!v) fail(i, "must be 0 or 1");
+    return *v;
+  }
+  double number(std::size_t i) const {
+    const auto v = parse_number_cell(f_[i]);
+    if (!v) fail(i, "must be a finite number");
+    return *v;
+  }
+  std::optional<double> optional_number(std::size_t i) const {
+    if (f_[i].empty()) return std::nullopt;
+    const auto v = parse_number_cell(f_[i]);
+    if (!v) fail(i, "must be a finite number or empty");
+    return v;
+  }
+  void empty(std::size_t i) const {
+    if (!f_[i].empty()) fail(i, "must be empty in the row of an invalid run");
+  }
+
+ private:
+  const std::vector<std::string>& f_;
+  const std::vector<std::string>& names_;
+  const std::string& where_;
+};
+
+// The writer's cap on an invalid run's message, with room: a longer error cell is not ours.
+constexpr std::size_t kMaxErrorCellBytes = 16384;
+
 SweepRow parse_fields(const SweepPlan& plan, const std::vector<std::string>& f,
                       const std::string& where) {
-  const std::size_t np = plan.parameter_columns().size();
+  const std::vector<std::string> params = plan.parameter_columns();
+  const std::size_t np = params.size();
   const std::size_t expected = 4 + np + std::size(kMetricColumns);
   if (f.size() != expected)
     throw SweepError(where + ": has " + std::to_string(f.size()) + " fields, expected " +
-                     std::to_string(expected));
-  auto d = [&](std::size_t i) { return std::stod(f[i]); };
-  auto o = [&](std::size_t i) {
-    return f[i].empty() ? std::optional<double>() : std::optional<double>(std::stod(f[i]));
-  };
+                     std::to_string(expected) + " (the columns of this sweep's runs.csv)");
+  std::vector<std::string> names{"run", "group", "draw", "seed"};
+  names.insert(names.end(), params.begin(), params.end());
+  for (const char* c : kMetricColumns) names.emplace_back(c);
+  const RowCells c(f, names, where);
+  constexpr long long kMaxLong = std::numeric_limits<long>::max();
   SweepRow r;
-  r.run = std::stol(f[0]);
-  r.group = std::stol(f[1]);
-  r.draw = std::stol(f[2]);
-  r.seed = std::stoull(f[3]);
+  r.run = long(c.integer(0, 0, std::max<long long>(0, plan.total_runs() - 1)));
+  r.group = long(c.integer(1, 0, kMaxLong));
+  r.draw = long(c.integer(2, 0, kMaxLong));
+  r.seed = c.seed(3);
   r.values.assign(f.begin() + 4, f.begin() + 4 + long(np));
-  std::size_t i = 4 + np;
+  const std::size_t i = 4 + np;
   r.error = f[expected - 1];
-  r.success = f[i] == "1";
-  if (!r.error.empty()) return r;
-  r.converged = f[i + 1] == "1";
-  r.convergence_time = o(i + 2);
-  r.final_error_norm = d(i + 3);
-  r.final_e_theta = d(i + 4);
-  r.final_e_x = d(i + 5);
-  r.final_e_y = d(i + 6);
-  r.max_abs_beta = d(i + 7);
-  r.folded = f[i + 8] == "1";
-  r.saturation_fraction = d(i + 9);
-  r.max_abs_omega_0 = d(i + 10);
-  r.omega_0_variation = d(i + 11);
-  r.tractor_reversals = int(std::stol(f[i + 12]));
-  r.failed_steps = std::stol(f[i + 13]);
-  r.rms_position_error = o(i + 14);
-  r.rms_estimation_position_error = o(i + 15);
-  r.rms_estimation_orientation_error = o(i + 16);
-  r.rms_omega_0_feedback_error = o(i + 17);
-  r.rms_omega_0c_feedback_error = o(i + 18);
+  if (r.error.size() > kMaxErrorCellBytes)
+    c.fail(expected - 1, "must be at most " + std::to_string(kMaxErrorCellBytes) + " bytes");
+  r.success = c.flag(i);
+  if (!r.error.empty()) {
+    for (std::size_t k = i + 1; k + 1 < expected; ++k) c.empty(k);
+    if (r.success) c.fail(i, "must be 0 in the row of an invalid run");
+    return r;
+  }
+  r.converged = c.flag(i + 1);
+  r.convergence_time = c.optional_number(i + 2);
+  r.final_error_norm = c.number(i + 3);
+  r.final_e_theta = c.number(i + 4);
+  r.final_e_x = c.number(i + 5);
+  r.final_e_y = c.number(i + 6);
+  r.max_abs_beta = c.number(i + 7);
+  r.folded = c.flag(i + 8);
+  r.saturation_fraction = c.number(i + 9);
+  if (!(r.saturation_fraction >= 0 && r.saturation_fraction <= 1))
+    c.fail(i + 9, "must be a fraction in [0, 1]");
+  r.max_abs_omega_0 = c.number(i + 10);
+  r.omega_0_variation = c.number(i + 11);
+  r.tractor_reversals = int(c.integer(i + 12, 0, std::numeric_limits<int>::max()));
+  r.failed_steps = long(c.integer(i + 13, 0, kMaxLong));
+  r.rms_position_error = c.optional_number(i + 14);
+  r.rms_estimation_position_error = c.optional_number(i + 15);
+  r.rms_estimation_orientation_error = c.optional_number(i + 16);
+  r.rms_omega_0_feedback_error = c.optional_number(i + 17);
+  r.rms_omega_0c_feedback_error = c.optional_number(i + 18);
+  for (std::size_t k : {i + 3, i + 7, i + 10, i + 11})
+    if (!(parse_number_cell(f[k]).value_or(-1) >= 0)) c.fail(k, "must be a number >= 0");
+  if (r.success != (r.converged && !r.folded && r.failed_steps == 0))
+    c.fail(i, std::string("must be ") + (r.success ? "0" : "1") +
+                  ": success is converged, not folded and no failed step");
   return r;
 }
 
@@ -724,6 +897,10 @@ std::string sweep_aggregate_json(const SweepPlan& plan, const std::vector<SweepR
   j["sweep"] = plan.name;
   j["base"] = plan.base;
   j["fingerprint"] = plan.fingerprint;
+  // The files the sweep read, when it read data files (resume names the one that changed).
+  if (plan.inputs.size() > 2)
+    for (const SweepPlan::Input& in : plan.inputs)
+      j["inputs"].push_back({{"file", in.file}, {"hash", in.hash}});
   j["complete"] = complete;
   j["runs_total"] = plan.total_runs();
   j["runs_finished"] = rows.size();
@@ -799,41 +976,104 @@ std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<lo
   return rows;
 }
 
+void check_sweep_row(const SweepPlan& plan, const SweepRow& row, const std::string& where) {
+  const long total = plan.total_runs();
+  const auto fail = [&](const std::string& column, const std::string& rule,
+                        const std::string& got) {
+    throw SweepError(where + ": " + column + ": " + rule + " (got '" + shorten(got) + "')");
+  };
+  if (row.run < 0 || row.run >= total)
+    fail("run", "must be a run of this sweep, in [0, " + std::to_string(total - 1) + "]",
+         std::to_string(row.run));
+  const SweepRunIdentity id = sweep_run_identity(plan, row.run);
+  const std::string of_run = " of run " + std::to_string(row.run) + " in this sweep's plan";
+  if (row.group != id.group)
+    fail("group", "must be " + std::to_string(id.group) + ", the grid point" + of_run,
+         std::to_string(row.group));
+  if (row.draw != id.draw)
+    fail("draw", "must be " + std::to_string(id.draw) + ", the draw index" + of_run,
+         std::to_string(row.draw));
+  // An invalid run's row may have no seed: its scenario failed before the seed was set.
+  if (id.seed && row.seed != *id.seed && !(row.seed == 0 && !row.error.empty()))
+    fail("seed", "must be " + std::to_string(*id.seed) + ", the noise seed" + of_run,
+         std::to_string(row.seed));
+  if (!id.seed && row.error.empty() && row.seed == 0)
+    fail("seed", "must be the seed the sweep sets" + of_run, std::to_string(row.seed));
+  const std::vector<std::string> cols = plan.parameter_columns();
+  if (row.values.size() != id.values.size())
+    fail("values", "must be " + std::to_string(id.values.size()) + " varied values",
+         std::to_string(row.values.size()));
+  for (std::size_t k = 0; k < id.values.size(); ++k)
+    if (row.values[k] != id.values[k])
+      fail(cols[k], "must be '" + shorten(id.values[k]) + "', the value" + of_run, row.values[k]);
+  if (row.error.empty() && row.success != (row.converged && !row.folded && row.failed_steps == 0))
+    fail("success", "must follow from converged, folded and failed_steps", row.success ? "1" : "0");
+}
+
 SweepRow parse_sweep_csv_row(const SweepPlan& plan, const std::string& line,
                              const std::string& where) {
   const std::string l =
       !line.empty() && line.back() == '\n' ? line.substr(0, line.size() - 1) : line;
-  try {
-    return parse_fields(plan, csv_split(l), where);
-  } catch (const SweepError&) {
-    throw;
-  } catch (const std::exception&) {
-    throw SweepError(where + ": cannot be read");
-  }
+  SweepRow r = parse_fields(plan, csv_split(l), where);
+  check_sweep_row(plan, r, where);
+  return r;
 }
 
+namespace {
+
+// The longest runs.csv record this plan's writer can write: the identity (4 integers), each
+// varied value quoted (every byte doubled at worst), 19 numbers of at most 24 characters, the
+// error cell, with room.
+std::size_t max_record_bytes(const SweepPlan& plan) {
+  std::size_t values = 0;
+  for (const SweepAxis& a : plan.grid) {
+    std::size_t longest = 0;
+    for (const std::string& v : a.values) longest = std::max(longest, v.size());
+    values += 2 * longest + 3;
+  }
+  values += plan.draws.size() * 32;
+  return 4096 + values + 2 * kMaxErrorCellBytes;
+}
+
+// A CSV record is complete when its quotes are balanced (a quoted field may hold a newline).
+bool balanced_quotes(const std::string& record) {
+  return std::count(record.begin(), record.end(), '"') % 2 == 0;
+}
+
+}  // namespace
+
 std::vector<SweepRow> read_sweep_csv(const SweepPlan& plan, const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SweepError(path + ": cannot be opened");
-  std::string line;
-  std::getline(in, line);
-  if (line + "\n" != sweep_csv_header(plan))
-    throw SweepError(path + ": has another header; pass --force to start over");
   const long total = plan.total_runs();
+  const std::string header = sweep_csv_header(plan);
+  const std::size_t record = max_record_bytes(plan);
+  // At most every run once, each at most `record` bytes, after the header.
+  const std::size_t cap = header.size() + std::size_t(total) * (record + 1);
   std::vector<SweepRow> rows;
-  std::vector<bool> seen;
-  long lineno = 1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    const std::string where = path + ":" + std::to_string(lineno);
-    SweepRow r = parse_sweep_csv_row(plan, line, where);
-    if (r.run < 0 || r.run >= total) throw SweepError(where + ": run out of range");
-    if (seen.size() < std::size_t(total)) seen.resize(std::size_t(total));
-    if (seen[std::size_t(r.run)])
-      throw SweepError(where + ": run " + std::to_string(r.run) + " given twice");
-    seen[std::size_t(r.run)] = true;
-    rows.push_back(std::move(r));
+  try {
+    BoundedLineReader in(path, cap, std::max(record, header.size()));
+    std::string line;
+    if (!in.next(line) || line + "\n" != header)
+      throw SweepError(path + ":1: is not this sweep's runs.csv header (run,group,draw,seed, " +
+                       std::to_string(plan.parameter_columns().size()) +
+                       " varied columns and the metric columns)");
+    std::vector<bool> seen(std::size_t(total), false);
+    while (in.next(line)) {
+      const std::string where = path + ":" + std::to_string(in.line_number());
+      while (!balanced_quotes(line)) {
+        std::string more;
+        if (line.size() > record || !in.next(more))
+          throw SweepError(where + ": has a quoted field that does not end");
+        line += "\n" + more;
+      }
+      if (line.empty()) throw SweepError(where + ": is an empty line (runs.csv has none)");
+      SweepRow r = parse_sweep_csv_row(plan, line, where);
+      if (seen[std::size_t(r.run)])
+        throw SweepError(where + ": run: " + std::to_string(r.run) + " is given twice");
+      seen[std::size_t(r.run)] = true;
+      rows.push_back(std::move(r));
+    }
+  } catch (const ScenarioError& e) {  // the file itself: a FIFO, a device, too large...
+    throw SweepError(e.what());
   }
   std::sort(rows.begin(), rows.end(),
             [](const SweepRow& x, const SweepRow& y) { return x.run < y.run; });
@@ -842,36 +1082,186 @@ std::vector<SweepRow> read_sweep_csv(const SweepPlan& plan, const std::string& p
 
 namespace {
 
-nlohmann::json read_json_file(const fs::path& p) {
-  std::ifstream in(p);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception&) {
-    throw SweepError(p.string() + ": cannot be read; pass --force to start over");
+using nlohmann::json;
+
+// shard.json is small (its inputs list aside): this bounds it whatever a file claims.
+constexpr std::size_t kMaxShardJsonBytes = 1 << 20;
+
+// aggregate.json's size bound for this plan: a header, then each grid point's statistics (about
+// 1.5 KB) and its parameters (each value escaped, 6 bytes per byte at worst), with room.
+std::size_t max_aggregate_bytes(const SweepPlan& plan) {
+  std::size_t values = 0;
+  for (const SweepAxis& a : plan.grid) {
+    std::size_t longest = 0;
+    for (const std::string& v : a.values) longest = std::max(longest, v.size());
+    values += 6 * longest + 256;
   }
-  if (!j.is_object()) throw SweepError(p.string() + ": is not a JSON object");
+  return (std::size_t(1) << 20) + std::size_t(plan.grid_points()) * (8192 + values);
+}
+
+// A JSON value as a message shows it after "got".
+std::string shown_json(const json& v) {
+  return shorten(v.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+// An object read back from a file we wrote: bounded (a regular file only, at most max_bytes),
+// parsed without exceptions escaping in nlohmann's words; `remedy` ends the message of a file
+// that is not a JSON object.
+json read_json_object(const fs::path& p, std::size_t max_bytes, const std::string& remedy) {
+  std::string text;
+  try {
+    text = read_bounded_file(p.string(), max_bytes, "");
+  } catch (const ScenarioError& e) {
+    throw SweepError(std::string(e.what()) + "; " + remedy);
+  }
+  if (const auto at = check_utf8(text))
+    throw SweepError(p.string() + ": is not UTF-8 text (byte offset " + std::to_string(*at) +
+                     "); " + remedy);
+  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw SweepError(p.string() + ": is not valid JSON; " + remedy);
+  if (!j.is_object()) throw SweepError(p.string() + ": is not a JSON object; " + remedy);
   return j;
 }
 
+// Typed keys of a JSON object read back: "<file>: <key>: <rule> (got <value>)".
+struct JsonFields {
+  const json& j;
+  std::string file;
+
+  [[noreturn]] void fail(const char* key, const std::string& rule) const {
+    const auto it = j.find(key);
+    throw SweepError(file + ": " + key + ": " + rule + " (got " +
+                     (it == j.end() ? std::string("nothing") : shown_json(*it)) + ")");
+  }
+  std::string text(const char* key) const {
+    const auto it = j.find(key);
+    if (it == j.end() || !it->is_string()) fail(key, "must be a string");
+    return it->get<std::string>();
+  }
+  long integer(const char* key, long lo, long hi) const {
+    const auto it = j.find(key);
+    const std::string rule =
+        "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (it == j.end() || !(it->is_number_integer() || it->is_number_unsigned())) fail(key, rule);
+    if (it->is_number_unsigned() ? it->get<std::uint64_t>() > std::uint64_t(hi)
+                                 : (it->get<std::int64_t>() < lo || it->get<std::int64_t>() > hi))
+      fail(key, rule);
+    return long(it->get<std::int64_t>());
+  }
+  bool flag(const char* key) const {
+    const auto it = j.find(key);
+    if (it == j.end() || !it->is_boolean()) fail(key, "must be true or false");
+    return it->get<bool>();
+  }
+};
+
+// The inputs list as shard.json and aggregate.json store it.
+json inputs_json(const SweepPlan& plan) {
+  json a = json::array();
+  for (const SweepPlan::Input& in : plan.inputs)
+    a.push_back({{"file", in.file}, {"hash", in.hash}});
+  return a;
+}
+
+// Why results fingerprinted `stored` are not of `plan`: the first input whose content hash
+// differs from the one stored with the results (`stored_inputs`, may be absent), else the
+// sweep file or its base scenario.
+std::string changed_input(const SweepPlan& plan, const json* stored_inputs) {
+  // The list is in the order the files were read (the sweep, the base, then data files), which
+  // the plan fixes: compared entry by entry, as paths may be spelt from another folder.
+  if (stored_inputs && stored_inputs->is_array()) {
+    const json& then = *stored_inputs;
+    for (std::size_t k = 0; k < plan.inputs.size(); ++k) {
+      const SweepPlan::Input& in = plan.inputs[k];
+      if (k >= then.size() || !then[k].is_object() || !then[k].contains("hash") ||
+          !then[k]["hash"].is_string())
+        return in.file + " is read now and was not then";
+      const std::string was = then[k]["hash"].get<std::string>();
+      if (was != in.hash)
+        return in.file + " changed (content hash " + was + " then, " + in.hash + " now)";
+    }
+    if (then.size() > plan.inputs.size()) return "a file read then is not read now";
+  }
+  return "the sweep file, its base scenario or a file they read changed";
+}
+
 std::string sweep_shard_json(const SweepPlan& plan, const SweepShard& shard, long in_shard,
-                             long finished) {
+                             long finished, const std::string& csv_text) {
   std::error_code ec;
   const fs::path dir = fs::absolute(plan.data->directory, ec);
-  nlohmann::json j;
+  json j;
   j["ntrailer_version"] = kVersion;
   j["sweep"] = plan.name;
   j["source"] = plan.source;
   j["directory"] = ec ? plan.data->directory : dir.lexically_normal().string();
   j["fingerprint"] = plan.fingerprint;
+  j["inputs"] = inputs_json(plan);
   j["shard"] = shard.index;
   j["shards"] = shard.count;
   j["assignment"] = "run i belongs to shard i mod shards";
   j["runs_total"] = plan.total_runs();
   j["runs_in_shard"] = in_shard;
   j["runs_finished"] = finished;
+  j["runs_csv_hash"] = content_hash(csv_text);
   j["complete"] = finished == in_shard;
   return j.dump(2) + "\n";
+}
+
+// shard.json of a shard directory, every key typed and bounded. The plan is not known yet (merge
+// reads it from the shard): only bounds that need no plan here.
+struct ShardMeta {
+  std::string dir, file, fingerprint, source, directory;
+  long shard{0}, shards{1}, runs_total{0}, runs_in_shard{0}, runs_finished{0};
+  bool complete{false};
+  std::optional<std::string> runs_csv_hash;
+  json inputs;
+};
+
+constexpr long kMaxShards = 1000000;  // parse_shard's bound
+constexpr long kMaxRuns = 1000000;    // parse_sweep's bound
+
+ShardMeta read_shard_meta(const std::string& dir, const std::string& remedy) {
+  ShardMeta m;
+  m.dir = dir;
+  m.file = (fs::path(dir) / "shard.json").string();
+  const json j = read_json_object(m.file, kMaxShardJsonBytes, remedy);
+  const JsonFields f{j, m.file};
+  m.fingerprint = f.text("fingerprint");
+  m.source = f.text("source");
+  m.directory = f.text("directory");
+  m.shards = f.integer("shards", 1, kMaxShards);
+  m.shard = f.integer("shard", 0, m.shards - 1);
+  m.runs_total = f.integer("runs_total", 1, kMaxRuns);
+  m.runs_in_shard = f.integer("runs_in_shard", 0, m.runs_total);
+  m.runs_finished = f.integer("runs_finished", 0, m.runs_in_shard);
+  m.complete = f.flag("complete");
+  if (m.complete != (m.runs_finished == m.runs_in_shard))
+    f.fail("complete", "must say whether runs_finished == runs_in_shard");
+  if (j.contains("runs_csv_hash")) m.runs_csv_hash = f.text("runs_csv_hash");
+  if (j.contains("inputs")) {
+    if (!j["inputs"].is_array()) f.fail("inputs", "must be a list of {file, hash}");
+    m.inputs = j["inputs"];
+  }
+  return m;
+}
+
+// The first input whose content hash differs between two shards' shard.json.
+std::string changed_input_between(const ShardMeta& a, const ShardMeta& b) {
+  const auto hash = [](const json& list, std::size_t k) -> std::optional<std::string> {
+    if (!list.is_array() || k >= list.size() || !list[k].is_object()) return std::nullopt;
+    const json& e = list[k];
+    if (!e.contains("hash") || !e["hash"].is_string()) return std::nullopt;
+    return e["hash"].get<std::string>();
+  };
+  const std::size_t n = b.inputs.is_array() ? b.inputs.size() : 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto ha = hash(a.inputs, k), hb = hash(b.inputs, k);
+    const json& e = b.inputs[k];
+    if (ha && hb && *ha != *hb && e.contains("file") && e["file"].is_string())
+      return e["file"].get<std::string>() + " changed between them (content hash " + *ha + ", " +
+             *hb + ")";
+  }
+  return "fingerprint " + b.fingerprint + ", " + a.dir + " has " + a.fingerprint;
 }
 
 std::string join_longs(const std::vector<long>& v) {
@@ -880,19 +1270,34 @@ std::string join_longs(const std::vector<long>& v) {
   return s;
 }
 
+// The bytes of a runs.csv, bounded as read_sweep_csv bounds it, for its content hash.
+std::string runs_csv_bytes(const SweepPlan& plan, const std::string& path) {
+  const std::size_t cap =
+      sweep_csv_header(plan).size() + std::size_t(plan.total_runs()) * (max_record_bytes(plan) + 1);
+  try {
+    return read_bounded_file(path, cap, "");
+  } catch (const ScenarioError& e) {
+    throw SweepError(e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<SweepRow> read_sweep_results(const SweepPlan& plan, const std::string& dir) {
   const fs::path d(dir), csv = d / "runs.csv", agg = d / "aggregate.json";
   std::error_code ec;
-  if (!fs::exists(csv, ec) && !fs::exists(agg, ec)) return {};
-  if (!fs::exists(agg, ec))
-    throw SweepError(agg.string() + ": is missing; pass --force to start over");
-  if (read_json_file(agg).value("fingerprint", std::string()) != plan.fingerprint)
-    throw SweepError(dir +
-                     ": holds a different sweep (its file or base scenario changed); pass "
-                     "--force to start over");
-  if (!fs::exists(csv, ec)) return {};
+  const auto present = [&](const fs::path& p) { return fs::exists(fs::symlink_status(p, ec)); };
+  if (!present(csv) && !present(agg)) return {};
+  const std::string start_over = "pass --force to start over";
+  if (!present(agg)) throw SweepError(agg.string() + ": is missing; " + start_over);
+  const json j = read_json_object(agg, max_aggregate_bytes(plan), start_over);
+  const JsonFields f{j, agg.string()};
+  if (f.text("fingerprint") != plan.fingerprint) {
+    const auto it = j.find("inputs");
+    throw SweepError(dir + ": holds a different sweep (" +
+                     changed_input(plan, it == j.end() ? nullptr : &*it) + "); " + start_over);
+  }
+  if (!present(csv)) return {};
   return read_sweep_csv(plan, csv.string());
 }
 
@@ -914,91 +1319,88 @@ void write_sweep_results(const SweepPlan& plan, std::vector<SweepRow> rows, cons
 SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const std::string& out,
                                     bool force) {
   if (dirs.empty()) throw SweepError("merge: needs the shards' directories");
-  struct Shard {
-    std::string dir;
-    nlohmann::json meta;
-  };
-  std::vector<Shard> shards;
+  const std::string rerun = "run that shard again into its directory with --force";
+  std::vector<ShardMeta> shards;
   for (const std::string& dir : dirs) {
     const fs::path meta = fs::path(dir) / "shard.json";
     std::error_code ec;
-    if (!fs::exists(meta, ec))
+    if (!fs::exists(fs::symlink_status(meta, ec)))
       throw SweepError(dir + ": holds no shard (no shard.json; written by ntrailer sweep --shard)");
-    shards.push_back({dir, read_json_file(meta)});
+    shards.push_back(read_shard_meta(dir, rerun));
   }
-  const auto str = [](const Shard& s, const char* k) {
-    const auto it = s.meta.find(k);
-    if (it == s.meta.end() || !it->is_string())
-      throw SweepError(s.dir + "/shard.json: " + k + ": is missing");
-    return it->get<std::string>();
-  };
-  const auto integer = [](const Shard& s, const char* k) {
-    const auto it = s.meta.find(k);
-    if (it == s.meta.end() || !it->is_number_integer())
-      throw SweepError(s.dir + "/shard.json: " + k + ": is missing");
-    return it->get<long>();
-  };
-  const std::string fingerprint = str(shards.front(), "fingerprint");
-  const long count = integer(shards.front(), "shards");
+  const ShardMeta& first = shards.front();
+  const long count = first.shards;
+  // Every shard once, none missing: as many directories as shards (checked before any loop over
+  // the shard count).
+  for (const ShardMeta& s : shards) {
+    if (s.fingerprint != first.fingerprint)
+      throw SweepError(s.dir + ": is a shard of another sweep than " + first.dir + " (" +
+                       changed_input_between(first, s) + ")");
+    if (s.shards != count)
+      throw SweepError(s.dir + ": is shard " + std::to_string(s.shard) + "/" +
+                       std::to_string(s.shards) + ", of another split than " + first.dir + " (" +
+                       std::to_string(first.shard) + "/" + std::to_string(count) + ")");
+  }
   std::map<long, std::string> by_index;
   std::vector<std::string> twice;
-  for (const Shard& s : shards) {
-    if (str(s, "fingerprint") != fingerprint)
-      throw SweepError(s.dir + ": is a shard of another sweep (fingerprint " +
-                       str(s, "fingerprint") + ", " + shards.front().dir + " has " + fingerprint +
-                       ")");
-    const long m = integer(s, "shards"), k = integer(s, "shard");
-    if (m != count)
-      throw SweepError(s.dir + ": is shard " + std::to_string(k) + "/" + std::to_string(m) +
-                       ", of another split than " + shards.front().dir + " (" +
-                       std::to_string(integer(shards.front(), "shard")) + "/" +
-                       std::to_string(count) + ")");
-    if (k < 0 || k >= m) throw SweepError(s.dir + "/shard.json: shard: out of range");
-    if (!s.meta.value("complete", false))
-      throw SweepError(s.dir + ": shard " + std::to_string(k) + "/" + std::to_string(m) +
-                       " is incomplete (" + std::to_string(integer(s, "runs_finished")) + " of " +
-                       std::to_string(integer(s, "runs_in_shard")) +
-                       " runs); finish it with --resume");
-    const auto [it, fresh] = by_index.emplace(k, s.dir);
+  for (const ShardMeta& s : shards) {
+    if (!s.complete)
+      throw SweepError(s.dir + ": shard " + std::to_string(s.shard) + "/" + std::to_string(count) +
+                       " is incomplete (" + std::to_string(s.runs_finished) + " of " +
+                       std::to_string(s.runs_in_shard) + " runs); finish it with --resume");
+    const auto [it, fresh] = by_index.emplace(s.shard, s.dir);
     if (!fresh)
-      twice.push_back("shard " + std::to_string(k) + " (" + it->second + ", " + s.dir + ")");
+      twice.push_back("shard " + std::to_string(s.shard) + " (" + it->second + ", " + s.dir + ")");
   }
   if (!twice.empty()) {
     std::string t;
     for (const std::string& x : twice) t += (t.empty() ? "" : "; ") + x;
     throw SweepError("merge: shards given twice: " + t);
   }
-  std::vector<long> missing;
-  for (long k = 0; k < count; ++k)
-    if (!by_index.count(k)) missing.push_back(k);
-  if (!missing.empty())
-    throw SweepError("merge: shards missing: " + join_longs(missing) + " (of 0.." +
-                     std::to_string(count - 1) + ")");
+  if (long(dirs.size()) != count) {
+    std::vector<long> missing;
+    for (long k = 0; k < count && missing.size() < 20; ++k)
+      if (!by_index.count(k)) missing.push_back(k);
+    throw SweepError("merge: shards missing: " + join_longs(missing) +
+                     (count - long(dirs.size()) > long(missing.size()) ? ", ..." : "") +
+                     " (of 0.." + std::to_string(count - 1) + ")");
+  }
   // The plan again, from the shards' copy of the sweep file, read as the shards read it.
-  const fs::path text_file = fs::path(shards.front().dir) / "sweep.yaml";
+  const fs::path text_file = fs::path(first.dir) / "sweep.yaml";
   std::string text;
   try {
     text = read_bounded_file(text_file.string(), kMaxScenarioBytes, "");
   } catch (const ScenarioError& e) {
-    throw SweepError(e.what());
+    throw SweepError(std::string(e.what()) + "; " + rerun);
   }
-  const SweepPlan plan =
-      parse_sweep(text, str(shards.front(), "source"), str(shards.front(), "directory"));
-  if (plan.fingerprint != fingerprint)
-    throw SweepError(text_file.string() + ": is not the sweep of its shard.json (fingerprint " +
-                     plan.fingerprint + ", shard.json has " + fingerprint +
-                     "); the sweep file or its base scenario changed");
+  const SweepPlan plan = parse_sweep(text, first.source, first.directory);
+  if (plan.fingerprint != first.fingerprint)
+    throw SweepError(text_file.string() + ": is not the sweep its shards ran: " +
+                     changed_input(plan, &first.inputs) + "; run the shards again");
   const long total = plan.total_runs();
   std::vector<SweepRow> rows;
-  for (const Shard& s : shards) {
-    const SweepShard sh{integer(s, "shard"), count};
+  for (const ShardMeta& s : shards) {
+    const SweepShard sh{s.shard, count};
+    const long expected = long(shard_runs(total, sh).size());
+    if (s.runs_total != total)
+      throw SweepError(s.file + ": runs_total: must be " + std::to_string(total) +
+                       ", the runs of the sweep (got " + std::to_string(s.runs_total) + ")");
+    if (s.runs_in_shard != expected)
+      throw SweepError(s.file + ": runs_in_shard: must be " + std::to_string(expected) +
+                       ", the runs of shard " + std::to_string(sh.index) + "/" +
+                       std::to_string(count) + " (got " + std::to_string(s.runs_in_shard) + ")");
     const std::string csv = (fs::path(s.dir) / "runs.csv").string();
+    if (s.runs_csv_hash) {
+      const std::string h = content_hash(runs_csv_bytes(plan, csv));
+      if (h != *s.runs_csv_hash)
+        throw SweepError(csv + ": is not the runs.csv its shard wrote (content hash " + h +
+                         ", shard.json has " + *s.runs_csv_hash + "); " + rerun);
+    }
     std::vector<SweepRow> part = read_sweep_csv(plan, csv);
     for (const SweepRow& r : part)
       if (!sh.contains(r.run))
         throw SweepError(csv + ": run " + std::to_string(r.run) + " is not in shard " +
                          std::to_string(sh.index) + "/" + std::to_string(sh.count));
-    const long expected = long(shard_runs(total, sh).size());
     if (long(part.size()) != expected)
       throw SweepError(csv + ": holds " + std::to_string(part.size()) + " runs, shard " +
                        std::to_string(sh.index) + "/" + std::to_string(sh.count) + " has " +
@@ -1052,16 +1454,15 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       if (fs::exists(agg, ec))
         throw SweepError(dir + ": holds a whole sweep, not shard " + std::to_string(shard->index) +
                          "/" + std::to_string(shard->count) + "; pass --force to start over");
-      const nlohmann::json j = read_json_file(meta);
-      if (j.value("fingerprint", std::string()) != plan.fingerprint)
-        throw SweepError(dir +
-                         ": holds a different sweep (its file or base scenario changed); pass "
-                         "--force to start over");
-      if (j.value("shard", -1L) != shard->index || j.value("shards", -1L) != shard->count)
-        throw SweepError(dir + ": holds shard " + std::to_string(j.value("shard", -1L)) + "/" +
-                         std::to_string(j.value("shards", -1L)) + ", not " +
-                         std::to_string(shard->index) + "/" + std::to_string(shard->count) +
-                         "; pass --force to start over");
+      const std::string start_over = "pass --force to start over";
+      const ShardMeta m = read_shard_meta(dir, start_over);
+      if (m.fingerprint != plan.fingerprint)
+        throw SweepError(dir + ": holds a different sweep (" + changed_input(plan, &m.inputs) +
+                         "); " + start_over);
+      if (m.shard != shard->index || m.shards != shard->count)
+        throw SweepError(dir + ": holds shard " + std::to_string(m.shard) + "/" +
+                         std::to_string(m.shards) + ", not " + std::to_string(shard->index) + "/" +
+                         std::to_string(shard->count) + "; " + start_over);
       if (fs::exists(csv, ec)) kept = read_sweep_csv(plan, csv.string());
       for (const SweepRow& r : kept)
         if (!shard->contains(r.run))
@@ -1121,7 +1522,8 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
     std::string text = sweep_csv_header(plan);
     for (const SweepRow& r : rows) text += sweep_csv_row(r);
     write_file_atomically(csv.string(), text);
-    write_file_atomically(meta.string(), sweep_shard_json(plan, *shard, owned, long(rows.size())));
+    write_file_atomically(meta.string(),
+                          sweep_shard_json(plan, *shard, owned, long(rows.size()), text));
   };
 
   std::vector<std::thread> workers;

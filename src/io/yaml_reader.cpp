@@ -197,9 +197,90 @@ std::vector<double> Section::numbers(const std::string& key) const {
   return v;
 }
 
+namespace {
+
+// The value of the 4 hex digits at text[i], or -1.
+long hex4(const std::string& text, std::size_t i) {
+  if (i + 4 > text.size()) return -1;
+  long v = 0;
+  for (std::size_t k = i; k < i + 4; ++k) {
+    const char c = text[k];
+    const int d = c >= '0' && c <= '9'   ? c - '0'
+                  : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                  : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                         : -1;
+    if (d < 0) return -1;
+    v = v * 16 + d;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::string join_surrogate_escapes(const std::string& text) {
+  if (text.find("\\u") == std::string::npos && text.find("\\U") == std::string::npos) return text;
+  std::string out;
+  out.reserve(text.size());
+  bool in_double = false, in_single = false, comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (comment) {
+      if (c == '\n') comment = false;
+      out += c;
+      continue;
+    }
+    if (in_single) {
+      if (c == '\'') in_single = false;  // '' inside is two toggles: still right
+      out += c;
+      continue;
+    }
+    if (!in_double) {
+      const char before = i == 0 ? '\n' : text[i - 1];
+      const bool token_start = before == ' ' || before == '\t' || before == '\n' || before == ':' ||
+                               before == '[' || before == '{' || before == ',' || before == '-';
+      if (c == '#' && (before == ' ' || before == '\t' || before == '\n' || i == 0))
+        comment = true;
+      else if (c == '"' && token_start)
+        in_double = true;
+      else if (c == '\'' && token_start)
+        in_single = true;
+      out += c;
+      continue;
+    }
+    if (c == '"') {
+      in_double = false;
+      out += c;
+      continue;
+    }
+    if (c != '\\' || i + 1 >= text.size()) {
+      out += c;
+      continue;
+    }
+    // An escape: a high surrogate \uD800-\uDBFF followed by a low one \uDC00-\uDFFF is one
+    // character, written as \UXXXXXXXX (which YAML and yaml-cpp decode); anything else is kept.
+    const long hi = text[i + 1] == 'u' ? hex4(text, i + 2) : -1;
+    const long lo = hi >= 0xd800 && hi <= 0xdbff && i + 7 < text.size() && text[i + 6] == '\\' &&
+                            text[i + 7] == 'u'
+                        ? hex4(text, i + 8)
+                        : -1;
+    if (lo >= 0xdc00 && lo <= 0xdfff) {
+      const long cp = 0x10000 + ((hi - 0xd800) << 10) + (lo - 0xdc00);
+      char buf[12];
+      std::snprintf(buf, sizeof buf, "\\U%08lX", cp);
+      out += buf;
+      i += 11;
+      continue;
+    }
+    out += c;
+    out += text[i + 1];
+    ++i;
+  }
+  return out;
+}
+
 YAML::Node load_yaml(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(text);
+    return YAML::Load(join_surrogate_escapes(text));
   } catch (const YAML::Exception& e) {
     throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " +

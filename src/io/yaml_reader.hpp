@@ -71,6 +71,12 @@ class Section {
   std::vector<std::string> allowed_;
 };
 
+/// `text` with each UTF-16 surrogate pair escaped in a double-quoted scalar ("\\ud83d\\ude9c",
+/// as JSON writers escape a character beyond U+FFFF) written as the one escape of the character
+/// it encodes ("\\U0001F69C"); a lone surrogate is left for the parser to refuse. JSON and
+/// YAML 1.2 both define the pair as that character; yaml-cpp 0.7 decodes each half alone.
+std::string join_surrogate_escapes(const std::string& text);
+
 /// Parses YAML text that check_scenario_text accepted; syntax errors become ScenarioError with
 /// `source:line:column`.
 YAML::Node load_yaml(const std::string& text, const std::string& source);

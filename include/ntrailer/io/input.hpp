@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -45,6 +46,17 @@ inline constexpr std::size_t kMaxQuotedBytes = 60;
 /// cutting a UTF-8 sequence), "..." and the full length: "abc... (10485760 bytes)".
 std::string shorten(std::string_view s, std::size_t max_bytes = kMaxQuotedBytes);
 
+/// Arguments (a path, a name given on the command line) are quoted at most this long.
+inline constexpr std::size_t kMaxQuotedArgumentBytes = 200;
+
+/// An error message as the one line a command prints: every occurrence of an argument longer
+/// than kMaxQuotedArgumentBytes is shortened to that (shorten()), whatever layer quoted it whole,
+/// then the line goes through one_line() and is cut at kMaxMessageBytes.
+std::string error_line(std::string_view message, const std::vector<std::string>& arguments);
+
+/// The longest message error_line() returns (bytes, before its shortening note).
+inline constexpr std::size_t kMaxMessageBytes = 900;
+
 /// The name in `names` closest to `name` within two edits (Levenshtein distance 1 or 2; the first
 /// of equally close ones), for "did you mean"; nullopt when none is that close.
 std::optional<std::string> closest_name(std::string_view name,
@@ -68,5 +80,78 @@ std::optional<Int> checked_integer(double v) noexcept {
 /// period are finite, period > 0 and 1 <= K <= max; else nullopt (a quotient too large, not a
 /// number, or below half a period).
 std::optional<long> checked_periods(double duration, double period, long max) noexcept;
+
+// ---- Files we wrote ourselves, read back (runs.csv, shard.json, aggregate.json) ---------------
+// They are input like any other: read bounded, cell by cell with strict rules. The cell parsers
+// take the whole cell (no blanks, no trailing text) and return nullopt for anything else; the
+// caller names the file, the line, the column and the rule.
+
+/// A finite decimal number as the library writes it (format_number: "-0.008", "1e+300",
+/// "5e-324"): an optional '-', digits with an optional fraction, an optional exponent. Refuses
+/// "nan", "inf", "1.01garbage", " 1", "+1", "0x10", "" (nullopt).
+std::optional<double> parse_number_cell(std::string_view cell) noexcept;
+
+/// A decimal integer in [lo, hi] as std::to_string writes it: an optional '-' then digits, no
+/// leading zero (except "0" itself), no '+', no blank; else nullopt.
+std::optional<long long> parse_integer_cell(std::string_view cell, long long lo,
+                                            long long hi) noexcept;
+
+/// The same for an unsigned 64-bit integer (a seed): digits only, no leading zero.
+std::optional<std::uint64_t> parse_unsigned_cell(std::string_view cell) noexcept;
+
+/// "0" -> false, "1" -> true; else nullopt.
+std::optional<bool> parse_flag_cell(std::string_view cell) noexcept;
+
+/// FNV-1a (64 bits) of `bytes` as 16 lowercase hex digits: the content hash of an input file in a
+/// sweep's fingerprint (it detects an edit, it is not a cryptographic digest).
+std::string content_hash(std::string_view bytes);
+
+/// While one is alive, every file read_bounded_file reads on this thread is recorded (path as
+/// given, content hash), once per path, in the order first read; logs nest (the innermost
+/// records). A sweep opens one around loading its base so that its fingerprint covers every data
+/// file (CSV samples, waypoints) the runs read.
+class FileReadLog {
+ public:
+  struct Entry {
+    std::string path;
+    std::string hash;  ///< content_hash of the bytes read
+  };
+  FileReadLog() noexcept;
+  ~FileReadLog();
+  FileReadLog(const FileReadLog&) = delete;
+  FileReadLog& operator=(const FileReadLog&) = delete;
+  const std::vector<Entry>& entries() const noexcept { return entries_; }
+  /// Records a read (called by read_bounded_file; public for other bounded readers).
+  static void note(const std::string& path, std::string_view bytes);
+
+ private:
+  FileReadLog* previous_;
+  std::vector<Entry> entries_;
+};
+
+/// A regular file read line by line within caps, for files too large to hold whole: the same
+/// refusals as read_bounded_file (a directory, FIFO, socket or device refused before any read,
+/// never a hang), at most `max_bytes` in all and `max_line_bytes` per line. Messages are
+/// "<path>: <rule>" or "<path>:<line>: <rule>", thrown as ScenarioError.
+class BoundedLineReader {
+ public:
+  BoundedLineReader(const std::string& path, std::size_t max_bytes, std::size_t max_line_bytes);
+  ~BoundedLineReader();
+  BoundedLineReader(const BoundedLineReader&) = delete;
+  BoundedLineReader& operator=(const BoundedLineReader&) = delete;
+  /// The next line without its '\n' (a final line without one included); false at the end.
+  bool next(std::string& line);
+  /// The number of the line next() returned last (1-based).
+  std::size_t line_number() const noexcept { return line_; }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  bool fill();
+  std::string path_;
+  int fd_{-1};
+  std::size_t max_bytes_, max_line_bytes_, total_{0}, line_{0}, pos_{0};
+  std::string buffer_;
+  bool eof_{false};
+};
 
 }  // namespace ntrailer

@@ -60,7 +60,16 @@ struct SweepPlan {
   long draws_per_point{1};       ///< runs per grid point
   std::uint64_t seed{0};
   bool seed_swept{false};   ///< the file sets "seed" itself (else one per draw index)
-  std::string fingerprint;  ///< hash of the sweep and base texts (resume checks it)
+  std::string fingerprint;  ///< hash of the sweep and base texts and of inputs' contents
+  /// Every file the sweep reads, with the content hash of the bytes read when it was parsed: the
+  /// sweep file, the base scenario (when it is a file), then each data file (CSV samples,
+  /// waypoints) the base or a grid value names. fingerprint covers them all, so that merge and
+  /// resume refuse results computed on another version of any of them, naming the file.
+  struct Input {
+    std::string file;  ///< as resolved when read
+    std::string hash;  ///< content_hash (ntrailer/io/input.hpp)
+  };
+  std::vector<Input> inputs;
   /// The base scenario, loaded and validated once (its files read relative to its own folder),
   /// the grid's values parsed once, and the path plans built so far: each run is a typed edit of
   /// the base (no text round trip).
@@ -100,6 +109,22 @@ struct SweepRow {
   std::optional<double> rms_omega_0_feedback_error, rms_omega_0c_feedback_error;
 };
 
+/// What the plan alone says of run `run` (no scenario built, no file read): its group and draw,
+/// its varied values as runs.csv writes them (parameter_columns() order) and its noise seed
+/// (nullopt when the sweep sets "seed" itself and the value is not a seed).
+struct SweepRunIdentity {
+  long group{0}, draw{0};
+  std::vector<std::string> values;
+  std::optional<std::uint64_t> seed;
+};
+SweepRunIdentity sweep_run_identity(const SweepPlan& plan, long run);
+
+/// Checks a row read back from a file against the plan: run in [0, total), group, draw, seed and
+/// varied values as sweep_run_identity gives them (an invalid run's row may carry seed 0), and
+/// success as the rule derives it from converged, folded and failed_steps. Throws SweepError
+/// "<where>: <column>: <rule> (got <value>)".
+void check_sweep_row(const SweepPlan& plan, const SweepRow& row, const std::string& where);
+
 /// Runs run `run` of the plan (never throws for an invalid drawn scenario: see SweepRow::error).
 SweepRow run_sweep_run(const SweepPlan& plan, long run);
 
@@ -135,13 +160,18 @@ std::vector<SweepRow> run_sweep_runs(const SweepPlan& plan, const std::vector<lo
                                      int jobs = 1, const std::atomic<bool>* stop = nullptr);
 
 /// One line of runs.csv (with or without its newline) read back into its row; the numbers read
-/// back exactly, so sweep_csv_row(parse_sweep_csv_row(plan, line)) is the line again. Throws
-/// SweepError "<where>: ..." for a line of another sweep or that cannot be read.
+/// back exactly, so sweep_csv_row(parse_sweep_csv_row(plan, line)) is the line again. Every cell
+/// is read whole and strictly (parse_number_cell and friends: no "nan", no "1.01garbage"), the
+/// metric cells empty exactly where the writer leaves them empty (an invalid run's row, an
+/// absent optional figure), and the row is checked against the plan (check_sweep_row). Throws
+/// SweepError "<where>: <column>: <rule> (got <cell>)".
 SweepRow parse_sweep_csv_row(const SweepPlan& plan, const std::string& line,
                              const std::string& where = "runs.csv");
 
-/// The rows of a runs.csv written for this plan, sorted by run: its header must be the plan's,
-/// each run in [0, total) and given once (SweepError naming the file and line otherwise).
+/// The rows of a runs.csv written for this plan, sorted by run: a regular file (never a FIFO or
+/// a device: refused before any read), within a size bound derived from the plan, its header the
+/// plan's, each row as parse_sweep_csv_row reads it, each run given once (SweepError naming the
+/// file and line otherwise).
 std::vector<SweepRow> read_sweep_csv(const SweepPlan& plan, const std::string& path);
 
 /// The rows kept in a directory by an earlier, possibly interrupted, sweep of this plan

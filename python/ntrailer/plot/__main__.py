@@ -12,8 +12,13 @@ error is one line on stderr, "error: <file>: <reason>".
 from __future__ import annotations
 
 import argparse
+import atexit
 import math
+import os
+import shutil
 import sys
+import tempfile
+import warnings
 
 from .options import DEFAULT_SNAPSHOTS, DPI, FORMATS, MAX_DPI, MAX_SNAPSHOTS, MIN_DPI
 from .run_data import RunDirError
@@ -70,7 +75,41 @@ def render(run, out: str, args) -> list[str]:
     return paths
 
 
+#: Arguments (run directories, the output) are quoted at most this long in a message.
+MAX_QUOTED_ARGUMENT = 200
+
+
+def _line(message, arguments) -> str:
+    """`message` as one line: every argument longer than MAX_QUOTED_ARGUMENT shortened wherever it
+    appears whole, control characters replaced, the whole cut at 900 characters."""
+    from .run_data import quote
+
+    text = str(message)
+    for a in arguments:
+        if isinstance(a, str) and len(a) > MAX_QUOTED_ARGUMENT:
+            text = text.replace(a, f"{a[:MAX_QUOTED_ARGUMENT]}... ({len(a)} characters)")
+    return quote(text, 900)
+
+
+def _private_matplotlib_config() -> None:
+    """matplotlib writes its cache under $HOME/.config (or MPLCONFIGDIR) and prints a note over
+    several lines when it cannot: give it a private temporary directory when HOME is not
+    writable, removed at exit."""
+    if os.environ.get("MPLCONFIGDIR"):
+        return
+    home = os.environ.get("HOME") or os.path.expanduser("~")
+    config = os.path.join(home, ".config", "matplotlib")
+    probe = config if os.path.isdir(config) else home
+    if home and os.path.isdir(probe) and os.access(probe, os.W_OK | os.X_OK):
+        return
+    private = tempfile.mkdtemp(prefix="ntrailer-matplotlib-")
+    atexit.register(shutil.rmtree, private, True)
+    os.environ["MPLCONFIGDIR"] = private
+
+
 def main(argv: list[str] | None = None) -> int:
+    _private_matplotlib_config()
+    arguments = list(sys.argv[1:] if argv is None else argv)
     ap = _OneLineParser(
         prog="python -m ntrailer.plot",
         description="Figures and an offline HTML animation of an ntrailer run directory.")
@@ -94,6 +133,9 @@ def main(argv: list[str] | None = None) -> int:
 
     from .run_data import load_run, quote  # after parsing: --help stays fast
 
+    if args.quiet:  # nothing but errors: no RuntimeWarning of numpy or matplotlib either
+        warnings.simplefilter("ignore")
+
     overlay = len(args.run_dir) > 1
     if overlay and not args.output:
         print("error: -o/--output: required with more than one run directory (the overlay's "
@@ -109,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
 
             check_overlay(runs)
     except RunDirError as e:
-        print(f"error: {quote(e, 2000)}", file=sys.stderr)
+        print(f"error: {_line(e, arguments)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     args.run_dir = args.run_dir[0] if not overlay else ", ".join(args.run_dir)
     out = args.output or args.run_dir
@@ -124,18 +166,19 @@ def main(argv: list[str] | None = None) -> int:
             paths = render(runs[0], out, args)
     except OSError as e:  # the output cannot be written: I/O, not bad input
         where = e.filename if e.filename is not None else out
-        print(f"error: {quote(where, 240)}: cannot be written: {quote(e.strerror or e, 200)}",
-              file=sys.stderr)
+        print(f"error: {_line(where, arguments)}: cannot be written: "
+              f"{_line(e.strerror or e, arguments)}", file=sys.stderr)
         return EXIT_FAILURE
     except Exception as e:  # noqa: BLE001 - a bug of ours: still one line, and exit 1
-        print(f"error: {quote(args.run_dir, 240)}: cannot be plotted: "
-              f"{type(e).__name__}: {quote(e, 200)}", file=sys.stderr)
+        print(f"error: {_line(args.run_dir, arguments)}: cannot be plotted: "
+              f"{type(e).__name__}: {_line(e, arguments)}", file=sys.stderr)
         return EXIT_FAILURE
     if not args.quiet:
         for p in paths:
-            print(f"  wrote {p}")
+            print(f"  wrote {_line(p, arguments)}")
         if not args.no_animation:
-            print(f"  open {paths[-1]} in a browser to play the maneuver (works offline)")
+            print(f"  open {_line(paths[-1], arguments)} in a browser to play the maneuver "
+                  "(works offline)")
     return 0
 
 

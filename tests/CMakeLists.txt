@@ -97,8 +97,15 @@ if(TARGET ntrailer_cli)
   endif()
   add_test(NAME adversarial
            COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/adversarial)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/adversarial/test_adversarial.py)
   set_tests_properties(adversarial PROPERTIES TIMEOUT 400
+    ENVIRONMENT "${adversarial_env};NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>")
+  # Round three: files the tool wrote and reads back, fingerprinted data files, messages,
+  # Python sweeps fed a wrong client result (about 30 s).
+  add_test(NAME adversarial_round3
+           COMMAND ${NTRAILER_PLOT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/adversarial/test_round3.py)
+  set_tests_properties(adversarial_round3 PROPERTIES TIMEOUT 400
     ENVIRONMENT "${adversarial_env};NTRAILER_BIN=$<TARGET_FILE:ntrailer_cli>")
 
   # An installed tree renders with its own copy of the package.

@@ -90,7 +90,9 @@ void bind_compare(py::module_& m) {
           // Names or ControllerType members, checked as the CLI checks --controllers.
           const std::vector<py::object> items = one_or_list(
               controllers, "controllers", "a controller name or ControllerType", [](py::handle h) {
-                return PyUnicode_Check(h.ptr()) || py::isinstance<nt::ControllerType>(h);
+                // One name or one member; anything else that is not a list or a tuple is one
+                // wrong item (named controllers[0]).
+                return !PyList_Check(h.ptr()) && !PyTuple_Check(h.ptr());
               });
           if (items.empty())
             throw nt::ScenarioError("controllers", "must name at least one controller", "none");

@@ -232,8 +232,10 @@ std::vector<py::object> one_or_list(py::handle arg, const std::string& what,
 
 std::string controller_name(py::handle value, const std::string& where) {
   if (PyUnicode_Check(value.ptr())) return value.cast<std::string>();
-  if (py::isinstance<nt::ControllerType>(value))
+  try {
     return std::string(nt::to_string(value.cast<nt::ControllerType>()));
+  } catch (const py::cast_error&) {
+  }
   std::string names;
   for (const std::string& n : enum_names<nt::ControllerType>())
     names += (names.empty() ? "" : ", ") + n;

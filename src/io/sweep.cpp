@@ -1182,7 +1182,7 @@ std::string changed_input(const SweepPlan& plan, const json* stored_inputs) {
     }
     if (then.size() > plan.inputs.size()) return "a file read then is not read now";
   }
-  return "the sweep file, its base scenario or a file they read changed";
+  return "its file or base scenario changed";
 }
 
 std::string sweep_shard_json(const SweepPlan& plan, const SweepShard& shard, long in_shard,
@@ -1246,22 +1246,27 @@ ShardMeta read_shard_meta(const std::string& dir, const std::string& remedy) {
 }
 
 // The first input whose content hash differs between two shards' shard.json.
+// Why shard b is not of a's sweep: the first input both read (the same file at the same place of
+// their lists) whose content hash differs, else their fingerprints.
 std::string changed_input_between(const ShardMeta& a, const ShardMeta& b) {
-  const auto hash = [](const json& list, std::size_t k) -> std::optional<std::string> {
+  const auto entry = [](const json& list, std::size_t k) -> std::optional<SweepPlan::Input> {
     if (!list.is_array() || k >= list.size() || !list[k].is_object()) return std::nullopt;
     const json& e = list[k];
-    if (!e.contains("hash") || !e["hash"].is_string()) return std::nullopt;
-    return e["hash"].get<std::string>();
+    if (!e.contains("file") || !e["file"].is_string() || !e.contains("hash") ||
+        !e["hash"].is_string())
+      return std::nullopt;
+    return SweepPlan::Input{e["file"].get<std::string>(), e["hash"].get<std::string>()};
   };
   const std::size_t n = b.inputs.is_array() ? b.inputs.size() : 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const auto ha = hash(a.inputs, k), hb = hash(b.inputs, k);
-    const json& e = b.inputs[k];
-    if (ha && hb && *ha != *hb && e.contains("file") && e["file"].is_string())
-      return e["file"].get<std::string>() + " changed between them (content hash " + *ha + ", " +
-             *hb + ")";
+    const auto ea = entry(a.inputs, k), eb = entry(b.inputs, k);
+    if (!ea || !eb || ea->file != eb->file) break;  // another sweep: its fingerprint says it
+    if (ea->hash != eb->hash)
+      return ": is a shard of another sweep than " + a.dir + " (" + eb->file +
+             " changed between them: content hash " + ea->hash + ", " + eb->hash + ")";
   }
-  return "fingerprint " + b.fingerprint + ", " + a.dir + " has " + a.fingerprint;
+  return ": is a shard of another sweep (fingerprint " + b.fingerprint + ", " + a.dir + " has " +
+         a.fingerprint + ")";
 }
 
 std::string join_longs(const std::vector<long>& v) {
@@ -1334,8 +1339,7 @@ SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const 
   // the shard count).
   for (const ShardMeta& s : shards) {
     if (s.fingerprint != first.fingerprint)
-      throw SweepError(s.dir + ": is a shard of another sweep than " + first.dir + " (" +
-                       changed_input_between(first, s) + ")");
+      throw SweepError(s.dir + changed_input_between(first, s));
     if (s.shards != count)
       throw SweepError(s.dir + ": is shard " + std::to_string(s.shard) + "/" +
                        std::to_string(s.shards) + ", of another split than " + first.dir + " (" +
@@ -1390,12 +1394,6 @@ SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const 
                        ", the runs of shard " + std::to_string(sh.index) + "/" +
                        std::to_string(count) + " (got " + std::to_string(s.runs_in_shard) + ")");
     const std::string csv = (fs::path(s.dir) / "runs.csv").string();
-    if (s.runs_csv_hash) {
-      const std::string h = content_hash(runs_csv_bytes(plan, csv));
-      if (h != *s.runs_csv_hash)
-        throw SweepError(csv + ": is not the runs.csv its shard wrote (content hash " + h +
-                         ", shard.json has " + *s.runs_csv_hash + "); " + rerun);
-    }
     std::vector<SweepRow> part = read_sweep_csv(plan, csv);
     for (const SweepRow& r : part)
       if (!sh.contains(r.run))
@@ -1405,6 +1403,14 @@ SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const 
       throw SweepError(csv + ": holds " + std::to_string(part.size()) + " runs, shard " +
                        std::to_string(sh.index) + "/" + std::to_string(sh.count) + " has " +
                        std::to_string(expected));
+    // Each row read back and checked first (its message is the most precise), then the whole
+    // file against the hash its shard wrote: a number edited to another valid number.
+    if (s.runs_csv_hash) {
+      const std::string h = content_hash(runs_csv_bytes(plan, csv));
+      if (h != *s.runs_csv_hash)
+        throw SweepError(csv + ": is not the runs.csv its shard wrote (content hash " + h +
+                         ", shard.json has " + *s.runs_csv_hash + "); " + rerun);
+    }
     for (SweepRow& r : part) rows.push_back(std::move(r));
   }
   const fs::path o(out);

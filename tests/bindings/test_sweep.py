@@ -187,7 +187,7 @@ def test_progress_true_is_silent_off_a_terminal(sweep_file, capfd):
 def test_bad_sweeps_raise_scenario_errors(tmp_path):
     with pytest.raises(nt.ScenarioError, match="base: is required"):
         nt.sweep({"name": "x"})
-    with pytest.raises(nt.ScenarioError, match="cannot be opened"):
+    with pytest.raises(nt.ScenarioError, match="does not exist"):
         nt.sweep(tmp_path / "missing.yaml")
     with pytest.raises(TypeError, match="sweep: must be a sweep file path or a dict"):
         nt.sweep(3)

@@ -1377,7 +1377,12 @@ SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const 
   } catch (const ScenarioError& e) {
     throw SweepError(std::string(e.what()) + "; " + rerun);
   }
-  const SweepPlan plan = parse_sweep(text, first.source, first.directory);
+  SweepPlan plan;
+  try {
+    plan = parse_sweep(text, first.source, first.directory);
+  } catch (const Error& e) {  // named after the copy read, which is what to look at
+    throw SweepError(text_file.string() + ": " + e.what());
+  }
   if (plan.fingerprint != first.fingerprint)
     throw SweepError(text_file.string() + ": is not the sweep its shards ran: " +
                      changed_input(plan, &first.inputs) + "; run the shards again");

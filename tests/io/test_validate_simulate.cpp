@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,6 +32,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -878,6 +880,296 @@ TEST(ValidateSimulate, AcceptedSweepsRunAndRefusalsNameAKey) {
         }));
   }
   tally.report("sweeps");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sweeps with shards, merge and resume, against random tampering of the files they write and
+// read. Seeded random plans (a grid over a gain, random initial positions, 1-3 draws, 1-3
+// shards; half of them track samples read from a CSV file) are run whole, in shards and from a
+// checkpoint. One file is then tampered with (a byte replaced, a line dropped, doubled or
+// swapped, a cell set to a non-number, the file cut, emptied, replaced by a FIFO or a link to
+// /dev/zero, the JSON reindented, the data file edited). The property: merge and --resume either
+// refuse with a message naming the tampered file (or its directory), or give the bytes of the
+// untampered sweep. A checkpoint has no hash of its rows, so its tampering replaces bytes by
+// characters that cannot turn one valid number into another (a digit changed to another digit
+// is a valid checkpoint of other numbers, by design undetectable there); a shard's runs.csv
+// carries its hash in shard.json, so any byte may change there.
+
+std::string slurp(const fs::path& p) {
+  std::FILE* f = std::fopen(p.c_str(), "rb");
+  if (!f) return "";
+  std::string s;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
+  std::fclose(f);
+  return s;
+}
+
+void spit(const fs::path& p, const std::string& s) {
+  std::FILE* f = std::fopen(p.c_str(), "wb");
+  ASSERT_NE(f, nullptr) << p;
+  std::fwrite(s.data(), 1, s.size(), f);
+  std::fclose(f);
+}
+
+// aggregate.json names the release that wrote it; the rest must match.
+std::string without_version(std::string json) {
+  const auto at = json.find("\"ntrailer_version\"");
+  if (at != std::string::npos) json.erase(at, json.find('\n', at) - at);
+  return json;
+}
+
+struct Tampering {
+  std::string what;  ///< for the failure message
+  bool done{false};  ///< false: the file was left as it was (nothing to tamper with)
+};
+
+// Tampers with `file`; `any_byte`: a replaced byte may be any character (else one that cannot
+// make another valid number).
+Tampering tamper(const fs::path& file, std::mt19937_64& rng, bool any_byte) {
+  const auto pick = [&rng](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
+  std::error_code ec;
+  std::string text = slurp(file);
+  std::vector<std::string> lines;
+  {
+    std::stringstream ss(text);
+    for (std::string l; std::getline(ss, l);) lines.push_back(l + "\n");
+  }
+  const auto join = [&lines] {
+    std::string t;
+    for (const std::string& l : lines) t += l;
+    return t;
+  };
+  const std::size_t op = pick(11);
+  Tampering t;
+  t.done = true;
+  if (op == 0 && !text.empty()) {
+    static const char safe[] = {'x', ',', '"', '\n', ' ', 'n', '\0', '}', ':'};
+    const std::size_t at = pick(text.size());
+    const char c = any_byte ? char(32 + pick(95)) : safe[pick(sizeof safe)];
+    t.what = "byte " + std::to_string(at) + " set to " + std::to_string(int(c));
+    text[at] = c;
+    spit(file, text);
+  } else if (op == 1 && lines.size() > 1) {
+    const std::size_t at = pick(lines.size());
+    t.what = "line " + std::to_string(at + 1) + " dropped";
+    lines.erase(lines.begin() + long(at));
+    spit(file, join());
+  } else if (op == 2 && !lines.empty()) {
+    const std::size_t at = pick(lines.size());
+    t.what = "line " + std::to_string(at + 1) + " doubled";
+    lines.insert(lines.begin() + long(at), lines[at]);
+    spit(file, join());
+  } else if (op == 3 && lines.size() > 2) {
+    const std::size_t a = 1 + pick(lines.size() - 1), b = 1 + pick(lines.size() - 1);
+    t.what = "lines " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " swapped";
+    std::swap(lines[a], lines[b]);
+    spit(file, join());
+  } else if (op == 4 && lines.size() > 1) {
+    static const char* const cells[] = {"nan",   "inf", "1.01garbage", "",   "-1",  "99999",
+                                        "1e999", " 1",  "0x10",        "+1", "007", "\"\""};
+    const std::size_t at = 1 + pick(lines.size() - 1);
+    std::vector<std::size_t> commas;
+    for (std::size_t k = 0; k < lines[at].size(); ++k)
+      if (lines[at][k] == ',') commas.push_back(k);
+    if (commas.empty()) return {"", false};
+    const std::size_t c = pick(commas.size());
+    const std::size_t from = commas[c] + 1;
+    const std::size_t to = c + 1 < commas.size() ? commas[c + 1] : lines[at].size() - 1;
+    // In a checkpoint only cells that no rule can read as another valid value ("-1", "99999",
+    // "007" and "" are valid numbers or an empty optional cell in some columns).
+    static const char* const invalid_cells[] = {"nan", "inf",  "1.01garbage", "1e999",
+                                                " 1",  "0x10", "+1",          "\"\""};
+    const std::string cell =
+        any_byte ? cells[pick(std::size(cells))] : invalid_cells[pick(std::size(invalid_cells))];
+    t.what = "line " + std::to_string(at + 1) + " cell " + std::to_string(c + 1) + " set to '" +
+             cell + "' (was '" + lines[at].substr(from, to - from) + "')";
+    lines[at].replace(from, to - from, cell);
+    spit(file, join());
+  } else if (op == 5 && !text.empty()) {
+    const std::size_t at = pick(text.size());
+    t.what = "cut at byte " + std::to_string(at);
+    spit(file, text.substr(0, at));
+  } else if (op == 6) {
+    t.what = "emptied";
+    spit(file, "");
+  } else if (op == 7) {
+    t.what = "replaced by a FIFO";
+    fs::remove(file, ec);
+    if (mkfifo(file.c_str(), 0644) != 0) return {"", false};
+  } else if (op == 8) {
+    t.what = "replaced by a link to /dev/zero";
+    fs::remove(file, ec);
+    fs::create_symlink("/dev/zero", file, ec);
+  } else if (op == 9) {
+    t.what = "removed";
+    fs::remove(file, ec);
+  } else if (op == 10 && file.extension() == ".json") {
+    t.what = "reindented";
+    std::string flat;
+    for (char c : text)
+      if (c != '\n') flat += c;
+    spit(file, flat + "\n");
+  } else {
+    t.what = "a comment line appended";
+    spit(file, text + (file.extension() == ".json" ? " " : "# edited\n"));
+  }
+  return t;
+}
+
+// A tracking base reading `dir`/data/samples.csv, or the built-in e2a, and a sweep over it.
+std::string make_sweep(const fs::path& dir, std::mt19937_64& rng, bool samples) {
+  const auto pick = [&rng](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
+  std::string base = "e2a";
+  if (samples) {
+    fs::create_directories(dir / "data");
+    std::string csv = "t,x,y,theta\n";
+    for (int k = 0; k <= 40; ++k) csv += fmt(0.1 * k) + "," + fmt(0.1 * 0.1 * k) + ",0,0\n";
+    spit(dir / "data" / "samples.csv", csv);
+    spit(dir / "base.yaml",
+         "name: tracked\nvehicle: {tractor: {wheel_radius: 0.0293, wheel_base: 0.15, "
+         "max_wheel_speed: 6.0}, trailers: [{length: 0.229, hitch_offset: -0.008}]}\n"
+         "controller: {task: tracking, k_a: 2.0, k_p: 1.0, sigma: 1, epsilon: 0.01}\n"
+         "reference: {trajectory: {type: samples, file: data/samples.csv}}\n"
+         "initial: {beta: [0.0], theta: 0.0, x: 0.0, y: 0.0}\n"
+         "simulation: {duration: 0.2, control_period: 0.01, substeps: 10}\n");
+    base = "base.yaml";
+  }
+  std::string y = "base: " + base + "\ndraws: " + std::to_string(1 + pick(3)) +
+                  "\nseed: " + std::to_string(pick(1000)) + "\n";
+  y += "grid:\n  - path: controller.k_a\n    values: [";
+  const std::size_t nv = 1 + pick(3);
+  for (std::size_t v = 0; v < nv; ++v) y += (v ? ", " : "") + fmt(1.5 + 0.5 * double(v));
+  y += "]\n";
+  if (!samples) y += "  - path: simulation.duration\n    values: [0.1]\n";
+  if (pick(2) == 0) y += "random:\n  - {path: initial.x, uniform: [-0.05, 0.05]}\n";
+  spit(dir / "sw.yaml", y);
+  return (dir / "sw.yaml").string();
+}
+
+// The property's verdict on one merge or resume after tampering with `file`.
+std::string verdict(const std::function<void()>& act, const fs::path& out, const fs::path& file,
+                    const std::string& runs, const std::string& aggregate, bool* accepted) {
+  *accepted = false;
+  try {
+    act();
+    *accepted = true;
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    const std::string name = file.string(), parent = file.parent_path().string();
+    if (m.find('\n') != std::string::npos) return "a refusal over two lines: " + m;
+    // A data file that no longer loads is named by the key that names it.
+    if (m.find(name) == std::string::npos && m.find(parent) == std::string::npos &&
+        m.find(file.filename().string()) == std::string::npos &&
+        m.find("reference.trajectory.file") == std::string::npos)
+      return "refused without naming " + name + ": " + m;
+    return "";
+  } catch (const std::exception& e) {
+    return std::string("threw a non-Error: ") + e.what();
+  }
+  if (slurp(out / "runs.csv") != runs) return "accepted, and runs.csv differs";
+  if (without_version(slurp(out / "aggregate.json")) != without_version(aggregate))
+    return "accepted, and aggregate.json differs";
+  return "";
+}
+
+TEST(ValidateSimulate, ShardsMergeAndResumeRefuseTamperingOrGiveTheSameBytes) {
+  const std::uint64_t seed = property_seed() + 3000;
+  std::printf("NTRAILER_PROPERTY_SEED=%llu (+3000 for shards and resume)\n",
+              static_cast<unsigned long long>(property_seed()));
+  std::mt19937_64 rng(seed);
+  const auto pick = [&rng](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
+  const fs::path root = fs::temp_directory_path() / ("ntrailer-tamper-" + std::to_string(getpid()));
+  fs::remove_all(root);
+  constexpr int kCases = 24 / (kCaseDivisor > 1 ? 3 : 1);
+  int refused = 0, harmless = 0;
+  for (int i = 0; i < kCases; ++i) {
+    const fs::path dir = root / std::to_string(i);
+    fs::create_directories(dir);
+    const bool samples = i % 2 == 1;
+    const std::string file = make_sweep(dir, rng, samples);
+    const std::string text = slurp(file);
+    const SweepPlan plan = load_sweep_file(file);
+    SweepOptions whole_options;
+    whole_options.jobs = 1;
+    run_sweep(plan, text, (dir / "whole").string(), whole_options);
+    const std::string runs = slurp(dir / "whole" / "runs.csv");
+    const std::string aggregate = slurp(dir / "whole" / "aggregate.json");
+    bool accepted = false;
+    const std::string where = "case " + std::to_string(i) + " (seed " + std::to_string(seed) +
+                              ", " + (samples ? "samples" : "e2a") + "): ";
+    if (i % 3 != 2) {
+      // Shards, merged: first untampered (the unsharded bytes), then with one file tampered.
+      const long m = 1 + long(pick(3));
+      std::vector<std::string> dirs;
+      for (long k = 0; k < m; ++k) {
+        SweepOptions o;
+        o.jobs = 1;
+        o.shard = SweepShard{k, m};
+        dirs.push_back((dir / ("s" + std::to_string(k))).string());
+        run_sweep(plan, text, dirs.back(), o);
+      }
+      merge_sweep_shards(dirs, (dir / "m0").string(), false);
+      ASSERT_EQ(slurp(dir / "m0" / "runs.csv"), runs) << where << "merge differs";
+      const std::vector<fs::path> targets = {
+          fs::path(dirs[pick(dirs.size())]) / "runs.csv",
+          fs::path(dirs[pick(dirs.size())]) / "shard.json", fs::path(dirs[0]) / "sweep.yaml",
+          samples ? dir / "data" / "samples.csv" : fs::path(dirs[0]) / "runs.csv"};
+      const fs::path target = targets[pick(targets.size())];
+      const Tampering t = tamper(target, rng, true);
+      if (!t.done) continue;
+      const fs::path out = dir / "m1";
+      const std::string bad = verdict([&] { merge_sweep_shards(dirs, out.string(), false); }, out,
+                                      target, runs, aggregate, &accepted);
+      EXPECT_EQ(bad, "") << where << "merge after " << target << " " << t.what;
+      (accepted ? harmless : refused) += 1;
+    } else {
+      // A checkpoint: some rows kept, marked incomplete, then one file tampered, then --resume.
+      const fs::path ck = dir / "ck";
+      fs::create_directories(ck);
+      std::vector<std::string> lines;
+      {
+        std::stringstream ss(runs);
+        for (std::string l; std::getline(ss, l);) lines.push_back(l + "\n");
+      }
+      std::string kept = lines[0];
+      for (std::size_t k = 1; k < lines.size(); ++k)
+        if (pick(3) != 0) kept += lines[k];
+      spit(ck / "runs.csv", kept);
+      std::string agg = aggregate;
+      const auto at = agg.find("\"complete\": true");
+      ASSERT_NE(at, std::string::npos);
+      agg.replace(at, 16, "\"complete\": false");
+      spit(ck / "aggregate.json", agg);
+      const std::vector<fs::path> targets = {
+          ck / "runs.csv", ck / "aggregate.json",
+          samples ? dir / "data" / "samples.csv" : ck / "runs.csv"};
+      const fs::path target = targets[pick(targets.size())];
+      const Tampering t = tamper(target, rng, false);
+      if (!t.done) continue;
+      SweepOptions o;
+      o.jobs = 1;
+      o.resume = true;
+      // The plan as --resume reads it now (a data file may have changed).
+      const std::string bad = verdict(
+          [&] {
+            const SweepPlan now = load_sweep_file(file);
+            run_sweep(now, text, ck.string(), o);
+          },
+          ck, target, runs, aggregate, &accepted);
+      EXPECT_EQ(bad, "") << where << "resume after " << target << " " << t.what;
+      (accepted ? harmless : refused) += 1;
+    }
+  }
+  std::printf("shards and resume: %d tamperings refused, %d harmless\n", refused, harmless);
+  EXPECT_GT(refused, 0);
+  fs::remove_all(root);
 }
 
 }  // namespace

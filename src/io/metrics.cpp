@@ -1,11 +1,13 @@
 #include <ntrailer/io/metrics.hpp>
 
 #include <ntrailer/core/error.hpp>
+#include <ntrailer/io/input.hpp>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 namespace ntrailer {
 
@@ -124,12 +126,11 @@ const std::vector<MetricInfo> kMetrics{
   throw Error(ErrorKind::invalid_input, m.name, rule, "'" + one_line(shorten(cell)) + "'");
 }
 
+// The whole cell, finite (parse_number_cell: no "nan", "inf" or "1.01garbage").
 double read_double(const MetricInfo& m, const std::string& cell) {
-  double v = 0;
-  const char* end = cell.data() + cell.size();
-  const auto r = std::from_chars(cell.data(), end, v);
-  if (cell.empty() || r.ec != std::errc() || r.ptr != end) bad_cell(m, "must be a number", cell);
-  return v;
+  const std::optional<double> v = parse_number_cell(cell);
+  if (!v) bad_cell(m, "must be a finite number", cell);
+  return *v;
 }
 
 }  // namespace
@@ -223,17 +224,20 @@ void read_metric_cell(const MetricInfo& info, const std::string& cell, RunMetric
                           m.*p = cell == "1";
                         },
                         [&](long M::*p) {
-                          long v = 0;
-                          const char* end = cell.data() + cell.size();
-                          const auto r = std::from_chars(cell.data(), end, v);
-                          if (cell.empty() || r.ec != std::errc() || r.ptr != end)
-                            bad_cell(info, "must be an integer", cell);
-                          m.*p = v;
+                          const std::optional<long long> v =
+                              parse_integer_cell(cell, 0, std::numeric_limits<long>::max());
+                          if (!v) bad_cell(info, "must be an integer", cell);
+                          m.*p = long(*v);
                         },
                         [&](double M::*p) { m.*p = read_double(info, cell); },
                         [&](std::optional<double> M::*p) {
-                          m.*p = cell.empty() ? std::nullopt
-                                              : std::optional<double>(read_double(info, cell));
+                          if (cell.empty()) {
+                            m.*p = std::nullopt;
+                          } else {
+                            const std::optional<double> v = parse_number_cell(cell);
+                            if (!v) bad_cell(info, "must be a finite number or empty", cell);
+                            m.*p = v;
+                          }
                         },
                         [&](Failure M::*p) {
                           const std::optional<Failure> f = parse_failure(cell);

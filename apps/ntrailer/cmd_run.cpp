@@ -59,6 +59,14 @@ void print_summary(const Scenario& sc, const RunSummary& s) {
             << fixed(s.max_abs_omega_0, 3) << " rad/s, max |v_0| " << fixed(s.max_abs_v_0, 3)
             << " m/s; saturated " << fixed(100 * s.saturation_fraction, 1) << " %; "
             << s.tractor_reversals << " tractor reversals\n";
+  if (s.solver) {
+    const SolverRunSummary& r = *s.solver;
+    std::cout << "  solver: " << r.failures() << " of " << r.solve_instants()
+              << " solves fell back (" << r.budget_fallbacks << " at the CPU budget)";
+    if (const char* why = r.failure())
+      std::cout << "; every solve fell back: FAILED (" << why << ")";
+    std::cout << "\n";
+  }
 }
 
 }  // namespace

@@ -55,6 +55,10 @@ class NmpcHessian(enum.IntEnum):
     exact = 0
     limited_memory = 1
 
+class NmpcTerminal(enum.IntEnum):
+    riccati = 0
+    stage = 1
+
 class SolverStatus(enum.IntEnum):
     solved = 0
     acceptable = 1
@@ -387,6 +391,7 @@ class NmpcParams:
     r_v: float
     r_domega: float
     r_dv: float
+    terminal_cost: NmpcTerminal
     terminal_weight: float
     max_iterations: int
     max_cpu_time: float
@@ -394,6 +399,7 @@ class NmpcParams:
     hessian: NmpcHessian
     joint_limit_margin: float
     solve_every: int
+    jackknife_limit: float
     def __init__(self) -> None: ...
 
 class LqrParams:

@@ -22,15 +22,20 @@ void bind_compare(py::module_& m) {
       .def_readwrite("r_v", &Np::r_v, "weight on v_0^2, >= 0")
       .def_readwrite("r_domega", &Np::r_domega, "weight on the rate of omega_0, >= 0")
       .def_readwrite("r_dv", &Np::r_dv, "weight on the rate of v_0, >= 0")
+      .def_readwrite("terminal_cost", &Np::terminal_cost,
+                     "NmpcTerminal: riccati (the linearised model's DARE) or stage")
       .def_readwrite("terminal_weight", &Np::terminal_weight,
-                     "terminal cost = this x the stage state weights, >= 0")
+                     "stage terminal: this x the stage state weights, >= 0")
       .def_readwrite("max_iterations", &Np::max_iterations, "per solve, integer in [1, 10000]")
-      .def_readwrite("max_cpu_time", &Np::max_cpu_time, "per solve [s], > 0; inf: none")
+      .def_readwrite("max_cpu_time", &Np::max_cpu_time,
+                     "CPU budget per solve [s], > 0 (default 1); inf: none")
       .def_readwrite("tolerance", &Np::tolerance, "Ipopt's tol, > 0")
       .def_readwrite("hessian", &Np::hessian, "NmpcHessian: exact or limited_memory")
       .def_readwrite("joint_limit_margin", &Np::joint_limit_margin,
                      "[rad] kept inside each joint limit, >= 0 and below every limit")
-      .def_readwrite("solve_every", &Np::solve_every, "re-solve every this many periods, >= 1");
+      .def_readwrite("solve_every", &Np::solve_every, "re-solve every this many periods, >= 1")
+      .def_readwrite("jackknife_limit", &Np::jackknife_limit,
+                     "[rad] |beta_i| <= this at every plan node, in (0, pi]; pi: off");
 
   using Lq = nt::LqrParams;
   py::class_<Lq>(m, "LqrParams",

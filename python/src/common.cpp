@@ -62,6 +62,11 @@ const std::vector<std::string>& enum_names<nt::NmpcHessian>() {
   return n;
 }
 template <>
+const std::vector<std::string>& enum_names<nt::NmpcTerminal>() {
+  static const std::vector<std::string> n{"riccati", "stage"};
+  return n;
+}
+template <>
 const std::vector<std::string>& enum_names<nt::SolverStatus>() {
   static const auto n = names_by_to_string<nt::SolverStatus, 7>();
   return n;
@@ -264,6 +269,9 @@ void bind_enums(py::module_& m) {
   add_enum<nt::NmpcHessian>(m, "NmpcHessian",
                             "The NMPC's Hessian as Ipopt gets it (controller.nmpc.hessian): "
                             "exact or limited_memory.");
+  add_enum<nt::NmpcTerminal>(m, "NmpcTerminal",
+                             "The NMPC's terminal cost (controller.nmpc.terminal_cost): riccati "
+                             "or stage.");
   add_enum<nt::SolverStatus>(m, "SolverStatus",
                              "How one NMPC control instant went (trajectory.csv's "
                              "solver_status column).");

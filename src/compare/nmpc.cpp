@@ -4,17 +4,23 @@
 
 #include "nmpc_problem.hpp"
 
+#include <ntrailer/compare/lqr.hpp>
 #include <ntrailer/core/error.hpp>
 #include <ntrailer/core/kinematics.hpp>
 #include <ntrailer/core/scaling.hpp>
 #include <ntrailer/core/vfo.hpp>
+
+#include <Eigen/LU>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
+#include <optional>
+#include <string>
 
 namespace ntrailer {
 
@@ -28,7 +34,7 @@ std::mutex& solver_mutex() {
 // Ipopt's own default constr_viol_tol: an iterate of a capped solve is applied when its
 // constraint violation is within it.
 constexpr double kFeasibleViolation = 1e-4;
-// Ipopt takes no infinite max_cpu_time: this stands for "no cap" [s].
+// Ipopt takes no infinite max_cpu_time: this stands for "no cap" [s] (see the constructor).
 constexpr double kNoCpuCap = 1e20;
 // The barrier parameter a solve starts with: Ipopt's default from a cold start; from a
 // warm start with multipliers, one that matches them (docs/nmpc.md: 1e-5 took 2.4 to 3 times
@@ -40,6 +46,85 @@ constexpr int kMumpsMemPercent = 10;
 // A reference slower than this [m/s] stands still: no steady turn, beta_r = 0, u_0r = 0.
 constexpr double kStill = 1e-9;
 }  // namespace
+
+namespace {
+// The Riccati terminal cost's weights on the inputs are at least this (r_omega = r_v = 0 is a
+// valid stage cost, but R + B^T P B must stay invertible) [per interval].
+constexpr double kMinTerminalInputWeight = 1e-6;
+// nmpc_terminal_cost's convergence: relative change of P per doubling, and at most this many
+// doublings (2^60 intervals: far beyond any convergence; the cap ends a diverging sequence).
+constexpr double kRiccatiTolerance = 1e-12;
+constexpr int kMaxDoublings = 60;
+}  // namespace
+
+double nmpc_iteration_cpu_estimate(const NmpcParams& p, int trailer_count) noexcept {
+  const double N = trailer_count, m = N + 5;
+  // Per interval: rk4_substeps RK4 steps of 4 evaluations of Eq. 10's N + 3 components, each
+  // operation on (N + 5)^2 second-derivative pairs.
+  return kNmpcSecondsPerUnit * double(p.horizon) * m * m * double(p.rk4_substeps) * 4 * (N + 3);
+}
+
+std::optional<NmpcRefusal> check_nmpc_budget(const NmpcParams& p, int trailer_count) {
+  if (!(p.step / p.rk4_substeps <= kNmpcMaxRk4Step))
+    return NmpcRefusal{"controller.nmpc.step",
+                       "must be at most rk4_substeps x " + format_number(kNmpcMaxRk4Step) +
+                           " s (a longer RK4 step does not integrate Eq. 10)",
+                       format_number(p.step)};
+  const double estimate = nmpc_iteration_cpu_estimate(p, trailer_count);
+  if (!(estimate <= p.max_cpu_time)) {
+    char figure[32];
+    std::snprintf(figure, sizeof figure, "%.2g", estimate);
+    return NmpcRefusal{"controller.nmpc.horizon",
+                       "with " + std::to_string(trailer_count) +
+                           (trailer_count == 1 ? " trailer" : " trailers") + " needs about " +
+                           figure +
+                           " s of CPU per Ipopt iteration, beyond controller.nmpc.max_cpu_time (" +
+                           format_number(p.max_cpu_time) + " s)",
+                       std::to_string(p.horizon)};
+  }
+  return std::nullopt;
+}
+
+Eigen::MatrixXd nmpc_terminal_cost(const Vehicle<double>& model, const NmpcParams& params,
+                                   const Eigen::VectorXd& x_r, const Velocity<double>& u_r) {
+  const int N = model.trailer_count(), n = N + 3;
+  const double h = params.step;
+  // Phi over one interval with rk4_substeps RK4 steps: linearize_rk4 is one RK4 step, so chain
+  // the substeps' Jacobians along the reference's own motion.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n), B = Eigen::MatrixXd::Zero(n, 2);
+  Eigen::VectorXd q = x_r;
+  for (int s = 0; s < params.rk4_substeps; ++s) {
+    const DiscreteLinearization lin = linearize_rk4(model, q, u_r, h / params.rk4_substeps);
+    A = lin.A * A;
+    B = lin.A * B + lin.B;
+    q = lin.next;
+  }
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < N; ++i) Q(i, i) = h * params.q_joint;
+  Q(N, N) = h * params.q_orientation;
+  Q(N + 1, N + 1) = Q(N + 2, N + 2) = h * params.q_position;
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(2, 2);
+  R(0, 0) = std::max(h * params.r_omega, kMinTerminalInputWeight);
+  R(1, 1) = std::max(h * params.r_v, kMinTerminalInputWeight);
+  // The structured doubling algorithm (Chu, Fan and Lin 2005): after k doublings H_k is the
+  // cost-to-go of 2^k intervals, converging quadratically to the stabilising solution;
+  // G = B R^-1 B^T.
+  Eigen::MatrixXd Ak = A, G = B * R.inverse() * B.transpose(), P = Q;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < kMaxDoublings; ++k) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(I + G * P);
+    const Eigen::MatrixXd W = lu.solve(Ak);  // (I + G P)^-1 A_k
+    const Eigen::MatrixXd V = lu.solve(G);   // (I + G P)^-1 G
+    const Eigen::MatrixXd next = P + Ak.transpose() * P * W;
+    G = G + Ak * V * Ak.transpose();
+    Ak = Ak * W;
+    const double change = (next - P).cwiseAbs().maxCoeff();
+    P = (next + next.transpose()) / 2;
+    if (!P.allFinite()) return P;
+    if (change <= kRiccatiTolerance * std::max(1.0, P.cwiseAbs().maxCoeff())) break;
+  }
+  return P;
+}
 
 struct NmpcController::Impl {
   Impl(const Vehicle<double>& m, const NmpcParams& p, const TimedReference& r, double T, double w,
@@ -61,6 +146,12 @@ struct NmpcController::Impl {
   Eigen::VectorXd plan_h;
   Eigen::MatrixXd plan_u, plan_x;
   Eigen::VectorXd plan_z, plan_lambda, plan_zl, plan_zu;
+
+  // The Riccati terminal cost and the reference end it was computed at (recomputed when the
+  // end moves).
+  Eigen::MatrixXd terminal;
+  Eigen::VectorXd terminal_state;
+  Velocity<double> terminal_input{Velocity<double>::Zero()};
 
   long instant{0};  // control instants since the last solve instant (solve_every)
   bool solved_once{false};
@@ -97,6 +188,7 @@ struct NmpcController::Impl {
     const int N = model.trailer_count(), H = params.horizon;
     const bool tracking = !reference.is_set_point();
     double tau = t;
+    double theta_prev = p.data.x0[N];
     for (int k = 0; k <= H; ++k) {
       const ReferenceSample<double> s = reference.sample(tau);
       Eigen::VectorXd beta_r = Eigen::VectorXd::Zero(N);
@@ -114,10 +206,42 @@ struct NmpcController::Impl {
           u0r = propagate_from_last_trailer(model, beta_r, s.unicycle);
         }
       }
-      p.data.ref_state.col(k) << beta_r, s.posture.theta, s.posture.x, s.posture.y;
+      // theta_r unwrapped along the horizon from the measured theta_N: the stage cost is 2 pi
+      // periodic, the terminal cost's d_theta is not.
+      const double theta_r = theta_prev + wrap_to_pi(s.posture.theta - theta_prev);
+      theta_prev = theta_r;
+      p.data.ref_state.col(k) << beta_r, theta_r, s.posture.x, s.posture.y;
       if (k < H) {
         p.data.ref_input.col(k) = u0r;
         tau += p.data.h[k];
+      }
+    }
+    if (params.terminal_cost == NmpcTerminal::riccati) {
+      // At the end node the reference's state and the input of the last interval; the cost is
+      // invariant to the reference's heading and position only through the model, so the cache
+      // compares the whole end state modulo 2 pi in theta.
+      Eigen::VectorXd end = p.data.ref_state.col(H);
+      end[N] = wrap_to_pi(end[N]);
+      const Velocity<double> u_end = p.data.ref_input.col(H - 1);
+      // A reference standing still at the end (a set-point, a dwell, the goal) linearises to
+      // A = I with two inputs for n states: no stabilising Riccati solution, and the window's
+      // cost-to-go prices the reachable directions at almost nothing, which left the set-point
+      // test short of its goal. There the stage terminal holds instead.
+      p.data.stage_terminal = !(std::abs(u_end[1]) > kStill);
+      if (p.data.stage_terminal) {
+        p.data.terminal.setZero();
+      } else {
+        if (terminal.size() == 0 || end != terminal_state || u_end != terminal_input) {
+          terminal = nmpc_terminal_cost(model, params, end, u_end);
+          terminal_state = end;
+          terminal_input = u_end;
+        }
+        // A linearisation that is not stabilisable leaves no finite solution: stage terminal.
+        p.data.stage_terminal = !terminal.allFinite();
+        if (p.data.stage_terminal)
+          p.data.terminal.setZero();
+        else
+          p.data.terminal = terminal;
       }
     }
   }
@@ -166,6 +290,8 @@ struct NmpcController::Impl {
     detail::NmpcProblem& p = *nlp;
     p.result = detail::NmpcResult{};
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+    const double start = detail::thread_cpu_seconds();
+    p.cpu_deadline = start + params.max_cpu_time;
     try {
       app->Options()->SetStringValue("warm_start_init_point", p.data.start_duals ? "yes" : "no");
       app->Options()->SetNumericValue("mu_init", p.data.start_duals ? kWarmMuInit : kColdMuInit);
@@ -180,6 +306,8 @@ struct NmpcController::Impl {
     }
     report.iterations = p.result.iterations;
     report.cost = p.result.finalized ? p.result.cost : 0.0;
+    report.cpu_time = detail::thread_cpu_seconds() - start;
+    report.over_budget = p.result.over_budget || status == Ipopt::Maximum_CpuTime_Exceeded;
     const bool feasible = p.result.finalized && p.result.violation <= kFeasibleViolation;
     switch (status) {
       case Ipopt::Solve_Succeeded:
@@ -192,6 +320,10 @@ struct NmpcController::Impl {
         report.status = SolverStatus::iteration_cap;
         return feasible;
       case Ipopt::Maximum_CpuTime_Exceeded:
+        report.status = SolverStatus::time_cap;
+        return feasible;
+      case Ipopt::User_Requested_Stop:  // the thread's CPU budget (intermediate_callback)
+        if (!p.result.over_budget) return false;
         report.status = SolverStatus::time_cap;
         return feasible;
       default:
@@ -249,6 +381,8 @@ NmpcController::NmpcController(const Vehicle<double>& model, const NmpcParams& p
       throw InvalidParameter(CheckResult::fail("controller.nmpc", -1, "joint_limit_margin",
                                                params.joint_limit_margin,
                                                "must be below every joint limit"));
+  if (const std::optional<NmpcRefusal> r = check_nmpc_budget(params, model.trailer_count()))
+    throw InvalidParameter(r->key, r->rule, r->got);
   if (!std::isfinite(control_period) || !(control_period > 0))
     throw InvalidParameter(
         CheckResult::fail("", -1, "control_period", control_period, "must be a finite number > 0"));
@@ -276,8 +410,11 @@ NmpcController::NmpcController(const Vehicle<double>& model, const NmpcParams& p
   // systems that reservation, made at every factorisation, costs more than the factorisation.
   o.SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
   o.SetIntegerValue("max_iter", params.max_iterations);
-  o.SetNumericValue("max_cpu_time",
-                    std::isfinite(params.max_cpu_time) ? params.max_cpu_time : kNoCpuCap);
+  // The CPU budget is held per solve on the solving thread (NmpcProblem::cpu_deadline, checked
+  // at every iteration): Ipopt 3.11's own max_cpu_time counts from the first solve of a
+  // ReOptimizeTNLP sequence, so a 1 s cap stopped every solve of a run after its first second
+  // of CPU.
+  o.SetNumericValue("max_cpu_time", kNoCpuCap);
   o.SetNumericValue("tol", params.tolerance);
   o.SetStringValue("hessian_approximation",
                    params.hessian == NmpcHessian::exact ? "exact" : "limited-memory");
@@ -309,8 +446,11 @@ NmpcStep NmpcController::step(double t, const Posture<double>& q_N,
   }
   out.control.error = posture_error(out.reference.posture, q_N);
   out.control.weighted_error_norm = weighted_error_norm(out.control.error, m.w);
-  // Eq. 43: the set-point task stops within precision (no solve: reported as held).
-  if (m.reference.is_set_point() && out.control.weighted_error_norm <= m.delta) {
+  // Eq. 43: the set-point task, and a path once its last segment has ended (its goal stands
+  // still from then on), stop within precision (no solve: reported as held).
+  const bool stop_rule =
+      m.reference.is_set_point() || (m.reference.is_path() && t >= m.reference.end_time());
+  if (stop_rule && out.control.weighted_error_norm <= m.delta) {
     out.control.status = ControlStatus::goal_reached;
     out.solver.status = SolverStatus::held;
     m.u_prev.setZero();
@@ -326,12 +466,12 @@ NmpcStep NmpcController::step(double t, const Posture<double>& q_N,
       m.held = m.solve_at(t, x0, m.held_report);
       out.solver = m.held_report;
     } else {
-      out.solver = SolverReport{SolverStatus::held, 0, m.held_report.cost};
+      out.solver = SolverReport{SolverStatus::held, 0, m.held_report.cost, false, 0.0};
     }
     u = m.held;
   } catch (...) {
     // Allocation failure while setting up: the safe command.
-    out.solver = SolverReport{SolverStatus::fallback_zero, 0, 0.0};
+    out.solver = SolverReport{SolverStatus::fallback_zero, 0, 0.0, false, 0.0};
     u.setZero();
   }
   ++m.instant;

@@ -5,8 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 namespace ntrailer::detail {
+
+double thread_cpu_seconds() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 namespace {
 // Eigen's AutoDiff leaves the derivative vector empty where a result is constant.
@@ -33,15 +40,19 @@ NmpcProblem::NmpcProblem(const Vehicle<double>& model, const NmpcParams& params)
       wheel_base_(model.tractor().wheel_base),
       max_wheel_speed_(model.tractor().max_wheel_speed) {
   m_ = H_ * n_ + (wheel_ ? 2 * H_ : 0);
-  // Variable bounds: |beta_i| <= joint_limit_i - margin at every node after the first.
+  // Variable bounds at every node after the first: |beta_i| <= joint_limit_i - margin, and the
+  // jackknife constraint |beta_i| <= jackknife_limit (pi: off).
   zl_bound_ = Eigen::VectorXd::Constant(nz_, -kIpoptInfinity);
   zu_bound_ = Eigen::VectorXd::Constant(nz_, kIpoptInfinity);
+  const bool jackknife = params.jackknife_limit < Constants<double>::pi();
   for (int k = 1; k <= H_; ++k)
     for (int i = 0; i < N_; ++i) {
-      const double lim = model.joint_limits()[i];
-      if (!std::isfinite(lim)) continue;
-      zl_bound_[state_index(k) + i] = -(lim - params.joint_limit_margin);
-      zu_bound_[state_index(k) + i] = lim - params.joint_limit_margin;
+      const double joint = model.joint_limits()[i];
+      double lim = std::isfinite(joint) ? joint - params.joint_limit_margin : kIpoptInfinity;
+      if (jackknife) lim = std::min(lim, params.jackknife_limit);
+      if (!(lim < kIpoptInfinity)) continue;
+      zl_bound_[state_index(k) + i] = -lim;
+      zu_bound_[state_index(k) + i] = lim;
     }
 
   // Constraint Jacobian: continuity row k n + i has x_(k+1),i (the identity) and the block of
@@ -66,7 +77,8 @@ NmpcProblem::NmpcProblem(const Vehicle<double>& model, const NmpcParams& params)
         }
 
   // Hessian of the Lagrangian (lower triangle): block 0 (u_0), blocks k = 1..H-1 (x_k, u_k)
-  // dense, the diagonal of x_H, and the rate terms' coupling of u_k with u_(k-1).
+  // dense, x_H's block (dense: the Riccati terminal cost), and the rate terms' coupling of u_k
+  // with u_(k-1).
   auto add_block = [this](int base, int size) {
     for (int a = 0; a < size; ++a)
       for (int b = 0; b <= a; ++b) {
@@ -76,10 +88,7 @@ NmpcProblem::NmpcProblem(const Vehicle<double>& model, const NmpcParams& params)
   };
   add_block(input_index(0), 2);
   for (int k = 1; k < H_; ++k) add_block(state_index(k), n_ + 2);
-  for (int i = 0; i < n_; ++i) {
-    hess_row_.push_back(state_index(H_) + i);
-    hess_col_.push_back(state_index(H_) + i);
-  }
+  add_block(state_index(H_), n_);
   for (int k = 1; k < H_; ++k)
     for (int c = 0; c < 2; ++c) {
       hess_row_.push_back(input_index(k) + c);
@@ -90,6 +99,8 @@ NmpcProblem::NmpcProblem(const Vehicle<double>& model, const NmpcParams& params)
   data.h = Eigen::VectorXd::Constant(H_, params.step);
   data.ref_state = Eigen::MatrixXd::Zero(n_, H_ + 1);
   data.ref_input = Eigen::MatrixXd::Zero(2, H_);
+  data.terminal = Eigen::MatrixXd::Zero(n_, n_);
+  data.stage_terminal = params.terminal_cost == NmpcTerminal::stage;
   data.start = Eigen::VectorXd::Zero(nz_);
 }
 
@@ -103,7 +114,7 @@ Velocity<double> NmpcProblem::node_input(const double* z, int k) const {
 }
 
 double NmpcProblem::node_weight(int k) const noexcept {
-  return data.h[k - 1] + (k == H_ ? params_.terminal_weight : 0.0);
+  return data.h[k - 1] + (k == H_ && data.stage_terminal ? params_.terminal_weight : 0.0);
 }
 
 // The cost (docs/nmpc.md): per node k = 1..H, c_k [q_p ||(e_x, e_y)||^2 + 2 q_o (1 - cos e_theta)
@@ -123,6 +134,11 @@ double NmpcProblem::objective(const double* z) const {
                                std::pow(x[N_ + 2] - data.ref_state(N_ + 2, k), 2));
     f += c * s;
   }
+  // The terminal cost d^T P d, d = x_H - x_r,H (the reference's theta unwrapped next to the
+  // measured one, so that d_theta is continuous).
+  const Eigen::Map<const Eigen::VectorXd> xH(z + state_index(H_), n_);
+  const Eigen::VectorXd d = xH - data.ref_state.col(H_);
+  f += d.dot(data.terminal * d);
   Velocity<double> prev = data.u_prev;
   for (int k = 0; k < H_; ++k) {
     const Velocity<double> u = node_input(z, k);
@@ -145,6 +161,11 @@ void NmpcProblem::objective_gradient(const double* z, double* grad) const {
     g[N_] = 2 * c * params_.q_orientation * std::sin(x[N_] - data.ref_state(N_, k));
     g[N_ + 1] = 2 * c * params_.q_position * (x[N_ + 1] - data.ref_state(N_ + 1, k));
     g[N_ + 2] = 2 * c * params_.q_position * (x[N_ + 2] - data.ref_state(N_ + 2, k));
+  }
+  {
+    const Eigen::Map<const Eigen::VectorXd> xH(z + state_index(H_), n_);
+    Eigen::Map<Eigen::VectorXd>(grad + state_index(H_), n_) +=
+        (data.terminal + data.terminal.transpose()) * (xH - data.ref_state.col(H_));
   }
   const double r[2] = {params_.r_omega, params_.r_v};
   const double rd[2] = {params_.r_domega, params_.r_dv};
@@ -229,7 +250,7 @@ void NmpcProblem::lagrangian_hessian(const double* z, double obj_factor, const d
   auto tri = [](int a, int b) { return a * (a + 1) / 2 + b; };
   auto block_offset = [&](int k) { return k == 0 ? 0 : 3 + (k - 1) * block; };
   const int terminal = 3 + (H_ - 1) * block;
-  const int rate = terminal + n_;
+  const int rate = terminal + n_ * (n_ + 1) / 2;
   std::fill(values, values + hess_row_.size(), 0.0);
 
   // The cost's second derivatives (diagonal, plus the rate coupling).
@@ -239,13 +260,16 @@ void NmpcProblem::lagrangian_hessian(const double* z, double obj_factor, const d
     const double c = obj_factor * node_weight(k);
     const double* x = z + state_index(k);
     auto at = [&](int i) -> double& {
-      return k == H_ ? values[terminal + i] : values[block_offset(k) + tri(i, i)];
+      return k == H_ ? values[terminal + tri(i, i)] : values[block_offset(k) + tri(i, i)];
     };
     for (int i = 0; i < N_; ++i) at(i) += 2 * c * params_.q_joint;
     at(N_) += 2 * c * params_.q_orientation * std::cos(x[N_] - data.ref_state(N_, k));
     at(N_ + 1) += 2 * c * params_.q_position;
     at(N_ + 2) += 2 * c * params_.q_position;
   }
+  for (int a = 0; a < n_; ++a)
+    for (int b = 0; b <= a; ++b)
+      values[terminal + tri(a, b)] += obj_factor * (data.terminal(a, b) + data.terminal(b, a));
   for (int k = 0; k < H_; ++k)
     for (int j = 0; j < 2; ++j) {
       const int local = k == 0 ? j : n_ + j;
@@ -377,6 +401,10 @@ bool NmpcProblem::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter,
                                         const Ipopt::IpoptData*,
                                         Ipopt::IpoptCalculatedQuantities*) {
   result.iterations = int(iter);
+  if (thread_cpu_seconds() > cpu_deadline) {
+    result.over_budget = true;
+    return false;  // Ipopt stops with User_Requested_Stop
+  }
   return true;
 }
 

@@ -57,6 +57,12 @@ struct NmpcData {
   Eigen::MatrixXd
       ref_state;  ///< reference state per node 0..H (n x H+1): beta_r, theta_r, x_r, y_r
   Eigen::MatrixXd ref_input;  ///< reference input per interval (2 x H): u_0r (0 for a set-point)
+  /// The terminal cost's matrix P (n x n, symmetric): (x_H - x_r,H)^T P (x_H - x_r,H); zero
+  /// with a stage terminal (whose terminal weight is in the node weight instead).
+  Eigen::MatrixXd terminal;
+  /// Whether node H's weight carries terminal_weight x the stage weights instead (terminal_cost
+  /// stage, or riccati where the reference's end stands still).
+  bool stage_terminal{false};
   Velocity<double> u_prev{Velocity<double>::Zero()};  ///< the previously applied input
   Eigen::VectorXd start;                              ///< starting point z (nz)
   bool start_duals{false};  ///< whether lambda/z_L/z_U below are a warm start
@@ -70,7 +76,11 @@ struct NmpcResult {
   double violation{0};  ///< max constraint violation of z (inf-norm) [model units]
   int iterations{0};
   bool finalized{false};
+  bool over_budget{false};  ///< stopped by cpu_deadline
 };
+
+/// CPU time consumed by the calling thread [s] (CLOCK_THREAD_CPUTIME_ID).
+double thread_cpu_seconds() noexcept;
 
 class NmpcProblem : public Ipopt::TNLP {
  public:
@@ -91,6 +101,9 @@ class NmpcProblem : public Ipopt::TNLP {
 
   NmpcData data;
   NmpcResult result;
+  /// The thread CPU time (thread_cpu_seconds) at which a solve stops at its next iteration [s]:
+  /// the budget on the solving thread alone (Ipopt's own max_cpu_time counts the process's).
+  double cpu_deadline{Constants<double>::infinity()};
 
   // Plain evaluations (also what the tests check against finite differences).
   double objective(const double* z) const;
@@ -142,7 +155,7 @@ class NmpcProblem : public Ipopt::TNLP {
   // The state x_k of node k (k = 0: the measured x0) and the input u_k, read from z.
   Eigen::VectorXd node_state(const double* z, int k) const;
   Velocity<double> node_input(const double* z, int k) const;
-  // Weight of node k's state cost: h_(k-1) (stage), + terminal_weight at k = H.
+  // Weight of node k's state cost: h_(k-1) (stage), + terminal_weight at k = H (stage terminal).
   double node_weight(int k) const noexcept;
 
   template <typename Ad>

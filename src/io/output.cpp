@@ -227,7 +227,11 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
       counts[to_string(SolverStatus(k))] = s.solver->status_counts[k];
     j["solver"] = {{"status_counts", counts},
                    {"max_iterations", s.solver->max_iterations},
-                   {"mean_iterations", s.solver->mean_iterations}};
+                   {"mean_iterations", s.solver->mean_iterations},
+                   {"fallbacks", s.solver->failures()},
+                   {"budget_fallbacks", s.solver->budget_fallbacks},
+                   {"all_fell_back", s.solver->all_fell_back()},
+                   {"failure", s.solver->failure() ? json(s.solver->failure()) : json(nullptr)}};
   }
   j["final_state"] = s.final_state;
   j["warnings"] = sc.warnings;

@@ -248,6 +248,9 @@ void RunRecorder::record_ingredients(const SimulationSample<double, kDynamic>& x
     ++solver_->status_counts[int(r.status)];
     solver_->max_iterations = std::max(solver_->max_iterations, r.iterations);
     if (r.status != SolverStatus::held) sum_iterations_ += r.iterations, ++solves_;
+    if (r.over_budget &&
+        (r.status == SolverStatus::fallback_shifted || r.status == SolverStatus::fallback_zero))
+      ++solver_->budget_fallbacks;
   }
   if (solver_columns_) {
     const double nan = std::numeric_limits<double>::quiet_NaN();

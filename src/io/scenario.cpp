@@ -3,6 +3,7 @@
 #include <ntrailer/io/scenario.hpp>
 
 #include <ntrailer/compare/lqr.hpp>
+#include <ntrailer/compare/nmpc.hpp>
 #include <ntrailer/compare/pure_pursuit.hpp>
 
 #include <ntrailer/io/recorder.hpp>
@@ -279,6 +280,9 @@ void resolve_comparator(const Scenario& sc) {
     fail("controller.pure_pursuit.max_lookahead",
          "must be >= controller.pure_pursuit.min_lookahead (" + got_number(pp.min_lookahead) + ")",
          got_number(pp.max_lookahead));
+  if (cp.type == ControllerType::nmpc)
+    if (const std::optional<NmpcRefusal> r = check_nmpc_budget(cp.nmpc, sc.trailer_count()))
+      fail(r->key, r->rule, r->got);
   for (std::size_t i = 0; i < sc.trailers.size(); ++i)
     if (sc.trailers[i].joint_limit < Constants<double>::infinity() &&
         !(cp.nmpc.joint_limit_margin < sc.trailers[i].joint_limit))

@@ -163,6 +163,9 @@ const Table<Np> kNmpc{
     {"tolerance", &Np::tolerance, "1", kPositive},
     {"joint_limit_margin", &Np::joint_limit_margin, "rad", kNonNegative},
     {"solve_every", &Np::solve_every, "1", kAny, false, 1, 1e6},
+    {"jackknife_limit", &Np::jackknife_limit, "rad",
+     Rule{[](double v) { return v > 0 && v <= Constants<double>::pi(); },
+          "must lie in (0, pi] (pi: off)"}},
 };
 using Lq = LqrParams;
 const Table<Lq> kLqr{
@@ -200,6 +203,7 @@ std::size_t read_choice(const Section& sec, const std::string& key,
 
 const std::vector<std::string> kControllerTypes{"vfo", "nmpc", "lqr", "pure_pursuit"};
 const std::vector<std::string> kNmpcHessians{"exact", "limited_memory"};
+const std::vector<std::string> kNmpcTerminals{"riccati", "stage"};
 
 void read_comparator(const Section& ctl, ComparatorParams& cp, bool path_task, bool overlay) {
   if (ctl.has("type")) cp.type = ControllerType(read_choice(ctl, "type", kControllerTypes));
@@ -210,9 +214,12 @@ void read_comparator(const Section& ctl, ComparatorParams& cp, bool path_task, b
          shown(ctl.node("path_dwell")));
   if (ctl.has("nmpc")) {
     std::vector<std::string> keys = keys_of(kNmpc, {"hessian"}, 14);
+    keys.insert(keys.begin() + 10, "terminal_cost");
     const Section n = ctl.section("nmpc", keys);
     read_fields(n, kNmpc, cp.nmpc, overlay);
     if (n.has("hessian")) cp.nmpc.hessian = NmpcHessian(read_choice(n, "hessian", kNmpcHessians));
+    if (n.has("terminal_cost"))
+      cp.nmpc.terminal_cost = NmpcTerminal(read_choice(n, "terminal_cost", kNmpcTerminals));
   }
   if (ctl.has("lqr")) read_fields(ctl.section("lqr", keys_of(kLqr)), kLqr, cp.lqr, overlay);
   if (ctl.has("pure_pursuit"))
@@ -224,6 +231,8 @@ void write_comparator(Tree& t, const ComparatorParams& cp, bool path_task) {
   if (path_task) write_fields(t, kPathDwell, cp);
   Tree& n = t["nmpc"];
   for (const Field<Np>& f : kNmpc) {
+    if (std::string(f.key) == "terminal_weight")
+      n["terminal_cost"] = kNmpcTerminals[std::size_t(cp.nmpc.terminal_cost)];
     write_fields(n, Table<Np>{f}, cp.nmpc);
     if (std::string(f.key) == "tolerance")
       n["hessian"] = kNmpcHessians[std::size_t(cp.nmpc.hessian)];

@@ -3,13 +3,20 @@
 // tracking behaviour, warm start, the fallback path and determinism.
 #include <ntrailer/compare/nmpc.hpp>
 
+#include "compare_test_support.hpp"
 #include "nmpc_problem.hpp"
 
+#include <ntrailer/compare/lqr.hpp>
 #include <ntrailer/core/error.hpp>
 #include <ntrailer/core/kinematics.hpp>
 #include <ntrailer/core/scaling.hpp>
+#include <ntrailer/io/run.hpp>
+#include <ntrailer/io/run_controllers.hpp>
+#include <ntrailer/io/scenario.hpp>
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <cstring>
@@ -320,9 +327,11 @@ TEST(NmpcTracking, FollowsACircleBackwardWithTwoTrailers) {
 }
 
 TEST(NmpcSetPoint, ParksBackwardWithinPrecision) {
-  // N = 1 parked 0.4 m behind and 0.1 m to the side of its start, same heading: backward
-  // parking. Eq. 43 with w = 0.1, delta = 0.02 m.
-  const TimedReference ref(SetPoint<double>{{0.0, -0.4, 0.1}}, 1);
+  // N = 1 parked 0.8 m behind and 0.1 m to the side of its start, same heading: backward
+  // parking. Eq. 43 with w = 0.1, delta = 0.02 m. (At 0.4 m behind the unconstrained NMPC
+  // "parked" by folding the trailer to |beta| = 1.92 rad; the jackknife constraint, on by
+  // default, now keeps it from that and from that goal.)
+  const TimedReference ref(SetPoint<double>{{0.0, -0.8, 0.1}}, 1);
   NmpcParams params = short_horizon();
   params.horizon = 20;
   params.q_orientation = 0.5;
@@ -330,6 +339,7 @@ TEST(NmpcSetPoint, ParksBackwardWithinPrecision) {
   NmpcController c(vehicle(1, 10), params, ref, kPeriod, 0.1, 0.02);
   Plant plant{vehicle(1, 10), Eigen::VectorXd::Zero(4)};
   bool reached = false;
+  double max_beta = 0;
   int k = 0;
   for (; k < 400 && !reached; ++k) {
     const NmpcStep s = step(c, k * kPeriod, plant);
@@ -338,10 +348,13 @@ TEST(NmpcSetPoint, ParksBackwardWithinPrecision) {
       EXPECT_EQ(s.control.command, Velocity<double>::Zero());
     }
     plant.advance(s.control.command, kPeriod);
+    max_beta = std::max(max_beta, std::abs(plant.q[0]));
   }
   EXPECT_TRUE(reached) << "after " << k * kPeriod << " s: y " << plant.q[3];
-  // It got there backwards: the trailer moved to -x while keeping its heading near 0.
-  EXPECT_LT(plant.q[2], -0.35);
+  // It got there backwards: the trailer moved to -x while keeping its heading near 0, and
+  // without folding.
+  EXPECT_LT(plant.q[2], -0.75);
+  EXPECT_LE(max_beta, params.jackknife_limit + 0.01);
 }
 
 // --- constraints -------------------------------------------------------------------------
@@ -550,6 +563,266 @@ TEST(NmpcSolver, IdenticalControllersGiveBitIdenticalCommands) {
     EXPECT_EQ(sa.solver.iterations, sb.solver.iterations);
     plant.advance(sa.control.command, kPeriod);
   }
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// --- path goal ------------------------------------------------------------------------------
+
+// A bay path like the study's n1-bay-path (forward along the aisle, a cusp, backward into a
+// bay) for one trailer: the NMPC follows it without folding and, once the last segment has
+// ended and the trailer is within delta of the goal (Eq. 43), reports goal_reached with u_0 = 0;
+// the run wiring turns that into the path report's goal (what summary.json's path.goal_reached
+// and the comparison's success read). Before the fix the stop rule held for set-points only, so
+// a path ended at ||W e|| of 1e-4 still counted as "goal not reached".
+TEST(NmpcPath, ReportsItsGoalReachedOnAPathItFinishes) {
+  const Vehicle<double> v = test::e2a(1);
+  const PathPlan<double> plan = test::cusp_plan(v);
+  const TimedReference ref(plan, 1.0);
+  constexpr double T = 0.05, kDelta = 0.02, kW = 0.0316227766016838;
+  NmpcLoopController c(v, short_horizon(), ref, T, kW, kDelta);
+  Plant plant{v, test::offset_start(ref, 1, 0, 0, 0)};
+  const int steps = int(std::ceil((ref.end_time() + 10) / T));
+  double max_beta = 0;
+  bool goal = false, goal_status = false;
+  double last_command = -1;
+  for (int k = 0; k < steps; ++k) {
+    const RunStep s = c.step(k * T, plant.last(), plant.beta());
+    ASSERT_TRUE(s.path.has_value());
+    goal = s.path->goal_reached;
+    goal_status = s.control.status == ControlStatus::goal_reached;
+    last_command = s.control.command.norm();
+    plant.advance(s.control.command, T);
+    max_beta = std::max(max_beta, plant.beta().cwiseAbs().maxCoeff());
+  }
+  const Posture<double> end = plan.segments.back().end;
+  const Vec3<double> e = posture_error(end, plant.last());
+  std::printf("path end at %.1f s; final ||W e|| %.3g, max |beta| %.3f rad\n", ref.end_time(),
+              weighted_error_norm(e, kW), max_beta);
+  EXPECT_LT(max_beta, 1.2);  // no fold (the study's folding angle is pi/2)
+  EXPECT_TRUE(goal_status);
+  EXPECT_TRUE(goal);
+  EXPECT_EQ(last_command, 0.0);
+  EXPECT_LE(weighted_error_norm(e, kW), kDelta);
+}
+
+}  // namespace
+}  // namespace ntrailer
+
+namespace ntrailer {
+namespace {
+
+// --- jackknife constraint ---------------------------------------------------------------
+
+// Without joint limits, the jackknife constraint alone keeps |beta| <= jackknife_limit at every
+// plan node: the circle of NmpcConstraints above needs |beta_r| > 0.8 rad; with the limit at
+// 0.5 rad and no joint limit the plans stay within it, with it off (pi) they go beyond. The
+// default keeps the constraint on.
+TEST(NmpcConstraints, JackknifeLimitHoldsWithoutJointLimits) {
+  EXPECT_LT(NmpcParams{}.jackknife_limit, Constants<double>::pi());
+  CircleTrajectory<double> circle;
+  circle.radius = 0.25;
+  circle.omega = 0.3;
+  const TimedReference ref(Reference<double>{circle}, 1);
+  NmpcParams params = short_horizon();
+  params.q_joint = 1;
+  constexpr double kLimit = 0.5;
+  double max_plan[2] = {0, 0}, max_plant[2] = {0, 0};
+  for (int on : {0, 1}) {
+    params.jackknife_limit = on ? kLimit : Constants<double>::pi();
+    const Vehicle<double> v = vehicle(1, 10);
+    NmpcController c(v, params, ref, kPeriod, 0.1, 0.02);
+    const ReferenceSample<double> r0 = ref.sample(0);
+    Plant plant{v, Eigen::VectorXd::Zero(4)};
+    plant.q.tail(3) << r0.posture.theta, r0.posture.x, r0.posture.y;
+    for (int k = 0; k < 40; ++k) {
+      const NmpcStep s = step(c, k * kPeriod, plant);
+      plant.advance(s.control.command, kPeriod);
+      max_plant[on] = std::max(max_plant[on], std::abs(plant.q[0]));
+      max_plan[on] =
+          std::max(max_plan[on], c.plan_states().row(0).tail(params.horizon).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_GT(max_plan[0], kLimit + 0.1);
+  EXPECT_LE(max_plan[1], kLimit + 1e-6);
+  EXPECT_LE(max_plant[1], kLimit + 0.01);
+}
+
+// --- terminal cost ----------------------------------------------------------------------
+
+// On a moving reference (a straight line backward at 0.05 m/s, 2 trailers) the terminal cost is
+// the stabilising solution of the discrete algebraic Riccati equation of the linearised RK4 map:
+// P = Q + A^T P A - A^T P B (R + B^T P B)^-1 B^T P A with Q, R the stage weights of one
+// interval; P is symmetric positive definite and couples the states (off-diagonal terms), which
+// the old terminal cost (a multiple of the diagonal stage weights) could not.
+TEST(NmpcTerminal, RiccatiCostSolvesTheDareOfTheLinearisedModel) {
+  const Vehicle<double> v = vehicle(2, 10);
+  NmpcParams p;
+  p.q_joint = 0.5;
+  const int n = 5;
+  Eigen::VectorXd x_r(n);
+  x_r << 0, 0, 0.3, 1.0, -0.5;  // straight joints, heading 0.3 rad
+  const Velocity<double> u_r{0, -0.05};
+  const Eigen::MatrixXd P = nmpc_terminal_cost(v, p, x_r, u_r);
+  const DiscreteLinearization lin = linearize_rk4(v, x_r, u_r, p.step);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
+  Q.diagonal() << p.q_joint, p.q_joint, p.q_orientation, p.q_position, p.q_position;
+  Q *= p.step;
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(2, 2);
+  R.diagonal() << p.r_omega * p.step, p.r_v * p.step;
+  const Eigen::MatrixXd& A = lin.A;
+  const Eigen::MatrixXd& B = lin.B;
+  const Eigen::MatrixXd S = R + B.transpose() * P * B;
+  const Eigen::MatrixXd residual =
+      Q + A.transpose() * P * A - A.transpose() * P * B * S.ldlt().solve(B.transpose() * P * A) - P;
+  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+  EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff(), 0);
+  Eigen::MatrixXd off = P;
+  off.diagonal().setZero();
+  EXPECT_GT(off.cwiseAbs().maxCoeff(), 1e-3 * P.diagonal().maxCoeff());
+}
+
+// The NLP's terminal term is d^T P d with d = x_H - x_r,H: with a random symmetric P the
+// objective grows by exactly that over P = 0, and its derivatives still match central
+// differences (the x_H block of the Hessian is dense).
+TEST(NmpcTerminal, NlpTerminalTermAndItsDerivatives) {
+  for (unsigned seed : {21u, 22u}) {
+    RandomProblem r = random_problem(2, seed);
+    detail::NmpcProblem& p = *r.p;
+    const int n = p.state_size(), H = p.horizon();
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(-1, 1);
+    const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return U(rng); });
+    const double f0 = p.objective(r.z.data());
+    p.data.terminal = M * M.transpose();
+    const Eigen::VectorXd d = r.z.segment(p.state_index(H), n) - p.data.ref_state.col(H);
+    EXPECT_NEAR(p.objective(r.z.data()) - f0, d.dot(p.data.terminal * d), 1e-9 * std::abs(f0))
+        << "seed " << seed;
+    const int nz = p.variable_count();
+    Eigen::VectorXd grad(nz);
+    p.objective_gradient(r.z.data(), grad.data());
+    std::vector<double> hess(p.hessian_nonzeros());
+    const Eigen::VectorXd zero_lambda = Eigen::VectorXd::Zero(p.constraint_count());
+    p.lagrangian_hessian(r.z.data(), 1.0, zero_lambda.data(), hess.data());
+    Eigen::MatrixXd Hm = Eigen::MatrixXd::Zero(nz, nz);
+    for (int e = 0; e < p.hessian_nonzeros(); ++e) {
+      const int a = p.hessian_rows()[e], b = p.hessian_cols()[e];
+      Hm(a, b) += hess[e];
+      if (a != b) Hm(b, a) += hess[e];
+    }
+    for (int j = 0; j < nz; ++j) {
+      Eigen::VectorXd zp = r.z, zm = r.z;
+      zp[j] += kFdStep;
+      zm[j] -= kFdStep;
+      expect_close(grad[j], (p.objective(zp.data()) - p.objective(zm.data())) / (2 * kFdStep),
+                   "gradient", j, 0, seed);
+      Eigen::VectorXd gp(nz), gm(nz);
+      p.objective_gradient(zp.data(), gp.data());
+      p.objective_gradient(zm.data(), gm.data());
+      for (int i = 0; i < nz; ++i)
+        expect_close(Hm(i, j), (gp[i] - gm[i]) / (2 * kFdStep), "hessian", i, j, seed);
+    }
+  }
+}
+
+// --- CPU budget ---------------------------------------------------------------------------
+
+// The plausibility bounds, with their exact messages, through the constructor and the loader.
+// N = 100 with horizon 500: nmpc_iteration_cpu_estimate = 1e-8 x 500 x 105^2 x 1 x 4 x 103 =
+// 22.7 s per iteration, beyond the 1 s default budget; `step: 1e300` is no RK4 step.
+TEST(NmpcBudget, ImplausibleSetupsAreRefusedWithTheirMessages) {
+  NmpcParams big;
+  big.horizon = 500;
+  EXPECT_NEAR(nmpc_iteration_cpu_estimate(big, 100), 22.7115, 1e-4);
+  const std::string big_message =
+      "controller.nmpc.horizon: with 100 trailers needs about 23 s of CPU per Ipopt iteration, "
+      "beyond controller.nmpc.max_cpu_time (1 s) (got 500)";
+  EXPECT_EQ(message_for(big, vehicle(100)), big_message);
+  NmpcParams far;
+  far.step = 1e300;
+  const std::string far_message =
+      "controller.nmpc.step: must be at most rk4_substeps x 1 s (a longer RK4 step does not "
+      "integrate Eq. 10) (got 1e+300)";
+  EXPECT_EQ(message_for(far), far_message);
+  // rk4_substeps splits the interval: 2 s in 2 substeps is fine, in 1 it is not.
+  far.step = 2;
+  far.rk4_substeps = 2;
+  EXPECT_EQ(message_for(far), "");
+  // A larger budget admits the large problem; the default setups are far inside it.
+  big.max_cpu_time = 30;
+  EXPECT_FALSE(check_nmpc_budget(big, 100).has_value());
+  EXPECT_LT(nmpc_iteration_cpu_estimate(NmpcParams{}, 5), 1e-3);
+
+  // The loader refuses the same with the same line.
+  const std::string base =
+      "vehicle:\n  tractor: {wheel_radius: 0.0293, wheel_base: 0.15}\n"
+      "  trailers: [{length: 0.229, hitch_offset: 0.048}]\n"
+      "controller:\n  type: nmpc\n  task: set_point\n  sigma: -1\n  k_a: 1.0\n  k_p: 2.0\n"
+      "  eta: 0.8\n  epsilon: 0.01\n  w: 0.1\n  delta: 0.02\n  nmpc: {step: 1e300}\n"
+      "reference:\n  set_point: {theta: 0.0, x: -0.7, y: 0.0}\n"
+      "initial: {beta: [0.0], theta: 0.5, x: 0.3, y: 0.4}\n"
+      "simulation: {duration: 1.0, control_period: 0.01, substeps: 10}\n";
+  try {
+    parse_scenario(base);
+    ADD_FAILURE() << "accepted step 1e300";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), far_message);
+  }
+}
+
+// A budget below what one solve needs: every solve stops at its first iteration check with
+// over_budget set, its CPU time reported, and the command still bounded (the iterate when
+// feasible, else a fallback).
+TEST(NmpcBudget, SolvesStopAtTheBudget) {
+  CircleTrajectory<double> circle;
+  const TimedReference ref(Reference<double>{circle}, 1);
+  NmpcParams params = short_horizon();
+  params.max_cpu_time = 5e-4;  // plausible (estimate 1.2e-4 s) but below any real solve
+  ASSERT_FALSE(check_nmpc_budget(params, 1).has_value());
+  NmpcController c(vehicle(1, 10), params, ref, kPeriod, 0.1, 0.02);
+  Plant plant{vehicle(1, 10), Eigen::VectorXd::Zero(4)};
+  const ReferenceSample<double> r0 = ref.sample(0);
+  plant.q.tail(3) << r0.posture.theta, r0.posture.x + 0.05, r0.posture.y;
+  for (int k = 0; k < 5; ++k) {
+    const NmpcStep s = step(c, k * kPeriod, plant);
+    EXPECT_TRUE(s.solver.over_budget) << "instant " << k;
+    EXPECT_TRUE(s.solver.status == SolverStatus::time_cap ||
+                s.solver.status == SolverStatus::fallback_shifted ||
+                s.solver.status == SolverStatus::fallback_zero)
+        << to_string(s.solver.status);
+    EXPECT_LE(s.solver.iterations, 2);
+    EXPECT_GT(s.solver.cpu_time, 0);
+    EXPECT_TRUE(s.control.command.allFinite());
+    plant.advance(s.control.command, kPeriod);
+  }
+  // With the default budget the same solves converge and never stop at it.
+  NmpcController d(vehicle(1, 10), short_horizon(), ref, kPeriod, 0.1, 0.02);
+  const NmpcStep s = step(d, 0, plant);
+  EXPECT_EQ(s.solver.status, SolverStatus::solved);
+  EXPECT_FALSE(s.solver.over_budget);
+}
+
+// The run's figures: fallbacks, those at the budget, and the failure of a run whose every
+// solve fell back (budget_exceeded when the budget stopped them all, else solver_failure).
+TEST(NmpcBudget, RunSummaryNamesTheFailure) {
+  SolverRunSummary s;
+  EXPECT_EQ(s.failure(), nullptr);  // no solve at all
+  s.status_counts[int(SolverStatus::held)] = 5;
+  s.status_counts[int(SolverStatus::fallback_zero)] = 3;
+  s.status_counts[int(SolverStatus::fallback_shifted)] = 2;
+  EXPECT_EQ(s.solve_instants(), 5u);
+  EXPECT_TRUE(s.all_fell_back());
+  EXPECT_STREQ(s.failure(), "solver_failure");
+  s.budget_fallbacks = 5;
+  EXPECT_STREQ(s.failure(), "budget_exceeded");
+  s.status_counts[int(SolverStatus::time_cap)] = 1;  // one capped iterate applied
+  EXPECT_FALSE(s.all_fell_back());
+  EXPECT_EQ(s.failure(), nullptr);
 }
 
 }  // namespace

@@ -241,8 +241,10 @@ TEST(ComparatorSchema, BlocksOfOtherTypesAreKeptAndWrittenBack) {
   const Scenario again = parse_scenario(yaml);
   EXPECT_EQ(scenario_to_yaml(again), yaml);
   EXPECT_EQ(again.comparator.nmpc.hessian, NmpcHessian::limited_memory);
-  // No CPU cap (the default, +infinity) is written as no key.
-  EXPECT_EQ(scenario_to_yaml(parse_scenario(kTracking)).find("max_cpu_time"), std::string::npos);
+  // The default CPU budget (1 s) is written like any finite value; the new NMPC keys too.
+  const std::string defaults = scenario_to_yaml(parse_scenario(kTracking));
+  for (const char* key : {"max_cpu_time: 1", "terminal_cost: \"riccati\"", "jackknife_limit: 1.4"})
+    EXPECT_NE(defaults.find(key), std::string::npos) << key << "\n" << defaults;
   EXPECT_NE(scenario_to_json(sc).find("\"pure_pursuit\":{"), std::string::npos);
 }
 

@@ -22,6 +22,8 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace ntrailer {
 
@@ -33,6 +35,7 @@ inline CheckResult check_nmpc(const NmpcParams& p) noexcept {
   constexpr const char* g = "controller.nmpc";
   constexpr const char* kNonNegative = "must be a finite number >= 0";
   constexpr const char* kPositive = "must be a finite number > 0";
+  constexpr double kPi = Constants<double>::pi();
   if (!(p.horizon >= 1 && p.horizon <= 500))
     return CheckResult::fail(g, -1, "horizon", p.horizon, "must be an integer in [1, 500]");
   if (!isfinite(p.step) || !(p.step > 0))
@@ -67,10 +70,57 @@ inline CheckResult check_nmpc(const NmpcParams& p) noexcept {
                              "must be exact or limited_memory");
   if (!isfinite(p.joint_limit_margin) || !(p.joint_limit_margin >= 0))
     return CheckResult::fail(g, -1, "joint_limit_margin", p.joint_limit_margin, kNonNegative);
+  if (!(p.terminal_cost == NmpcTerminal::riccati || p.terminal_cost == NmpcTerminal::stage))
+    return CheckResult::fail(g, -1, "terminal_cost", double(int(p.terminal_cost)),
+                             "must be riccati or stage");
+  if (!(p.jackknife_limit > 0 && p.jackknife_limit <= kPi))
+    return CheckResult::fail(g, -1, "jackknife_limit", p.jackknife_limit,
+                             "must lie in (0, pi] (pi: off)");
   if (!(p.solve_every >= 1))
     return CheckResult::fail(g, -1, "solve_every", p.solve_every, "must be an integer >= 1");
   return CheckResult::pass();
 }
+
+/// A lower bound on the CPU time of one Ipopt iteration of the NMPC's problem [s]: the exact
+/// Hessian's forward-over-forward AutoDiff of every interval's RK4 map, (N + 5)^2 derivative
+/// pairs through rk4_substeps RK4 steps of Eq. 10 (4 evaluations of about N + 3 components
+/// each), at kNmpcSecondsPerUnit per pair and component, and nothing else (MUMPS, Ipopt's own
+/// work). Deterministic: the constant is below every measurement of docs/nmpc.md.
+double nmpc_iteration_cpu_estimate(const NmpcParams& p, int trailer_count) noexcept;
+/// Seconds per unit of nmpc_iteration_cpu_estimate: 4.4 times below the fastest rate measured
+/// (4.4e-8 s for N = 40, H = 100; docs/nmpc.md, "CPU budget"), so that a refusal never meets a
+/// setup whose iteration could fit.
+inline constexpr double kNmpcSecondsPerUnit = 1e-8;
+/// The longest RK4 step of the shooting map the loader accepts [s] (step / rk4_substeps):
+/// beyond it an RK4 step no longer integrates Eq. 10 at the speeds the vehicles run (a link of
+/// 0.05 to 0.25 m turns by v / L rad/s, 0.4 to 6 rad/s at 0.02 to 0.3 m/s) and every solve
+/// would fall back.
+inline constexpr double kNmpcMaxRk4Step = 1;
+
+/// A refusal of a setup: the key path, the rule and the value, as the error line
+/// "<key>: <rule> (got <got>)" shows them.
+struct NmpcRefusal {
+  std::string key, rule, got;
+};
+/// The plausibility bounds of an NMPC setup for N trailers (`trailer_count`), which check_nmpc
+/// has passed: the RK4 step at most kNmpcMaxRk4Step (key step), and one Ipopt iteration's
+/// estimated CPU time (nmpc_iteration_cpu_estimate) within the budget max_cpu_time (key
+/// horizon). Allocates (the message).
+std::optional<NmpcRefusal> check_nmpc_budget(const NmpcParams& p, int trailer_count);
+
+/// The NMPC's Riccati terminal cost (terminal_cost riccati): the stabilising solution P (n x n,
+/// n = N + 3, symmetric) of the discrete algebraic Riccati equation
+/// P = Q + A^T P A - A^T P B (R + B^T P B)^-1 B^T P A of the model linearised at the
+/// reference's end, A = dPhi/dx and B = dPhi/du at (x_r, u_r) over one interval of `step` (Phi
+/// the NLP's RK4 map, rk4_substeps steps), Q = step diag(q_joint.., q_orientation, q_position,
+/// q_position) and R = step diag(r_omega, r_v) (each at least 1e-6) the stage weights of one
+/// interval: the LQ cost-to-go of an infinite continuation. Solved by the structured doubling
+/// algorithm (quadratic convergence, relative change 1e-12, at most 60 doublings). Where the
+/// linearisation is not stabilisable (a reference standing still) the result is not finite or
+/// not meaningful; the controller then uses the stage terminal. `x_r`: (beta_r, theta_r, x_r,
+/// y_r); `u_r` [rad/s, m/s]. Allocates.
+Eigen::MatrixXd nmpc_terminal_cost(const Vehicle<double>& model, const NmpcParams& params,
+                                   const Eigen::VectorXd& x_r, const Velocity<double>& u_r);
 
 /// One NMPC control instant: the command (ControlOutput, as the VFO's: status, the scaled
 /// command, the plan's first input as `nominal`, wheel speeds, e of Eq. 16 and ||W e||), the
@@ -92,9 +142,11 @@ class NmpcController {
   /// `reference`: what it tracks (set-point, trajectory or path, sampled ahead over the
   /// horizon); `control_period` T [s], finite > 0: each command is held over [t, t + T), and the
   /// plan's first interval lasts solve_every x T; `w` in (0, 1] and `delta` >= 0 [m]: the
-  /// set-point stop rule of Eq. 43 (||W e|| <= delta gives goal_reached and u_0 = 0), as the
-  /// VFO's. Throws InvalidParameter on a bad parameter (check_nmpc's messages; also
-  /// controller.nmpc.joint_limit_margin must be below every joint limit).
+  /// stop rule of Eq. 43 (||W e|| <= delta gives goal_reached and u_0 = 0), as the VFO's, on a
+  /// set-point and on a path from its last segment's end (TimedReference::end_time) on. Throws
+  /// InvalidParameter on a bad parameter (check_nmpc's messages; also
+  /// controller.nmpc.joint_limit_margin must be below every joint limit, and
+  /// check_nmpc_budget's).
   NmpcController(const Vehicle<double>& model, const NmpcParams& params,
                  const TimedReference& reference, double control_period, double w, double delta);
   ~NmpcController();

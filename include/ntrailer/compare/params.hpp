@@ -39,6 +39,15 @@ enum class NmpcHessian : unsigned char {
   limited_memory,  ///< Ipopt's L-BFGS approximation
 };
 
+/// The NMPC's terminal cost on the last node x_H (controller.nmpc.terminal_cost).
+enum class NmpcTerminal : unsigned char {
+  /// (x_H - x_r)^T P (x_H - x_r), P the Riccati solution of the model linearised at the
+  /// reference's end (nmpc_terminal_cost, docs/nmpc.md) where the reference moves there; where
+  /// it stands still (set-point, dwell, goal: no stabilising solution) the stage terminal.
+  riccati,
+  stage,  ///< terminal_weight x the stage state weights at x_H
+};
+
 /// Nonlinear MPC on the full nSNT kinematics (Eq. 10), inputs u_0 = (omega_0, v_0), multiple
 /// shooting with RK4 (controller.nmpc).
 struct NmpcParams {
@@ -52,16 +61,26 @@ struct NmpcParams {
   double r_v{0.1};          ///< weight on v_0^2, finite >= 0
   double r_domega{1};       ///< weight on the rate (omega_0,k - omega_0,k-1)^2, finite >= 0
   double r_dv{1};           ///< weight on the rate (v_0,k - v_0,k-1)^2, finite >= 0
-  double terminal_weight{10};  ///< terminal cost = this x the stage state weights, finite >= 0
-  /// The solver's caps for real time: iterations per solve (integer in [1, 10000]) and CPU time
-  /// per solve [s] (> 0; +infinity: none; a finite cap makes runs depend on the machine's speed).
+  NmpcTerminal terminal_cost{NmpcTerminal::riccati};
+  /// The stage terminal: this x the stage state weights at x_H, finite >= 0.
+  double terminal_weight{10};
+  /// The solver's caps: iterations per solve (integer in [1, 10000]) and the CPU budget of one
+  /// control step's solve [s] (> 0; +infinity: none), Ipopt's max_cpu_time and the same cap on
+  /// the thread's CPU time. The default is far above any solve the study measured (N = 5: 25 ms
+  /// per step) and stops a runaway one; a solve that hits it is only applied when feasible, a
+  /// run whose steps all fell back fails with budget_exceeded. The loader refuses a setup whose
+  /// estimated Ipopt iteration alone exceeds it (check_nmpc_budget).
   int max_iterations{100};
-  double max_cpu_time{Constants<double>::infinity()};
+  double max_cpu_time{1.0};
   double tolerance{1e-6};  ///< Ipopt's tol, finite > 0
   NmpcHessian hessian{NmpcHessian::exact};
   /// Margin kept inside each joint limit [rad]: |beta_i| <= joint_limit - margin, finite >= 0 and
   /// below every limit.
   double joint_limit_margin{0.02};
+  /// Jackknife (fold-margin) constraint on every trailer, with or without joint limits:
+  /// |beta_i| <= this at every node after the first [rad], in (0, pi]; pi: off. The default
+  /// keeps 0.17 rad from the study's folding angle pi/2.
+  double jackknife_limit{1.4};
   /// Re-solve every this many control periods (holding the plan in between), integer >= 1.
   int solve_every{1};
 };
@@ -132,6 +151,10 @@ struct SolverReport {
   SolverStatus status{SolverStatus::solved};
   int iterations{0};  ///< Ipopt iterations of this instant's solve (0 when held)
   double cost{0};     ///< the optimal (or last) objective value
+  /// Whether this instant's solve stopped at the CPU budget (max_cpu_time); with a fallback
+  /// status, the budget is why it fell back.
+  bool over_budget{false};
+  double cpu_time{0};  ///< CPU time of this thread in the solve [s] (0 when held)
 };
 
 /// Everything a run's controller is chosen and tuned with beyond ControllerParams.

@@ -67,10 +67,30 @@ struct SolverRunSummary {
   std::size_t status_counts[kSolverStatusCount]{};  ///< indexed by SolverStatus
   int max_iterations{0};                            ///< over the instants
   double mean_iterations{0};                        ///< over the instants that solved
+  /// Fallback instants whose solve stopped at the CPU budget (SolverReport::over_budget).
+  std::size_t budget_fallbacks{0};
   /// Instants whose solve failed and fell back (fallback_shifted, fallback_zero).
   std::size_t failures() const noexcept {
     return status_counts[int(SolverStatus::fallback_shifted)] +
            status_counts[int(SolverStatus::fallback_zero)];
+  }
+  /// Instants that tried a solve: every instant but the held ones.
+  std::size_t solve_instants() const noexcept {
+    std::size_t n = 0;
+    for (int k = 0; k < kSolverStatusCount; ++k)
+      if (SolverStatus(k) != SolverStatus::held) n += status_counts[k];
+    return n;
+  }
+  /// Whether every instant that tried a solve fell back (and some did): the run never applied a
+  /// plan of its own.
+  bool all_fell_back() const noexcept {
+    return solve_instants() > 0 && failures() == solve_instants();
+  }
+  /// The reason such a run fails: "budget_exceeded" when every fallback stopped at the CPU
+  /// budget, else "solver_failure"; nullptr when some solve succeeded.
+  const char* failure() const noexcept {
+    if (!all_fell_back()) return nullptr;
+    return budget_fallbacks == failures() ? "budget_exceeded" : "solver_failure";
   }
 };
 

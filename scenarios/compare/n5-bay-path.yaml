@@ -2,6 +2,9 @@
 # backward into a perpendicular bay) with the paper's sensing.
 # N = 5: the waypoints scaled by 2 about the origin and max_speed 0.1 m/s (the 1.6 m chain does
 # not fit bay-parking's 1.8 m aisle run) and 0.1 m drawbars, as for the other N = 5 scenarios.
+# The N = 1 and N = 3 vehicles have 0.048 m drawbars: this deviation favours the cascade, chosen
+# so that it does not fold; measured with 0.048 m it folds on n5-parking and n5-eight (and not on
+# n5-bay-path). docs/comparators.md, "The study's vehicles across N", gives the figures.
 name: n5-bay-path
 description: N = 5, waypoint path with one cusp into a bay, L_h = +0.1 m; paper's sensing
 vehicle:

@@ -3,6 +3,9 @@
 # constraints. The limit binds: the unguarded parking reaches more (docs/comparison.md).
 # N = 5 uses 0.1 m drawbars (0.067 m on the last hitch of the eight, E4's 2:3 ratio): with the
 # testbed's 0.048 m the cascade folds the five-trailer chain in parking and on the eight.
+# The N = 1 and N = 3 vehicles have 0.048 m drawbars: this deviation favours the cascade, chosen
+# so that it does not fold; measured with 0.048 m it folds on n5-parking and n5-eight (and not on
+# n5-bay-path). docs/comparators.md, "The study's vehicles across N", gives the figures.
 name: n5-parking-joint-limits
 description: N = 5, backward parking with |beta_i| <= 0.3 rad; paper's sensing
 vehicle:

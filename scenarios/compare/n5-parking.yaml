@@ -2,6 +2,9 @@
 # from (0.3, 0.4, 0.5)) with the paper's sensing (e2a-paper's testbed blocks).
 # N = 5 uses 0.1 m drawbars (0.067 m on the last hitch of the eight, E4's 2:3 ratio): with the
 # testbed's 0.048 m the cascade folds the five-trailer chain in parking and on the eight.
+# The N = 1 and N = 3 vehicles have 0.048 m drawbars: this deviation favours the cascade, chosen
+# so that it does not fold; measured with 0.048 m it folds on n5-parking and n5-eight (and not on
+# n5-bay-path). docs/comparators.md, "The study's vehicles across N", gives the figures.
 name: n5-parking
 description: N = 5, backward parking to (0, -0.7, 0), L_h = +0.1 m; paper's sensing
 vehicle:

@@ -167,6 +167,8 @@ struct type_caster<ntrailer::ControllerType> : library_enum_caster<ntrailer::Con
 template <>
 struct type_caster<ntrailer::NmpcHessian> : library_enum_caster<ntrailer::NmpcHessian> {};
 template <>
+struct type_caster<ntrailer::NmpcTerminal> : library_enum_caster<ntrailer::NmpcTerminal> {};
+template <>
 struct type_caster<ntrailer::SolverStatus> : library_enum_caster<ntrailer::SolverStatus> {};
 
 // Every bound class goes through this caster: an instance whose C++ object was never constructed

@@ -43,6 +43,8 @@ add_library(ntrailer_fuzz_scenario STATIC ${root}/src/io/input.cpp ${root}/src/i
             ${root}/src/compare/nmpc_problem.cpp ${root}/src/compare/pure_pursuit.cpp
             ${root}/src/core/instantiations.cpp ${root}/src/testbed/testbed_instantiations.cpp
             ${root}/src/plan/map.cpp ${root}/src/plan/map_file.cpp ${root}/src/plan/planner.cpp
+            ${root}/src/plan/plan_output.cpp ${root}/src/io/metrics.cpp
+            ${root}/src/plant/mujoco_model.cpp ${root}/src/plant/mujoco_absent.cpp
             ${builtin_cpp})
 # reference.plan: the planner's Reeds-Shepp distance (OMPL, libompl itself only).
 find_package(ompl REQUIRED)

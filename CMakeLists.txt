@@ -98,6 +98,7 @@ add_library(ntrailer
   src/io/scenario_warnings.cpp
   src/io/yaml_reader.cpp
   src/io/scenario_new.cpp
+  src/io/dir_writer.cpp
   src/io/scenario_write.cpp
   src/io/sweep.cpp
   src/io/compare.cpp

@@ -167,6 +167,17 @@ add_dependencies(test_new ntrailer_cli)
 ntrailer_add_gtest(test_outputs cli/test_outputs.cpp)
 target_compile_definitions(test_outputs PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
 add_dependencies(test_outputs ntrailer_cli)
+# One way to write a directory: every writing command raced, run out of disk and killed as
+# real processes (io/dir_writer.hpp).
+add_executable(test_writers cli/test_writers.cpp)
+target_link_libraries(test_writers PRIVATE ntrailer::ntrailer GTest::gtest_main ntrailer_warnings)
+target_compile_definitions(test_writers PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")
+add_dependencies(test_writers ntrailer_cli)
+# Plot's figures take seconds each under matplotlib: its writer tests are labelled slow.
+gtest_discover_tests(test_writers DISCOVERY_TIMEOUT 60 TEST_FILTER "-*/plot"
+                     TEST_LIST test_writers_fast PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_writers DISCOVERY_TIMEOUT 60 TEST_FILTER "*/plot"
+                     TEST_LIST test_writers_plot PROPERTIES LABELS "slow" TIMEOUT 600)
 # One error of each kind through the CLI: its exit code and its one line.
 ntrailer_add_gtest(test_exit_codes cli/test_exit_codes.cpp)
 target_compile_definitions(test_exit_codes PRIVATE NTRAILER_CLI="$<TARGET_FILE:ntrailer_cli>")

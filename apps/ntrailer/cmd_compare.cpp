@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include <ntrailer/io/compare.hpp>
+#include <ntrailer/io/dir_writer.hpp>
 #include <ntrailer/io/plotting.hpp>
 
 #include <iostream>
@@ -50,21 +51,28 @@ void add_compare_commands(CLI::App& app, std::vector<Command>& out) {
                    std::vector<Scenario> scenarios;
                    for (const std::string& s : o->scenarios) scenarios.push_back(load_scenario(s));
                    check_comparison_dir(o->dir, o->force);
+                   // Locked for the whole comparison; runs, tables and figures staged, then
+                   // committed together.
+                   DirectoryWriter w(o->dir, comparison_writer_options(o->force));
                    std::vector<KeptRun> kept;
                    const CompareResult r = run_comparison(scenarios, opt, &kept);
-                   write_comparison(o->dir, r, kept, o->force);
+                   stage_comparison(w, r, kept);
                    int status = 0;
                    if (!o->no_figures)
                      for (const std::string& name : r.scenarios) {
-                       const std::vector<std::string> dirs = kept_run_dirs(o->dir, r, name);
+                       const std::vector<std::string> dirs = kept_run_dirs(w.staging(), r, name);
                        if (dirs.size() < 2) continue;  // an overlay needs two runs
                        PlotOptions p;
                        p.quiet = true;
                        p.animation = false;
                        p.formats = {"png"};
-                       p.output = comparison_figure_dir(o->dir, name);
-                       if (const int rc = render_runs(dirs, p); rc != 0) status = rc;
+                       if (const int rc = render_runs_into(
+                               dirs, p, comparison_figure_dir(w.staging(), r, name),
+                               comparison_figure_dir(o->dir, r, name));
+                           rc != 0)
+                         status = rc;
                      }
+                   w.commit();
                    if (!o->quiet) {
                      std::size_t refused = 0;
                      for (const CompareRow& row : r.rows) refused += !row.refused.empty();

@@ -1,6 +1,7 @@
 // ntrailer simulate, scenarios, show, new, validate.
 #include "commands.hpp"
 
+#include <ntrailer/io/dir_writer.hpp>
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/plotting.hpp>
 #include <ntrailer/io/run.hpp>
@@ -84,8 +85,11 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
   out.push_back({simulate, [o] {
                    const Scenario sc = load_scenario(o->scenario);
                    print_warnings(sc);
+                   // Locked from before the run to after the figures: one writer at a time.
+                   DirectoryWriter w(o->dir, run_writer_options(o->force));
                    const RunResult result = run_scenario(sc);
-                   write_run(o->dir, sc, result, o->force);
+                   stage_run(w, "", sc, result);
+                   w.commit();
                    if (!o->quiet) {
                      print_summary(sc, result.summary);
                      std::cout << "  wrote " << o->dir << "/trajectory.csv ("
@@ -96,7 +100,9 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
                    PlotOptions opt;
                    opt.quiet = o->quiet;
                    std::cout << std::flush;
-                   return render_run(o->dir, opt);
+                   const int rc = render_runs_into({o->dir}, opt, w.staging(), o->dir);
+                   if (rc == 0) w.commit();
+                   return rc;
                  }});
 
   CLI::App* list = app.add_subcommand("scenarios", "List the built-in scenarios");
@@ -143,11 +149,9 @@ void add_run_commands(CLI::App& app, std::vector<Command>& out) {
                                  "must end in a file name, whose stem names the scenario",
                                  "'" + n->file + "'");
                    const std::string text = derived_scenario_yaml(n->from, name);
-                   std::error_code ec;
-                   if (!n->force && std::filesystem::exists(n->file, ec))
-                     throw Error(ErrorKind::refused, n->file + ": exists; --force overwrites it");
                    parse_scenario(text, n->file, name);  // a copy that does not load is a bug
-                   write_file_atomically(n->file, text);
+                   // Refuses an existing file without --force, and anything but a regular file.
+                   write_file(n->file, text, n->force);
                    std::cout << "wrote " << n->file << " (scenario " << name << ", from " << n->from
                              << ")\n";
                    return 0;

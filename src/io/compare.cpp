@@ -1,5 +1,7 @@
 #include <ntrailer/io/compare.hpp>
 
+#include <ntrailer/io/dir_writer.hpp>
+
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
 #include <ntrailer/io/sweep.hpp>
@@ -384,13 +386,37 @@ std::string comparison_timing_markdown(const CompareResult& r) {
 }
 
 namespace {
-// A directory name from a scenario or controller name: path separators and dots replaced.
-std::string dir_name(const std::string& name) {
+// A folder name from a scenario name: path separators and control characters replaced.
+std::string sanitized(const std::string& name) {
   std::string o;
   for (char c : name)
     o += (c == '/' || c == '\\' || c == '\0' || static_cast<unsigned char>(c) < 0x20) ? '_' : c;
   if (o.empty() || o == "." || o == "..") o = "_" + o;
   return o;
+}
+
+// The run folder of each scenario, unique: a name that is a folder name as it stands keeps it;
+// the others get their sanitized name, followed by "-K" (K the scenario's index, as often as
+// needed) when another scenario has it already ("a/b" and "a_b": "a_b" and "a_b-0").
+std::vector<std::string> scenario_folders(const std::vector<std::string>& names) {
+  std::vector<std::string> out(names.size());
+  std::set<std::string> taken;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (sanitized(names[i]) == names[i] && taken.insert(names[i]).second) out[i] = names[i];
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!out[i].empty()) continue;
+    std::string f = sanitized(names[i]);
+    while (!taken.insert(f).second) f += "-" + std::to_string(i);
+    out[i] = f;
+  }
+  return out;
+}
+
+std::string scenario_folder(const CompareResult& r, const std::string& scenario) {
+  const std::size_t si = std::size_t(std::find(r.scenarios.begin(), r.scenarios.end(), scenario) -
+                                     r.scenarios.begin());
+  if (si >= r.scenarios.size()) return sanitized(scenario);
+  return scenario_folders(r.scenarios)[si];
 }
 }  // namespace
 
@@ -404,7 +430,8 @@ std::vector<std::string> kept_run_dirs(const std::string& dir, const CompareResu
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci)
     if (!g[si][ci].refused && !g[si][ci].rows.empty())
       out.push_back(
-          (fs::path(dir) / "runs" / dir_name(scenario) / to_string(r.controllers[ci])).string());
+          (fs::path(dir) / "runs" / scenario_folder(r, scenario) / to_string(r.controllers[ci]))
+              .string());
   return out;
 }
 
@@ -421,26 +448,37 @@ void check_comparison_dir(const std::string& dir, bool force, const std::string&
                           (ec ? ec.message() : std::string(strerror(errno))) + ")");
 }
 
-std::string comparison_figure_dir(const std::string& dir, const std::string& scenario) {
-  return (fs::path(dir) / "figures" / dir_name(scenario)).string();
+std::string comparison_figure_dir(const std::string& dir, const CompareResult& result,
+                                  const std::string& scenario) {
+  return (fs::path(dir) / "figures" / scenario_folder(result, scenario)).string();
+}
+
+DirectoryWriterOptions comparison_writer_options(bool force) {
+  DirectoryWriterOptions o;
+  o.owned = {"comparison.csv", "comparison.md", "timing.json", "timing.md", "runs/", "figures/"};
+  o.earlier = force ? EarlierResults::replace : EarlierResults::refuse;
+  o.earlier_message = "holds an earlier comparison; pass --force to replace it";
+  return o;
+}
+
+void stage_comparison(DirectoryWriter& w, const CompareResult& result,
+                      const std::vector<KeptRun>& kept) {
+  for (const KeptRun& k : kept)
+    stage_run(
+        w,
+        (fs::path("runs") / scenario_folder(result, k.scenario) / to_string(k.controller)).string(),
+        k.run_scenario, k.result);
+  w.write("timing.json", comparison_timing_json(result));
+  w.write("timing.md", comparison_timing_markdown(result));
+  w.write("comparison.md", comparison_markdown(result));
+  w.write("comparison.csv", comparison_csv(result));
 }
 
 void write_comparison(const std::string& dir, const CompareResult& result,
                       const std::vector<KeptRun>& kept, bool force) {
-  const fs::path d(dir);
-  std::error_code ec;
-  if (fs::exists(d / "comparison.csv", ec) && !force)
-    throw OutputError(ErrorKind::refused,
-                      dir + ": holds an earlier comparison; pass --force to replace it");
-  fs::create_directories(d, ec);
-  if (ec) throw OutputError(dir + ": cannot be created (" + ec.message() + ")");
-  for (const KeptRun& k : kept)
-    write_run((d / "runs" / dir_name(k.scenario) / to_string(k.controller)).string(),
-              k.run_scenario, k.result, true);
-  write_file_atomically((d / "timing.json").string(), comparison_timing_json(result));
-  write_file_atomically((d / "timing.md").string(), comparison_timing_markdown(result));
-  write_file_atomically((d / "comparison.md").string(), comparison_markdown(result));
-  write_file_atomically((d / "comparison.csv").string(), comparison_csv(result));
+  DirectoryWriter w(dir, comparison_writer_options(force));
+  stage_comparison(w, result, kept);
+  w.commit();
 }
 
 }  // namespace ntrailer

@@ -1,5 +1,7 @@
 #include <ntrailer/io/output.hpp>
 
+#include <ntrailer/io/dir_writer.hpp>
+
 #include <ntrailer/io/recorder.hpp>
 
 #include <ntrailer/version.hpp>
@@ -262,201 +264,46 @@ std::string summary_json(const Scenario& sc, const RunSummary& s) {
   return j.dump(2) + "\n";
 }
 
-namespace {
-
-// The lock file of an output directory: held while a run's files are committed.
-constexpr const char* kLockFile = ".ntrailer.lock";
-// Paths longer than this are shortened in messages (PATH_MAX is 4096).
-constexpr std::size_t kMaxQuotedPath = 240;
-
-std::string shown(const fs::path& p) {
-  return shorten(p.string(), kMaxQuotedPath);
+const std::vector<std::string>& run_files() {
+  static const std::vector<std::string> files{"trajectory.csv", "scenario.yaml", "summary.json"};
+  return files;
 }
 
-std::string error_text(int err) {
-  return std::strerror(err);
+void stage_run(DirectoryWriter& w, const std::string& relative, const Scenario& sc,
+               const RunResult& result) {
+  // The texts that can fail to build are complete in memory before anything is staged;
+  // trajectory.csv is formatted straight into its staged file in chunks (formatting numbers
+  // cannot fail, and the 4.7 MB of E4 never have to be whole in memory).
+  const std::string yaml = scenario_to_yaml(sc), json = summary_json(sc, result.summary);
+  require_whole_rows(result.trajectory);
+  const fs::path rel(relative);
+  StagedFile csv(w.stage_path((rel / "trajectory.csv").string()),
+                 (fs::path(w.dir()) / rel / "trajectory.csv").string());
+  format_trajectory_csv(result.trajectory,
+                        [&](const char* data, std::size_t n) { csv.write(data, n); });
+  csv.close();
+  w.write((rel / "scenario.yaml").string(), yaml);
+  w.write((rel / "summary.json").string(), json);
 }
-
-// Distinguishes the temporary files of two writers in one process (two threads, one directory).
-std::atomic<unsigned long> g_temporary_serial{0};
-
-// Writes to a new temporary file next to `target`, synced, what produce(write) hands to its
-// argument write(const char* data, std::size_t size) in order; returns the file's path. A write
-// error (EFBIG under a file-size limit, ENOSPC, EIO) or an exception from `produce` removes the
-// temporary file again.
-template <typename Produce>
-fs::path write_temporary(const fs::path& target, Produce&& produce) {
-  const fs::path tmp = target.parent_path() /
-                       ("." + target.filename().string() + ".partial-" + std::to_string(getpid()) +
-                        "-" + std::to_string(g_temporary_serial.fetch_add(1)));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw OutputError(shown(target) + ": cannot be created: " + error_text(errno));
-  int err = 0;
-  const auto write = [&](const char* data, std::size_t size) {
-    for (std::size_t done = 0; err == 0 && done < size;) {
-      const ssize_t n = ::write(fd, data + done, size - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0)
-        err = n < 0 ? errno : EIO;
-      else
-        done += std::size_t(n);
-    }
-  };
-  try {
-    produce(write);
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  if (err == 0 && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err != 0) {
-    ::unlink(tmp.c_str());
-    throw OutputError(shown(target) + ": cannot be written: " + error_text(err));
-  }
-  return tmp;
-}
-
-fs::path write_temporary(const fs::path& target, const std::string& text) {
-  return write_temporary(target, [&](const auto& write) { write(text.data(), text.size()); });
-}
-
-// Removes the temporary files still under their temporary names, on every way out.
-struct Temporaries {
-  std::vector<fs::path> paths;
-  ~Temporaries() {
-    for (const fs::path& p : paths) ::unlink(p.c_str());
-  }
-};
-
-// flock(2) on DIR/.ntrailer.lock, released by the destructor (closing the descriptor). Two
-// writers, in two processes or two threads, commit into one directory one after the other.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const fs::path& dir) {
-    const fs::path path = dir / kLockFile;
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
-    if (fd_ < 0) throw OutputError(shown(dir) + ": cannot be written: " + error_text(errno));
-    while (::flock(fd_, LOCK_EX) != 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd_);
-      throw OutputError(shown(path) + ": cannot be locked: " + error_text(err));
-    }
-  }
-  ~DirectoryLock() { ::close(fd_); }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-
- private:
-  int fd_{-1};
-};
-
-// Makes the renames themselves durable.
-void sync_directory(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
-// Takes away a directory that write_run made and then could not fill, unless another writer
-// uses it meanwhile (its temporary files are there, or its run). Holds the lock meanwhile, so
-// that the lock file is never removed under a writer that waits for it.
-void remove_if_unused(const fs::path& dir) noexcept {
-  try {
-    const DirectoryLock lock(dir);
-    for (const fs::directory_entry& e : fs::directory_iterator(dir))
-      if (e.path().filename() != kLockFile) return;
-    ::unlink((dir / kLockFile).c_str());
-    ::rmdir(dir.c_str());
-  } catch (...) {  // best effort: the failure being reported matters more
-  }
-}
-
-OutputError earlier_run(const std::string& dir) {
-  return OutputError(
-      ErrorKind::refused,
-      shown(dir) + ": holds the files of an earlier run; pass --force to replace them");
-}
-
-bool exists_no_follow(const fs::path& p) {
-  struct stat st {};
-  return ::lstat(p.c_str(), &st) == 0;
-}
-
-}  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  Temporaries tmp;
-  tmp.paths.push_back(write_temporary(target, text));
-  if (std::rename(tmp.paths[0].c_str(), target.c_str()) != 0)
-    throw OutputError(shown(path) + ": cannot be written: " + error_text(errno));
+  write_file(path, text, true);
 }
 
 void write_run(const std::string& dir, const Scenario& sc, const RunResult& result,
                bool overwrite) {
-  const fs::path d(dir);
-  // summary.json last: a directory holding it holds the rest of the same run.
-  const fs::path targets[] = {d / "trajectory.csv", d / "scenario.yaml", d / "summary.json"};
-  const auto holds_a_run = [&] {
-    for (const fs::path& t : targets)
-      if (exists_no_follow(t)) return true;
-    return false;
-  };
-  if (!overwrite && holds_a_run()) throw earlier_run(dir);
+  // A failure before the commit leaves the earlier contents, and no directory the writer made.
+  DirectoryWriter w(dir, run_writer_options(overwrite));
+  stage_run(w, "", sc, result);
+  w.commit();
+}
 
-  // The texts that can fail to build (scenario.yaml, summary.json) are complete in memory
-  // before anything is created on disk, so such a failure leaves no directory behind.
-  // trajectory.csv is formatted straight into its temporary file in chunks: formatting numbers
-  // cannot fail, and the 4.7 MB of E4 never have to be whole in memory.
-  const std::string yaml = scenario_to_yaml(sc), json = summary_json(sc, result.summary);
-  require_whole_rows(result.trajectory);
-  std::error_code ec;
-  const bool created = fs::create_directories(d, ec);
-  if (ec) throw OutputError(shown(d) + ": cannot be created: " + ec.message());
-  try {
-    // All three files are complete on disk under temporary names before any final name is
-    // touched: a write error leaves the earlier run as it was.
-    Temporaries tmp;
-    tmp.paths.push_back(write_temporary(
-        targets[0], [&](const auto& write) { format_trajectory_csv(result.trajectory, write); }));
-    tmp.paths.push_back(write_temporary(targets[1], yaml));
-    tmp.paths.push_back(write_temporary(targets[2], json));
-
-    const DirectoryLock lock(d);
-    for (const fs::path& t : targets) {
-      const fs::file_status st = fs::symlink_status(t, ec);
-      if (fs::exists(st) && fs::is_directory(st))
-        throw OutputError(shown(t) + ": is a directory; cannot be replaced");
-    }
-    if (overwrite) {
-      // The earlier summary.json goes first: a crash between the renames leaves an incomplete
-      // run (no summary.json), never one run's trajectory beside the other's summary.
-      if (::unlink(targets[2].c_str()) != 0 && errno != ENOENT)
-        throw OutputError(shown(targets[2]) + ": cannot be replaced: " + error_text(errno));
-      for (std::size_t i = 0; i < std::size(targets); ++i)
-        if (std::rename(tmp.paths[i].c_str(), targets[i].c_str()) != 0)
-          throw OutputError(shown(targets[i]) + ": cannot be written: " + error_text(errno));
-    } else {
-      // Checked again under the lock; link(2) still refuses a file made by a writer that does
-      // not take the lock, and what was linked before such a refusal is taken back.
-      if (holds_a_run()) throw earlier_run(dir);
-      for (std::size_t i = 0; i < std::size(targets); ++i) {
-        if (::link(tmp.paths[i].c_str(), targets[i].c_str()) == 0) continue;
-        const int err = errno;
-        for (std::size_t k = 0; k < i; ++k) ::unlink(targets[k].c_str());
-        if (err == EEXIST) throw earlier_run(dir);
-        throw OutputError(shown(targets[i]) + ": cannot be written: " + error_text(err));
-      }
-    }
-    sync_directory(d);
-  } catch (...) {
-    if (created) remove_if_unused(d);
-    throw;
-  }
+DirectoryWriterOptions run_writer_options(bool overwrite) {
+  DirectoryWriterOptions o;
+  o.owned = run_files();
+  o.earlier = overwrite ? EarlierResults::replace : EarlierResults::refuse;
+  o.earlier_message = "holds the files of an earlier run; pass --force to replace them";
+  return o;
 }
 
 }  // namespace ntrailer

@@ -1,5 +1,7 @@
 #include <ntrailer/io/plotting.hpp>
 
+#include <ntrailer/io/dir_writer.hpp>
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <algorithm>
@@ -127,10 +129,14 @@ int render_run(const std::string& run_dir, const PlotOptions& options, const Plo
   return render_runs({run_dir}, options, plotter);
 }
 
-int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& options,
-                const Plotter& plotter) {
+int render_runs_into(const std::vector<std::string>& run_dirs, const PlotOptions& options,
+                     const std::string& staged_output, const std::string& shown_output,
+                     const Plotter& plotter) {
   for (const std::string& d : run_dirs) check_run_dir(d);
-  const std::vector<std::string> args = plot_command(plotter, run_dirs, options);
+  PlotOptions staged = options;
+  staged.output = staged_output;
+  std::vector<std::string> args = plot_command(plotter, run_dirs, staged);
+  args.insert(args.end(), {"--shown-output", shown_output});
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -161,6 +167,21 @@ int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& opt
     if (errno != EINTR) throw Error(ErrorKind::io, std::string("waitpid: ") + std::strerror(errno));
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& options,
+                const Plotter& plotter) {
+  for (const std::string& d : run_dirs) check_run_dir(d);
+  (void)plot_command(plotter, run_dirs, options);  // bad options refused before any writing
+  const std::string out = options.output.empty() ? run_dirs.front() : options.output;
+  // The figures are rendered into the writer's staging folder and committed together, beside
+  // what the directory holds (a run's own files, earlier figures of other formats).
+  DirectoryWriterOptions keep;
+  keep.earlier = EarlierResults::keep;
+  DirectoryWriter w(out, keep);
+  const int rc = render_runs_into(run_dirs, options, w.staging(), out, plotter);
+  if (rc == 0) w.commit();
+  return rc;
 }
 
 }  // namespace ntrailer

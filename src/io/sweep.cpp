@@ -1,5 +1,7 @@
 #include <ntrailer/io/sweep.hpp>
 
+#include <ntrailer/io/dir_writer.hpp>
+
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/io/output.hpp>
 #include <ntrailer/io/run.hpp>
@@ -896,19 +898,34 @@ std::vector<SweepRow> read_sweep_results(const SweepPlan& plan, const std::strin
   return read_sweep_csv(plan, csv.string());
 }
 
-void write_sweep_results(const SweepPlan& plan, std::vector<SweepRow> rows, const std::string& dir,
+namespace {
+
+// The entries a sweep's or a merge's DirectoryWriter owns.
+DirectoryWriterOptions sweep_writer_options(EarlierResults earlier, const std::string& message) {
+  DirectoryWriterOptions o;
+  o.owned = {"runs.csv", "aggregate.json", "shard.json", "timing.json", "sweep.yaml"};
+  o.earlier = earlier;
+  o.earlier_message = message;
+  return o;
+}
+
+void stage_sweep_results(DirectoryWriter& w, const SweepPlan& plan, std::vector<SweepRow> rows,
                          bool complete) {
   std::sort(rows.begin(), rows.end(),
             [](const SweepRow& x, const SweepRow& y) { return x.run < y.run; });
-  const fs::path d(dir);
-  std::error_code ec;
-  fs::create_directories(d, ec);
-  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
   std::string text = sweep_csv_header(plan);
   for (const SweepRow& r : rows) text += sweep_csv_row(r);
-  write_file_atomically((d / "runs.csv").string(), text);
-  write_file_atomically((d / "aggregate.json").string(),
-                        sweep_aggregate_json(plan, rows, complete));
+  w.write("runs.csv", text);
+  w.write("aggregate.json", sweep_aggregate_json(plan, rows, complete));
+}
+
+}  // namespace
+
+void write_sweep_results(const SweepPlan& plan, std::vector<SweepRow> rows, const std::string& dir,
+                         bool complete) {
+  DirectoryWriter w(dir, sweep_writer_options(EarlierResults::keep, ""));
+  stage_sweep_results(w, plan, std::move(rows), complete);
+  w.commit();
 }
 
 SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const std::string& out,
@@ -1005,17 +1022,18 @@ SweepMergeReport merge_sweep_shards(const std::vector<std::string>& dirs, const 
                        std::to_string(expected));
     for (SweepRow& r : part) rows.push_back(std::move(r));
   }
-  const fs::path o(out);
-  std::error_code ec;
-  if (!force && (fs::exists(o / "runs.csv", ec) || fs::exists(o / "aggregate.json", ec)))
-    throw OutputError(ErrorKind::refused,
-                      out + ": holds the results of an earlier sweep; pass --force to replace it");
+  // Nothing is touched before this: an output that is one of the shards is refused here.
+  for (const std::string& dir : dirs) refuse_output_over_input(out, dir, "the shard");
+  DirectoryWriter w(out, sweep_writer_options(
+                             force ? EarlierResults::replace : EarlierResults::refuse,
+                             "holds the results of an earlier sweep; pass --force to replace it"));
   SweepMergeReport report;
   report.name = plan.name;
   report.shards = count;
   report.runs = long(rows.size());
-  write_sweep_results(plan, std::move(rows), out, true);
-  write_file_atomically((o / "sweep.yaml").string(), text);
+  stage_sweep_results(w, plan, std::move(rows), true);
+  w.write("sweep.yaml", text);
+  w.commit();
   return report;
 }
 
@@ -1024,18 +1042,19 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const fs::path d(dir);
-  const fs::path csv = d / "runs.csv", agg = d / "aggregate.json", timing = d / "timing.json",
-                 meta = d / "shard.json";
+  const fs::path csv = d / "runs.csv", agg = d / "aggregate.json", meta = d / "shard.json";
   std::error_code ec;
-  const bool earlier = fs::exists(csv, ec) || fs::exists(agg, ec) || fs::exists(meta, ec);
-  if (earlier && !options.force && !options.resume)
-    throw OutputError(
-        ErrorKind::refused,
-        dir +
-            ": holds the results of an earlier sweep; pass --resume to continue it or "
-            "--force to replace it");
   if (options.force && options.resume)
     throw OutputError(ErrorKind::refused, "--force and --resume exclude each other");
+  // Locked for the whole sweep; each checkpoint is one commit of the directory's files.
+  DirectoryWriter writer(
+      dir, sweep_writer_options(options.force    ? EarlierResults::replace
+                                : options.resume ? EarlierResults::keep
+                                                 : EarlierResults::refuse,
+                                "holds the results of an earlier sweep; pass --resume to continue "
+                                "it or --force to replace it"));
+  const bool earlier =
+      !options.force && (fs::exists(csv, ec) || fs::exists(agg, ec) || fs::exists(meta, ec));
   const long total = plan.total_runs();
   const std::optional<SweepShard> shard = options.shard;
   const std::vector<long> mine =
@@ -1077,16 +1096,6 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       ++report.resumed;
     }
   }
-  if (options.force) {
-    fs::remove(csv, ec);
-    fs::remove(agg, ec);
-    fs::remove(meta, ec);
-    fs::remove(timing, ec);
-  }
-  fs::create_directories(d, ec);
-  if (ec) throw OutputError(dir + ": cannot be created: " + ec.message());
-  write_file_atomically((d / "sweep.yaml").string(), sweep_text);
-
   std::vector<long> todo;
   if (shard) {
     for (long i : mine)
@@ -1107,21 +1116,25 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
   int running = jobs;
   auto stopped = [&] { return options.stop && options.stop->load(); };
 
-  auto write_outputs = [&](bool complete) {
+  // Stages the finished rows (and `timing`, at the end) and commits them with sweep.yaml.
+  auto write_outputs = [&](bool complete, const std::string& timing) {
     std::vector<SweepRow> rows;
     {
       std::lock_guard<std::mutex> lock(mutex);
       for (const auto& s : slots)
         if (s) rows.push_back(*s);
     }
+    writer.write("sweep.yaml", sweep_text);
     if (!shard) {
-      write_sweep_results(plan, std::move(rows), dir, complete);
-      return;
+      stage_sweep_results(writer, plan, std::move(rows), complete);
+    } else {
+      std::string text = sweep_csv_header(plan);
+      for (const SweepRow& r : rows) text += sweep_csv_row(r);
+      writer.write("runs.csv", text);
+      writer.write("shard.json", sweep_shard_json(plan, *shard, owned, long(rows.size())));
     }
-    std::string text = sweep_csv_header(plan);
-    for (const SweepRow& r : rows) text += sweep_csv_row(r);
-    write_file_atomically(csv.string(), text);
-    write_file_atomically(meta.string(), sweep_shard_json(plan, *shard, owned, long(rows.size())));
+    if (!timing.empty()) writer.write("timing.json", timing);
+    writer.commit();
   };
 
   std::vector<std::thread> workers;
@@ -1157,7 +1170,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
     if (finished) break;
     if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
         options.checkpoint_seconds) {
-      write_outputs(false);
+      write_outputs(false, "");
       last_checkpoint = clock::now();
     }
   }
@@ -1166,7 +1179,6 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       long(std::count_if(slots.begin(), slots.end(), [](const auto& s) { return bool(s); }));
   report.complete = report.finished == owned;
   report.ran = report.finished - report.resumed;
-  write_outputs(report.complete);
   report.seconds = std::chrono::duration<double>(clock::now() - start).count();
   nlohmann::json t = {
       {"jobs", jobs},
@@ -1174,7 +1186,7 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       {"runs_computed", report.ran},
       {"seconds", report.seconds},
       {"runs_per_second", report.seconds > 0 ? double(report.ran) / report.seconds : 0.0}};
-  write_file_atomically(timing.string(), t.dump(2) + "\n");
+  write_outputs(report.complete, t.dump(2) + "\n");
   return report;
 }
 

@@ -38,10 +38,9 @@ std::set<std::string> listing(const std::filesystem::path& dir) {
   return names;
 }
 
-// What a directory holds after one run (the lock file stays: removing it would race with a
-// writer waiting for it).
-const std::set<std::string> kRunFiles{".ntrailer.lock", "scenario.yaml", "summary.json",
-                                      "trajectory.csv"};
+// What a directory holds after one run: its three files and nothing else (the lock is taken on
+// the directory itself, so no lock file is left in it).
+const std::set<std::string> kRunFiles{"scenario.yaml", "summary.json", "trajectory.csv"};
 
 // A built-in scenario's text cut to one second.
 std::string short_text(const std::string& name) {

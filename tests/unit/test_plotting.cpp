@@ -166,7 +166,19 @@ TEST(RenderRun, SpawnsWithoutAShellAndReturnsTheExitStatus) {
   const int rc = ntrailer::render_run(run.string(), PlotOptions{}, {fake.string(), "/pkg"});
   unsetenv("PYTHONPATH");
   EXPECT_EQ(rc, 3);
-  EXPECT_EQ(read(run / "args.txt"), "-m\nntrailer.plot\n" + run.string() + "\n--format\npng,svg\n");
+  // The figures go to the staging folder of the run directory's writer (beside it, named after
+  // it), committed only when the renderer succeeds; the renderer names the run directory.
+  const std::string args = read(run / "args.txt");
+  const std::string staged = (d / ".a run; $(echo no).ntrailer-stage-").string();
+  EXPECT_EQ(
+      args.rfind("-m\nntrailer.plot\n" + run.string() + "\n--format\npng,svg\n--output\n" + staged,
+                 0),
+      0u)
+      << args;
+  EXPECT_EQ(args.substr(args.find("\n--shown-output\n")),
+            "\n--shown-output\n" + run.string() + "\n");
+  for (const auto& e : fs::directory_iterator(d))  // the failed render's staging folder is gone
+    EXPECT_EQ(e.path().string().rfind(staged, 0), std::string::npos) << e.path();
   EXPECT_EQ(read(run / "path.txt"), "/pkg:/elsewhere");
 }
 

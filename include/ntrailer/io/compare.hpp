@@ -91,18 +91,33 @@ std::string comparison_timing_markdown(const CompareResult& result);
 
 /// Writes comparison.csv, comparison.md, timing.json, timing.md and, from `kept`, one run
 /// directory per scenario x controller under runs/SCENARIO/CONTROLLER into `dir` (created
-/// if needed), each file atomically. Refuses (OutputError, refused) a `dir` that holds an earlier
-/// comparison.csv unless `force`.
+/// if needed), all in one commit of a DirectoryWriter (io/dir_writer.hpp). SCENARIO is a folder
+/// name unique within the comparison (scenarios "a/b" and "a_b": runs/a_b-0 and runs/a_b).
+/// Refuses (OutputError, refused) a `dir` that holds an earlier comparison unless `force`, which
+/// replaces the earlier comparison's files and folders (runs/, figures/) once the new ones are
+/// complete.
 void write_comparison(const std::string& dir, const CompareResult& result,
                       const std::vector<KeptRun>& kept, bool force);
+
+class DirectoryWriter;
+struct DirectoryWriterOptions;
+
+/// A comparison's writer options: its files and folders owned, replaced when `force`.
+DirectoryWriterOptions comparison_writer_options(bool force);
+
+/// What write_comparison writes, staged into `writer` (the CLI then renders the overlay figures
+/// into the same staging before one commit).
+void stage_comparison(DirectoryWriter& writer, const CompareResult& result,
+                      const std::vector<KeptRun>& kept);
 
 /// Checks, before any run, that comparison files can go into `dir`: creates it when missing and
 /// refuses (OutputError, refused) a directory that cannot be created or written, or that holds an
 /// earlier comparison.csv unless `force`. The message names `key` (the CLI's -o).
 void check_comparison_dir(const std::string& dir, bool force, const std::string& key = "-o");
 
-/// Where the overlay figures of `scenario` go: DIR/figures/SCENARIO.
-std::string comparison_figure_dir(const std::string& dir, const std::string& scenario);
+/// Where the overlay figures of `scenario` go: DIR/figures/SCENARIO (SCENARIO as in runs/).
+std::string comparison_figure_dir(const std::string& dir, const CompareResult& result,
+                                  const std::string& scenario);
 
 /// The run directories write_comparison kept for `scenario`, one per controller that ran, in
 /// the comparison's order (what the overlay figures are drawn from).

@@ -1,7 +1,6 @@
-// The files a run writes: DIR/trajectory.csv, DIR/scenario.yaml and DIR/summary.json. Each is
-// written under a temporary name in DIR and renamed when complete, so a reader never sees half a
-// file, and the three are committed together under a lock on DIR, so a directory never holds
-// one run's file beside another's.
+// The files a run writes: DIR/trajectory.csv, DIR/scenario.yaml and DIR/summary.json, committed
+// together through a DirectoryWriter (io/dir_writer.hpp): a reader never sees half a file, and a
+// directory never holds one run's file beside another's.
 #pragma once
 
 #include <ntrailer/core/error.hpp>
@@ -10,6 +9,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace ntrailer {
 
@@ -41,15 +41,29 @@ std::string summary_json(const Scenario& scenario, const RunSummary& summary);
 std::string joint_guard_json(const JointGuardParams<double>& guard);
 
 /// Writes trajectory.csv, scenario.yaml (scenario_to_yaml) and summary.json into `dir` (created
-/// if missing), all or nothing: the three are written and synced under temporary names, then,
-/// holding flock(2) on DIR/.ntrailer.lock, renamed (summary.json last). Concurrent writers into
-/// one directory commit one after the other. Refuses, with an OutputError of ErrorKind::refused
-/// and nothing touched, to replace the files of an earlier run unless `overwrite`; a write error
-/// (Kind::io) leaves the earlier run as it was, no temporary file, and no directory it created.
+/// if missing), all or nothing, through a DirectoryWriter: concurrent writers into one directory
+/// commit one after the other. Refuses, with an OutputError of ErrorKind::refused and nothing
+/// touched, to replace the files of an earlier run unless `overwrite`; a write error (Kind::io)
+/// leaves the earlier run as it was, no staged file, and no directory it created. Other files in
+/// the directory are kept.
 void write_run(const std::string& dir, const Scenario& scenario, const RunResult& result,
                bool overwrite);
 
-/// Writes `text` to `path` through a temporary file in the same directory and a rename.
+class DirectoryWriter;
+struct DirectoryWriterOptions;
+
+/// The three files of a run, the entries a run's DirectoryWriter owns.
+const std::vector<std::string>& run_files();
+
+/// A run directory's writer options: the run files owned, replaced when `overwrite`, else an
+/// earlier run refused ("holds the files of an earlier run; pass --force to replace them").
+DirectoryWriterOptions run_writer_options(bool overwrite);
+
+/// Stages a run's three files into `relative` (a folder of the writer's staging; "" for its top).
+void stage_run(DirectoryWriter& writer, const std::string& relative, const Scenario& scenario,
+               const RunResult& result);
+
+/// Writes `text` to `path` through write_file() (io/dir_writer.hpp), replacing a regular file.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace ntrailer

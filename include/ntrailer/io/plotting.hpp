@@ -69,8 +69,17 @@ std::vector<std::string> plot_command(const Plotter& plotter,
 /// Error (ErrorKind::io) when the interpreter cannot be started.
 int render_run(const std::string& run_dir, const PlotOptions& options,
                const Plotter& plotter = default_plotter());
-/// The same for one or several run directories (an overlay, see plot_command), each checked.
+/// The same for one or several run directories (an overlay, see plot_command), each checked. The
+/// output directory (options.output, else the run directory) is written through a
+/// DirectoryWriter (io/dir_writer.hpp): locked while the renderer runs, the figures rendered into
+/// its staging folder and committed together when the renderer succeeds, nothing changed
+/// otherwise.
 int render_runs(const std::vector<std::string>& run_dirs, const PlotOptions& options,
                 const Plotter& plotter = default_plotter());
+/// The renderer alone, writing into `staged_output` (a DirectoryWriter's staging folder the
+/// caller commits) and naming `shown_output` in what it prints; options.output is ignored.
+int render_runs_into(const std::vector<std::string>& run_dirs, const PlotOptions& options,
+                     const std::string& staged_output, const std::string& shown_output,
+                     const Plotter& plotter = default_plotter());
 
 }  // namespace ntrailer

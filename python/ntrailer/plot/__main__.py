@@ -87,6 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dpi", type=_bounded(float, MIN_DPI, MAX_DPI), default=DPI,
                     help=f"resolution of raster figures (default {DPI:g})")
     ap.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    # `ntrailer plot` renders into a staging folder it then commits: the folder to name instead.
+    ap.add_argument("--shown-output", help=argparse.SUPPRESS)
     try:
         args = ap.parse_args(argv)
     except SystemExit as e:
@@ -115,6 +117,13 @@ def main(argv: list[str] | None = None) -> int:
     out = args.output or args.run_dir
     if overlay:
         args.no_animation = True
+
+    def shown(p):
+        p = str(p)
+        if args.shown_output and args.output and p.startswith(args.output):
+            return args.shown_output + p[len(args.output):]
+        return p
+
     try:
         if overlay:
             from .overlay import overlay_figures
@@ -123,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             paths = render(runs[0], out, args)
     except OSError as e:  # the output cannot be written: I/O, not bad input
-        where = e.filename if e.filename is not None else out
+        where = shown(e.filename if e.filename is not None else out)
         print(f"error: {quote(where, 240)}: cannot be written: {quote(e.strerror or e, 200)}",
               file=sys.stderr)
         return EXIT_FAILURE
@@ -133,9 +142,9 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILURE
     if not args.quiet:
         for p in paths:
-            print(f"  wrote {p}")
+            print(f"  wrote {shown(p)}")
         if not args.no_animation:
-            print(f"  open {paths[-1]} in a browser to play the maneuver (works offline)")
+            print(f"  open {shown(paths[-1])} in a browser to play the maneuver (works offline)")
     return 0
 
 

@@ -88,38 +88,6 @@ std::optional<std::size_t> check_utf8(std::string_view text) noexcept {
   return std::nullopt;
 }
 
-namespace {
-
-// Levenshtein distance of a and b, one row at a time.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-}  // namespace
-
-std::optional<std::string> closest_name(std::string_view name,
-                                        const std::vector<std::string>& names) {
-  const std::string* best = nullptr;
-  std::size_t best_d = 3;
-  for (const std::string& n : names) {
-    const std::size_t d = edit_distance(name, n);
-    if (d < best_d) best_d = d, best = &n;
-  }
-  if (!best) return std::nullopt;
-  return *best;
-}
-
 std::string one_line(std::string_view s) {
   std::string out;
   out.reserve(s.size());

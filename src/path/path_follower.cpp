@@ -1,6 +1,5 @@
 #include <ntrailer/path/path_follower.hpp>
 
-#include <ntrailer/io/input.hpp>
 #include <ntrailer/path/joint_reference.hpp>
 
 #include <algorithm>

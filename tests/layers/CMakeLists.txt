@@ -28,3 +28,18 @@ add_test(NAME layers.core_rule_names_each_violation
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_header.cmake)
 set_tests_properties(layers.core_rule_names_each_violation PROPERTIES PASS_REGULAR_EXPRESSION
   "bad_core_header.hpp:5: <ntrailer/io/output.hpp>: the core includes no other layer\nbad_core_header.hpp:6: <fstream>: not a header the core may include\nbad_core_header.hpp:7: <stdexcept>: only inside an #if NTRAILER_HAS_EXCEPTIONS block\nbad_core_header.hpp:8: \"local.hpp\": use <...> includes\nbad_core_header.hpp:13: <memory>: only inside an #if NTRAILER_HAS_EXCEPTIONS block")
+
+# Every folder of include/ntrailer/ and src/ against its row of the layer table
+# (check_layers.cmake), and the rule itself on a tree that breaks it in each way.
+add_test(NAME layers.every_folder_includes_only_its_layers
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+add_test(NAME layers.folder_rule_names_each_violation
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/tree -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(layers.folder_rule_names_each_violation PROPERTIES WILL_FAIL ON)
+add_test(NAME layers.folder_rule_rejects_a_leak
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/tree -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(layers.folder_rule_rejects_a_leak PROPERTIES PASS_REGULAR_EXPRESSION
+  "include/ntrailer/guard/guard_fixture.hpp:3: <ntrailer/guard/no_such_header.hpp>: no such header\nsrc/experiment/plan_fixture.cpp: src/experiment/ has no row in the layer table \\(check_layers.cmake\\)\nsrc/path/leak_fixture.cpp:3: <ntrailer/io/input.hpp>: src/path/ may include core, reference, path only\nsrc/path/leak_fixture.cpp:4: \"../io/yaml_reader.hpp\": a quoted include names a private header of the same folder")

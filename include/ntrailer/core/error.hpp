@@ -16,14 +16,17 @@
 
 #include <ntrailer/core/check.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 
 #if NTRAILER_HAS_EXCEPTIONS
 #include <charconv>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #endif
 
 namespace ntrailer {
@@ -177,6 +180,34 @@ namespace detail {
   throw Error(ErrorKind::invalid_input, message);
 }
 }  // namespace detail
+
+/// The name in `names` (any range of strings) closest to `name` within two edits (Levenshtein
+/// distance 1 or 2; the first of equally close ones), for "did you mean"; nullopt when none is
+/// that close. Every layer's messages use it (the path follower's parameters, the scenario's keys).
+template <typename Names>
+std::optional<std::string> closest_name(std::string_view name, const Names& names) {
+  const std::string* best = nullptr;
+  std::size_t best_d = 3;
+  for (const std::string& n : names) {
+    // Levenshtein distance, one row at a time.
+    const std::string_view b = n;
+    const std::unique_ptr<std::size_t[]> row(new std::size_t[b.size() + 1]);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= name.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        const std::size_t sub = diag + (name[i - 1] == b[j - 1] ? 0 : 1);
+        row[j] = std::min(std::min(row[j] + 1, row[j - 1] + 1), sub);
+        diag = up;
+      }
+    }
+    if (row[b.size()] < best_d) best_d = row[b.size()], best = &n;
+  }
+  if (!best) return std::nullopt;
+  return *best;
+}
 
 #else  // no exceptions (-fno-exceptions firmware)
 

@@ -4,6 +4,8 @@
 // inputs with the same kind of message.
 #pragma once
 
+#include <ntrailer/core/error.hpp>
+
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -45,10 +47,7 @@ inline constexpr std::size_t kMaxQuotedBytes = 60;
 /// cutting a UTF-8 sequence), "..." and the full length: "abc... (10485760 bytes)".
 std::string shorten(std::string_view s, std::size_t max_bytes = kMaxQuotedBytes);
 
-/// The name in `names` closest to `name` within two edits (Levenshtein distance 1 or 2; the first
-/// of equally close ones), for "did you mean"; nullopt when none is that close.
-std::optional<std::string> closest_name(std::string_view name,
-                                        const std::vector<std::string>& names);
+// closest_name ("did you mean"): core/error.hpp, for every layer.
 
 /// `v` as an `Int` when it is finite, integral and within Int's range; else nullopt. The only
 /// way a double from an input becomes an integer (a plain cast of an out-of-range double is

@@ -1092,7 +1092,8 @@ SweepReport run_sweep(const SweepPlan& plan, const std::string& sweep_text, cons
       kept = read_sweep_results(plan, dir);
     }
     for (SweepRow& r : kept) {
-      slots[std::size_t(r.run)] = std::make_unique<SweepRow>(std::move(r));
+      const std::size_t run = std::size_t(r.run);  // read before r is moved from
+      slots[run] = std::make_unique<SweepRow>(std::move(r));
       ++report.resumed;
     }
   }

@@ -304,12 +304,24 @@ void check_plausible(const Scenario& sc) {
         !(item.value().get<double>() <= kMaxLength))
       fail("vehicle.tractor." + item.key(), "must be at most " + got_number(kMaxLength) + " m",
            got_number(item.value().get<double>()));
+  // ... and a link shorter than a micrometre is none: the kinematics divide by L_i and L_hi
+  // (Eq. 8-10), and a subnormal length makes that quotient infinite.
+  constexpr double kMinLength = 1e-6;
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"wheel_radius", sc.tractor.wheel_radius},
+        std::pair<const char*, double>{"wheel_base", sc.tractor.wheel_base}})
+    if (!(v >= kMinLength))
+      fail(std::string("vehicle.tractor.") + key,
+           "must be at least " + got_number(kMinLength) + " m", got_number(v));
   for (std::size_t i = 0; i < vehicle["trailers"].size(); ++i)
     for (const char* key : {"length", "hitch_offset"}) {
       const double v = vehicle["trailers"][i][key].get<double>();
       if (!(std::abs(v) <= kMaxLength))
         fail("vehicle.trailers[" + std::to_string(i) + "]." + key,
              "must be at most " + got_number(kMaxLength) + " m in magnitude", got_number(v));
+      if (!(std::abs(v) >= kMinLength))
+        fail("vehicle.trailers[" + std::to_string(i) + "]." + key,
+             "must be at least " + got_number(kMinLength) + " m in magnitude", got_number(v));
     }
   // Eq. 41: v_0,max = r omega_w,max and omega_0,max = 2 r omega_w,max / b, both > 0; a
   // subnormal wheel limit makes them underflow to 0.
@@ -398,6 +410,8 @@ void resolve_scenario(Scenario& sc, PlanCache* cache) {
       if (lengths && !(v[i] > 0)) fail(path, "must be > 0", got_number(v[i]));
       if (!lengths && v[i] == 0)
         fail(path, "must be non-zero for a non-standard N-trailer", got_number(v[i]));
+      if (!(std::abs(v[i]) >= 1e-6))  // as the vehicle's own links (check_plausible)
+        fail(path, "must be at least 1e-06 m in magnitude", got_number(v[i]));
     }
   }
 

@@ -434,8 +434,9 @@ TEST(WriterRules, CompareFoldersOfCollidingNamesStayApart) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string slash = read_text(o / "runs" / "a_b-0" / "vfo" / "summary.json");
   const std::string underscore = read_text(o / "runs" / "a_b" / "vfo" / "summary.json");
-  EXPECT_NE(slash.find("\"name\": \"a/b\""), std::string::npos) << slash.substr(0, 200);
-  EXPECT_NE(underscore.find("\"name\": \"a_b\""), std::string::npos) << underscore.substr(0, 200);
+  EXPECT_NE(slash.find("\"name\": \"a/b (vfo)\""), std::string::npos) << slash.substr(0, 200);
+  EXPECT_NE(underscore.find("\"name\": \"a_b (vfo)\""), std::string::npos)
+      << underscore.substr(0, 200);
 }
 
 // `new FILE --force` replaces only a regular file: a character device, a FIFO, a directory and a

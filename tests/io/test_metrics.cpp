@@ -324,8 +324,9 @@ TEST(Metrics, CellsReadBackExactlyAndBadCellsAreNamed) {
   EXPECT_EQ(message("success", "2"), "success: must be 0 or 1 (got '2')");
   EXPECT_EQ(message("tractor_reversals", "4.5"),
             "tractor_reversals: must be an integer (got '4.5')");
-  EXPECT_EQ(message("final_error_norm", ""), "final_error_norm: must be a number (got '')");
-  EXPECT_EQ(message("final_error_norm", "0.1x"), "final_error_norm: must be a number (got '0.1x')");
+  EXPECT_EQ(message("final_error_norm", ""), "final_error_norm: must be a finite number (got '')");
+  EXPECT_EQ(message("final_error_norm", "0.1x"),
+            "final_error_norm: must be a finite number (got '0.1x')");
   EXPECT_EQ(message("failure", "fold"),
             "failure: must name a failure reason or be empty (got 'fold')");
   EXPECT_EQ(message("convergence_time", ""), "(accepted)");

@@ -22,7 +22,7 @@ find_package(rclcpp_lifecycle REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(tf2 REQUIRED)
 find_package(tf2_ros REQUIRED)
-find_package(ntrailer 0.1 REQUIRED)
+find_package(ntrailer 0.2 REQUIRED)
 
 # The plugin interfaces differ by release: Humble (1.1) has nav2_core/exceptions.hpp with
 # PlannerException only; Iron and Jazzy (1.2, 1.3) have nav2_core/controller_exceptions.hpp and

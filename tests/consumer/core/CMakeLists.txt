@@ -3,7 +3,7 @@
 # disabled (CMAKE_DISABLE_FIND_PACKAGE_*): a config that still looked for them would fail here.
 cmake_minimum_required(VERSION 3.18)
 project(ntrailer_consumer_core LANGUAGES CXX)
-find_package(ntrailer 0.1 REQUIRED COMPONENTS core)
+find_package(ntrailer 0.2 REQUIRED COMPONENTS core)
 if(TARGET ntrailer::ntrailer)
   message(FATAL_ERROR "COMPONENTS core also imported ntrailer::ntrailer")
 endif()

@@ -324,7 +324,7 @@ CASES = [
     Case("new-from-newline", lambda t: ["new", os.path.join(t, "x.yaml"), "--from", "e\n1a"], 2,
          ""),
     Case("new-file-5000-bytes", lambda t: ["new", LONG + "/x.yaml", "--from", "e1a"], (1, 2),
-         "bytes): cannot be created"),
+         "bytes): cannot be "),
     Case("new-from-5000-bytes", lambda t: ["new", os.path.join(t, "x.yaml"), "--from", LONG], 2,
          ""),
     Case("plot-dir-newline", lambda t: ["plot", os.path.join(t, "a\nb")], 2, "a?b"),

@@ -23,6 +23,16 @@ SOURCE = Path(__file__).resolve().parents[2]
 # Public C++ types with no Python class of the same name, each with where Python has it instead
 # or why it is not bound. A name here that gains a binding, or leaves the headers, fails the test.
 NOT_BOUND = {
+    # the writer of directories and the readers of self-written files: the CLI's and the
+    # library's own plumbing; Python writes through write() and reads through Sweep/Run objects
+    "BoundedLineReader": "internal: the bounded line reader of files read back",
+    "DirectoryWriter": "internal: every command's directory writer (Python's write() uses it)",
+    "DirectoryWriterOptions": "internal: DirectoryWriter's options",
+    "EarlierResults": "internal: DirectoryWriter's options",
+    "StagedFile": "internal: DirectoryWriter's staged file",
+    "FileReadLog": "internal: the files a sweep's base reads (SweepPlan's fingerprint)",
+    "SweepRunIdentity": "internal: what the plan says of a run (rows read back are checked)",
+    "NmpcRefusal": "internal: the load-time budget check's result, raised as an error",
     # the planner (include/ntrailer/plan/, reference.plan): not bound in Python yet
     "PlanError": "ScenarioError (a scenario's reference.plan refusals)",
     "Footprint": "not bound yet (vehicle.*.footprint)",

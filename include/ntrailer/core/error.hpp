@@ -184,7 +184,7 @@ namespace detail {
 /// The name in `names` (any range of strings) closest to `name` within two edits (Levenshtein
 /// distance 1 or 2; the first of equally close ones), for "did you mean"; nullopt when none is
 /// that close. Every layer's messages use it (the path follower's parameters, the scenario's keys).
-/// A braced list of names is an std::initializer_list (<string> declares it).
+/// A braced list of names is an std::initializer_list (declared by the string header).
 template <typename Names = std::initializer_list<std::string>>
 std::optional<std::string> closest_name(std::string_view name, const Names& names) {
   const std::string* best = nullptr;

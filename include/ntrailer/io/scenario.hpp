@@ -11,8 +11,8 @@
 #include <ntrailer/guard/joint_guard.hpp>
 #include <ntrailer/io/input.hpp>
 #include <ntrailer/path/path_follower.hpp>
-#include <ntrailer/plant/plant.hpp>
 #include <ntrailer/plan/footprint.hpp>
+#include <ntrailer/plant/plant.hpp>
 #include <ntrailer/reference/reference.hpp>
 #include <ntrailer/testbed/testbed.hpp>
 

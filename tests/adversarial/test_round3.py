@@ -297,11 +297,13 @@ CASES = [
         os.path.join(w, "whole", "runs.csv"), lambda t: t.replace("run,", "rn,", 1))), 2,
          "runs.csv:1:"),
     Case("resume-aggregate-fifo", resume(replace("whole/aggregate.json", to_fifo)), 2, "FIFO"),
+    # --resume writes into the directory it reads: the writer refuses the link before the reader
+    # would (a result file's place holds something that is not ours to replace).
     Case("resume-aggregate-dev-zero", resume(replace("whole/aggregate.json", to_dev_zero)), 2,
-         "character device"),
+         "aggregate.json: is a symbolic link; cannot be replaced"),
     Case("resume-runs-csv-fifo", resume(replace("whole/runs.csv", to_fifo)), 2, "FIFO"),
     Case("resume-runs-csv-dev-zero", resume(replace("whole/runs.csv", to_dev_zero)), 2,
-         "character device"),
+         "runs.csv: is a symbolic link; cannot be replaced"),
     Case("resume-aggregate-garbage", resume(replace("whole/aggregate.json", to_text("nul"))), 2,
          "aggregate.json: is not valid JSON"),
     Case("resume-aggregate-fingerprint-number", resume(lambda w: edit_json(

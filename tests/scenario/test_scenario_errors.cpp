@@ -59,7 +59,7 @@ std::vector<BadCase> cases() {
        "vehicle.trailers[0].length: must be a finite number > 0 (got -0.2)"},
       // A subnormal length is > 0 but its inverse, which the kinematics use, is infinite.
       {"subnormal length", replace(kValid, "{length: 0.229", "{length: 4.9e-324"),
-       "vehicle.trailers[0].length: must be at least 1e-06 m in magnitude (got 4.9e-324)"},
+       "vehicle.trailers[0].length: must be at least 1e-06 m in magnitude (got 5e-324)"},
       {"micro hitch offset",
        replace(kValid, "- {length: 0.229, hitch_offset: 0.048}\ncontroller",
                "- {length: 0.229, hitch_offset: -1e-9}\ncontroller"),

@@ -252,11 +252,11 @@ DirectoryWriter::DirectoryWriter(const std::string& dir, DirectoryWriterOptions 
       if (::lstat(p.c_str(), &st) != 0) continue;
       earlier.push_back(o);
       const bool ok = is_folder_entry(o) ? S_ISDIR(st.st_mode) : S_ISREG(st.st_mode);
-      // Not ours to replace (a FIFO, a device, a link where a result file belongs): the request
-      // is refused as given (exit 2), as reading such a file back is.
+      // Not ours to replace (a FIFO, a device, a link where a result file belongs): the output
+      // cannot be written (exit 1), as with a directory in place of summary.json.
       if (!ok && options_.earlier != EarlierResults::refuse)
-        throw OutputError(ErrorKind::refused, (fs::path(dir) / entry_name(o)).string() + ": is " +
-                                                  kind_of(st.st_mode) + "; cannot be replaced");
+        throw OutputError((fs::path(dir) / entry_name(o)).string() + ": is " + kind_of(st.st_mode) +
+                          "; cannot be replaced");
     }
     if (!earlier.empty() && options_.earlier == EarlierResults::refuse)
       throw OutputError(ErrorKind::refused, shown(dir) + ": " + options_.earlier_message);

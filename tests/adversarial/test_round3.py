@@ -296,13 +296,15 @@ CASES = [
     Case("resume-header-changed", resume(lambda w: edit(
         os.path.join(w, "whole", "runs.csv"), lambda t: t.replace("run,", "rn,", 1))), 2,
          "runs.csv:1:"),
-    Case("resume-aggregate-fifo", resume(replace("whole/aggregate.json", to_fifo)), 2, "FIFO"),
-    # --resume writes into the directory it reads: the writer refuses the link before the reader
-    # would (a result file's place holds something that is not ours to replace).
-    Case("resume-aggregate-dev-zero", resume(replace("whole/aggregate.json", to_dev_zero)), 2,
+    Case("resume-aggregate-fifo", resume(replace("whole/aggregate.json", to_fifo)), 1,
+         "aggregate.json: is a FIFO; cannot be replaced"),
+    # --resume writes into the directory it reads: the writer refuses a FIFO or a link in a result
+    # file's place before the reader would, as an output that cannot be written (exit 1).
+    Case("resume-aggregate-dev-zero", resume(replace("whole/aggregate.json", to_dev_zero)), 1,
          "aggregate.json: is a symbolic link; cannot be replaced"),
-    Case("resume-runs-csv-fifo", resume(replace("whole/runs.csv", to_fifo)), 2, "FIFO"),
-    Case("resume-runs-csv-dev-zero", resume(replace("whole/runs.csv", to_dev_zero)), 2,
+    Case("resume-runs-csv-fifo", resume(replace("whole/runs.csv", to_fifo)), 1,
+         "runs.csv: is a FIFO; cannot be replaced"),
+    Case("resume-runs-csv-dev-zero", resume(replace("whole/runs.csv", to_dev_zero)), 1,
          "runs.csv: is a symbolic link; cannot be replaced"),
     Case("resume-aggregate-garbage", resume(replace("whole/aggregate.json", to_text("nul"))), 2,
          "aggregate.json: is not valid JSON"),

@@ -4,6 +4,7 @@
 #include <ntrailer/io/run.hpp>
 
 #include "../cli/cli_runner.hpp"
+#include "short_runs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,45 +21,8 @@ using namespace ntrailer;
 using ntrailer::test::run_cli;
 using ntrailer::test::ScratchDir;
 
-// A short set-point run (1 s) and a short tracking run on the testbed (1 s, camera noise).
-const std::string kSetPoint = R"(name: sp
-vehicle:
-  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
-  trailers:
-    - {length: 0.229, hitch_offset: 0.048}
-controller:
-  task: set_point
-  k_a: 2.0
-  k_p: 1.0
-  eta: 0.8
-  sigma: -1
-  epsilon: 0.01
-  w: 0.0316227766
-  delta: 0.02
-reference:
-  set_point: {theta: 0.0, x: -0.7, y: 0.0}
-initial: {beta: [0], theta: 0.5, x: 0.3, y: 0.4}
-simulation: {duration: 1.0, control_period: 0.01, substeps: 2}
-)";
-const std::string kNoisy = R"(name: noisy
-vehicle:
-  tractor: {wheel_radius: 0.0293, wheel_base: 0.15, max_wheel_speed: 6.0}
-  trailers:
-    - {length: 0.229, hitch_offset: 0.048}
-controller:
-  task: tracking
-  k_a: 2.0
-  k_p: 1.0
-  sigma: -1
-  epsilon: 0.02
-reference:
-  trajectory: {type: circle, radius: 0.5, omega: 0.2}
-initial: {beta: [0], theta: 0.0, x: 0.5, y: 0.05}
-simulation: {duration: 1.0, control_period: 0.01, substeps: 2}
-seed: 7
-sensors:
-  vision: {period: 0.04, position_noise: 0.003, orientation_noise: 0.02}
-)";
+using ntrailer::test::kNoisy;
+using ntrailer::test::kSetPoint;
 
 std::string message_of(const std::string& list) {
   try {
